@@ -1,0 +1,42 @@
+// Every tolerance, limit and default of sailopt's solvers, in one place.
+#pragma once
+
+namespace sailopt {
+
+// Iteration limit used by the QP when QpSettings::max_iterations <= 0.
+// The dual active-set method adds each constraint of the optimal working set
+// once when nothing degenerates; every drop must be paid for by a later add, so
+// a small multiple of the number of constraints (rows, both sides, bounds)
+// covers degenerate problems while still bounding the run time:
+// <8,3,0> -> 230, <20,4,7> -> 550, <26,4,10> -> 730.
+constexpr int qp_auto_max_iterations(int n_vars, int n_eq, int n_ineq) {
+  return 5 * (n_eq + 2 * n_ineq + 2 * n_vars) + 20;
+}
+
+// Dense Goldfarb-Idnani QP (qp.hpp). Distances below are violations divided by
+// the constraint row's 2-norm, i.e. measured in x-space, so a row scaled by 1e6
+// is judged the same as the unit row.
+struct QpSettings {
+  // Working-set changes (adds + drops) after the equalities and the warm-start
+  // constraints are in, before kIterationLimit. <= 0: qp_auto_max_iterations.
+  int max_iterations = 0;
+  // An inequality is violated when its distance exceeds
+  // feasibility_tol * (1 + |x|_inf). 1e-12 is ~50x the rounding of a 26-term
+  // dot product, so rounding never triggers a spurious add.
+  double feasibility_tol = 1e-12;
+  // A multiplier direction r_j (or a warm-start multiplier u_j) counts as
+  // positive (negative) only beyond this, relative to the largest term.
+  double multiplier_tol = 1e-12;
+  // A constraint normal n is linearly dependent on the working set when
+  // |J2' n| <= dependency_tol * |J' n| (sine of the angle to the span, in the
+  // H^-1 metric). Rounding in J is ~eps*sqrt(cond H) = 1e-12 at cond 1e8.
+  double dependency_tol = 1e-10;
+  // Cholesky pivot l_jj^2 <= hessian_pivot_tol * max_i |H_ii| -> kNonConvex
+  // (the method needs H positive definite; cond(H) up to ~1/tol is accepted).
+  double hessian_pivot_tol = 1e-13;
+  // Newton corrections on the final working set's KKT system (each kept only
+  // if it reduces the residual): restore digits lost to the updates.
+  int refinement_steps = 2;
+};
+
+}  // namespace sailopt

@@ -1,0 +1,9 @@
+// Instantiates the library's templates for the paper's problems, so that
+// every line of lib/ is compiled with warnings as errors.
+#include "sailopt/ocp.hpp"
+
+namespace sailopt {
+template class ShootingOcp<1, Manoeuvre::kCloseHauled>;
+template class ShootingOcp<7, Manoeuvre::kTack>;
+template class ShootingOcp<10, Manoeuvre::kTack>;
+}  // namespace sailopt
