@@ -1,0 +1,34 @@
+# Toolchain for the sailopt firmware: bare-metal Cortex-M7 with the
+# double-precision FPU (QEMU mps2-an500), GNU Arm Embedded 12 + newlib.
+set(CMAKE_SYSTEM_NAME Generic)
+set(CMAKE_SYSTEM_PROCESSOR cortex-m7)
+
+set(CMAKE_C_COMPILER arm-none-eabi-gcc)
+set(CMAKE_CXX_COMPILER arm-none-eabi-g++)
+set(CMAKE_ASM_COMPILER arm-none-eabi-gcc)
+# Test programs cannot be linked without the board's startup and linker script.
+set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
+
+# Applies to every translation unit of the build tree, the library included.
+#  -ffp-contract=off: GCC fuses a*b+c into VFMA by default in C++; the host
+#     (x86-64 baseline, no FMA) does not, so fusing would make target and host
+#     disagree in the last digits.
+#  -fno-threadsafe-statics: single-threaded image; avoids __cxa_guard_*.
+#  EIGEN_NO_MALLOC: Eigen asserts on any dynamic allocation. No vectorization
+#     flag is needed: Eigen has no SIMD path for Cortex-M (no NEON).
+set(_sailopt_cpu "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard")
+set(_sailopt_common "${_sailopt_cpu} -ffunction-sections -fdata-sections -ffp-contract=off -DEIGEN_NO_MALLOC")
+set(CMAKE_C_FLAGS_INIT "${_sailopt_common}")
+set(CMAKE_CXX_FLAGS_INIT "${_sailopt_common} -fno-exceptions -fno-rtti -fno-threadsafe-statics")
+set(CMAKE_ASM_FLAGS_INIT "${_sailopt_cpu}")
+foreach(_lang C CXX ASM)
+  set(CMAKE_${_lang}_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
+  set(CMAKE_${_lang}_FLAGS_RELWITHDEBINFO_INIT "-O2 -g -DNDEBUG")
+endforeach()
+# The compile flags also reach the link line, which picks the multilib
+# (thumb/v7e-m+dp/hard). Startup, linker script, --specs and the heap ban are
+# per image: firmware/CMakeLists.txt.
+
+# add_test(NAME x COMMAND <firmware target>) runs the ELF under QEMU.
+set(CMAKE_CROSSCOMPILING_EMULATOR ${CMAKE_CURRENT_LIST_DIR}/qemu-run.sh)
+

@@ -1,0 +1,75 @@
+# The Cortex-M7 image for QEMU mps2-an500 and its tests (cross builds only,
+# toolchain cross/arm-none-eabi.cmake). Every image gets the startup code, the
+# linker script and the heap ban through sailopt_board.
+
+# Unoptimised, Eigen keeps branches that would free heap memory (dead at -O2:
+# fixed sizes never allocate), and the heap ban below rejects the link.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  message(FATAL_ERROR "The firmware builds as Release or RelWithDebInfo (-O2), not Debug.")
+endif()
+
+# The RAM budget of the target and the part of it reserved for the stack. The
+# link fails if stack + .data + .bss exceed the budget (mps2-an500.ld).
+set(SAILOPT_FW_STACK_BYTES 24576 CACHE STRING "Stack reserved for the firmware, bytes")
+set(SAILOPT_FW_RAM_BUDGET_BYTES 32768 CACHE STRING "RAM the firmware may use: stack + .data + .bss, bytes")
+
+set(linker_script ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an500.ld)
+
+# An OBJECT library, so that every object (vector table, __wrap__sbrk) is on
+# each image's link line rather than picked from an archive on demand.
+add_library(sailopt_board OBJECT startup.c board.cpp format.cpp json_line.cpp no_heap.cpp)
+target_include_directories(sailopt_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(sailopt_board PUBLIC cxx_std_20)
+# PUBLIC: warnings are errors in every firmware source, images included.
+target_compile_options(sailopt_board PUBLIC -Wall -Wextra -Wpedantic -Werror)
+target_link_options(sailopt_board INTERFACE
+  -T${linker_script}
+  -nostartfiles           # startup.c is the only startup code
+  --specs=rdimon.specs    # newlib with semihosting syscalls
+  -Wl,--gc-sections
+  -Wl,--wrap=_sbrk        # the heap ban, see no_heap.cpp
+  -Wl,--defsym=__stack_size=${SAILOPT_FW_STACK_BYTES}
+  -Wl,--defsym=__ram_budget=${SAILOPT_FW_RAM_BUDGET_BYTES})
+
+# sailopt_firmware_image(<name> <source>...): an ELF image with a link map.
+function(sailopt_firmware_image name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sailopt_board)
+  target_link_options(${name} PRIVATE -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
+  set_target_properties(${name} PROPERTIES SUFFIX .elf LINK_DEPENDS ${linker_script})
+endfunction()
+
+sailopt_firmware_image(sailopt_fw main.cpp)
+target_link_libraries(sailopt_fw PRIVATE sailopt::sailopt)
+
+sailopt_firmware_image(firmware_selftest selftest.cpp)
+
+# Allocates, so it must fail to link; built only by the firmware_heap_ban test.
+sailopt_firmware_image(heap_canary heap_canary.cpp)
+set_target_properties(heap_canary PROPERTIES EXCLUDE_FROM_ALL TRUE)
+
+if(SAILOPT_BUILD_TESTS)
+  # Run in QEMU through CMAKE_CROSSCOMPILING_EMULATOR (cross/qemu-run.sh).
+  add_test(NAME firmware_runs COMMAND sailopt_fw)
+  add_test(NAME firmware_selftest COMMAND firmware_selftest)
+  set_tests_properties(firmware_runs firmware_selftest PROPERTIES
+    PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS"
+    FAIL_REGULAR_EXPRESSION "FAIL")
+
+  # Instruction counts, like all the output, must be the same on every run.
+  add_test(NAME firmware_deterministic
+    COMMAND ${CMAKE_COMMAND} -DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}
+            -DELF=$<TARGET_FILE:sailopt_fw> -P ${CMAKE_CURRENT_SOURCE_DIR}/run_twice.cmake)
+
+  add_test(NAME firmware_heap_ban
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target heap_canary)
+  # LC_ALL=C: English linker messages; "." stands for the quote character.
+  set_tests_properties(firmware_heap_ban PROPERTIES
+    ENVIRONMENT LC_ALL=C
+    PASS_REGULAR_EXPRESSION "undefined reference to .sailopt_heap_is_forbidden_on_target")
+
+  find_program(SAILOPT_ARM_SIZE arm-none-eabi-size REQUIRED)
+  add_test(NAME firmware_size
+    COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_fw>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
+endif()

@@ -1,0 +1,91 @@
+#include "board.hpp"
+
+#include <cstring>
+
+#include "memory_map.h"
+#include "semihost.h"
+
+namespace {
+
+// SysTick registers (ARMv7-M architecture reference manual, B3.3).
+struct SysTick {
+  volatile std::uint32_t ctrl;
+  volatile std::uint32_t load;
+  volatile std::uint32_t val;
+  volatile std::uint32_t calib;
+};
+SysTick& systick() { return *reinterpret_cast<SysTick*>(0xE000E010u); }
+
+constexpr std::uint32_t kCtrlEnable = 1u << 0;
+constexpr std::uint32_t kCtrlTickInterrupt = 1u << 1;
+constexpr std::uint32_t kCtrlProcessorClock = 1u << 2;
+constexpr std::uint32_t kReload = 0xFFFFFF;  // 24-bit down-counter, period 2^24 ticks
+constexpr std::uint64_t kPeriod = std::uint64_t{kReload} + 1;
+
+volatile std::uint32_t wraps = 0;  // SysTick interrupts since the counter was enabled
+std::uint64_t start_ticks = 0;
+
+// Console handle: SYS_WRITE0 would go to QEMU's stderr, a file opened as
+// ":tt" for writing is QEMU's stdout.
+std::uint32_t console() {
+  static std::uint32_t handle = [] {
+    constexpr char kName[] = ":tt";
+    constexpr std::uint32_t kModeWrite = 4;  // fopen mode "w"
+    const std::uint32_t args[3] = {reinterpret_cast<std::uint32_t>(kName), kModeWrite, sizeof(kName) - 1};
+    return semihost_call(kSemihostOpen, args);
+  }();
+  return handle;
+}
+
+// Ticks since SysTick was enabled (plus a constant). VAL counts down and
+// reloads kReload after 0; the wrap interrupt comes as VAL reaches 0, so while
+// VAL reads 0 `wraps` already counts the new period: hence
+// (kPeriod - val) mod kPeriod. Re-read if a wrap came between the two reads.
+// firmware_selftest checks the count across wraps.
+std::uint64_t ticks() {
+  std::uint32_t count;
+  std::uint32_t val;
+  do {
+    count = wraps;
+    val = systick().val;
+  } while (count != wraps);
+  return count * kPeriod + ((kPeriod - val) & kReload);
+}
+
+}  // namespace
+
+extern "C" void SysTick_Handler() { wraps = wraps + 1; }
+
+namespace board {
+
+void instruction_counter_start() {
+  if ((systick().ctrl & kCtrlEnable) == 0) {
+    systick().load = kReload;
+    systick().val = 0;  // any write clears the counter
+    systick().ctrl = kCtrlEnable | kCtrlTickInterrupt | kCtrlProcessorClock;
+  }
+  start_ticks = ticks();
+}
+
+std::uint64_t instruction_counter_read() { return (ticks() - start_ticks) * kInstructionsPerTick; }
+
+void stack_paint() { stack_paint_below_sp(); }
+
+std::size_t stack_peak_bytes() {
+  const std::uint32_t* p = __stack_bottom;
+  while (p < __stack_top && *p == kStackPaint) {
+    ++p;
+  }
+  return static_cast<std::size_t>(__stack_top - p) * sizeof(*p);
+}
+
+std::size_t stack_size_bytes() {
+  return static_cast<std::size_t>(__stack_top - __stack_bottom) * sizeof(std::uint32_t);
+}
+
+void write(const char* text) {
+  const std::uint32_t args[3] = {console(), reinterpret_cast<std::uint32_t>(text), std::strlen(text)};
+  semihost_call(kSemihostWrite, args);
+}
+
+}  // namespace board

@@ -1,0 +1,81 @@
+/* Memory map of QEMU's mps2-an500 (Cortex-M7): 4 MiB for code at 0 (the
+ * vector table sits at 0), 4 MiB of RAM at 0x20000000.
+ *
+ * The stack comes first in RAM, so an overflow runs off the bottom of RAM and
+ * faults instead of corrupting .data/.bss. firmware/CMakeLists.txt passes
+ * __stack_size and __ram_budget with --defsym; the link fails if stack, .data
+ * and .bss together exceed the budget. */
+MEMORY
+{
+  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
+  RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
+}
+
+ENTRY(Reset_Handler)
+
+SECTIONS
+{
+  .isr_vector : { KEEP(*(.isr_vector)) } > FLASH
+
+  .text : { *(.text .text.*) } > FLASH
+  .rodata : { *(.rodata .rodata.*) } > FLASH
+
+  /* Unwind tables; empty with -fno-exceptions, but newlib expects the bounds. */
+  .ARM.extab : { *(.ARM.extab* .gnu.linkonce.armextab.*) } > FLASH
+  .ARM.exidx : {
+    __exidx_start = .;
+    *(.ARM.exidx* .gnu.linkonce.armexidx.*)
+    __exidx_end = .;
+  } > FLASH
+
+  /* Constructor tables run by newlib's __libc_init_array. */
+  .preinit_array : {
+    PROVIDE_HIDDEN(__preinit_array_start = .);
+    KEEP(*(.preinit_array*))
+    PROVIDE_HIDDEN(__preinit_array_end = .);
+  } > FLASH
+  .init_array : {
+    PROVIDE_HIDDEN(__init_array_start = .);
+    KEEP(*(SORT(.init_array.*)))
+    KEEP(*(.init_array*))
+    PROVIDE_HIDDEN(__init_array_end = .);
+  } > FLASH
+  .fini_array : {
+    PROVIDE_HIDDEN(__fini_array_start = .);
+    KEEP(*(SORT(.fini_array.*)))
+    KEEP(*(.fini_array*))
+    PROVIDE_HIDDEN(__fini_array_end = .);
+  } > FLASH
+
+  /* Painted at boot; stack_peak_bytes() finds the lowest overwritten word. */
+  .stack (NOLOAD) : ALIGN(8) {
+    __stack_bottom = .;
+    . += __stack_size;
+    . = ALIGN(8);
+    __stack_top = .;
+  } > RAM
+
+  /* Initial values live in FLASH; Reset_Handler copies them. */
+  .data : ALIGN(4) {
+    __data_start = .;
+    *(.data .data.*)
+    . = ALIGN(4);
+    __data_end = .;
+  } > RAM AT> FLASH
+  __data_load = LOADADDR(.data);
+
+  .bss (NOLOAD) : ALIGN(4) {
+    __bss_start = .;
+    *(.bss .bss.* COMMON)
+    . = ALIGN(4);
+    __bss_end = .;
+  } > RAM
+
+  /* Newlib's names for the end of static data (the start of a heap that is
+   * never used: see no_heap.cpp). */
+  end = __bss_end;
+  __end__ = __bss_end;
+
+  ASSERT(__bss_end - ORIGIN(RAM) <= __ram_budget,
+         "RAM budget exceeded: stack + .data + .bss > __ram_budget")
+}
