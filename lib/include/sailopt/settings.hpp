@@ -40,3 +40,31 @@ struct QpSettings {
 };
 
 }  // namespace sailopt
+
+namespace sailopt {
+
+enum class HessianMode : unsigned char {
+  kExact,  // exact Hessian of the Lagrangian (AD), regularised until each QP is convex
+  kBfgs,   // Powell-damped BFGS (block-wise per shooting interval in the OCP)
+};
+
+// Dense SQP (sqp.hpp). Residuals are infinity norms, unscaled.
+struct SqpSettings {
+  int max_iterations = 100;
+  HessianMode hessian = HessianMode::kExact;
+  double stationarity_tol = 1e-8;      // |grad f + J'y + y_bound|inf
+  double feasibility_tol = 1e-9;       // max constraint and bound violation
+  double complementarity_tol = 1e-9;   // max |multiplier| * slack
+  double armijo = 1e-4;                // sufficient decrease of the l1 merit function
+  double backtrack = 0.5;              // step length reduction per rejected trial
+  double min_step = 1e-10;             // smaller step lengths end in kLineSearchFailure
+  double regularisation_start = 1e-8;  // first multiple of I added to a non-convex QP Hessian, relative to 1 + |H|max
+  double regularisation_growth = 10.0;
+  double regularisation_max = 1e4;     // beyond this (relative) the QP is given up: kQpFailure
+  double elastic_weight = 10.0;        // elastic QP: weight on xi, times the penalty and the l1 violation
+  double infeasible_xi = 1.0 - 1e-7;   // elastic relaxation this close to 1: no linearised progress
+  bool second_order_correction = true;
+  QpSettings qp{};
+};
+
+}  // namespace sailopt

@@ -1,0 +1,776 @@
+// Dense strictly convex QP, sized at compile time, no heap.
+//
+//   minimize 1/2 x'Hx + g'x  s.t.  A x = b,  cl <= C x <= cu,  xl <= x <= xu
+//
+// Algorithm: Goldfarb-Idnani dual active-set method (Math. Prog. 27, 1983).
+// Why: the SQP's QPs are small, dense and strictly convex (H is a positive
+// definite quasi-Newton/regularised Hessian). The dual method starts from the
+// unconstrained minimum -H^-1 g, which is dual feasible, so it needs no phase 1;
+// it adds one violated constraint at a time, so infeasibility shows up as a
+// violated constraint that no dual step can bring in; the Cholesky factor
+// doubles as the convexity test; and the work per working-set change is
+// O(n^2) with Givens updates, no refactorisation.
+//
+// Internally every two-sided row or bound becomes up to two one-sided
+// constraints n'x >= b with n = sigma*row (sigma = +1 lower side, -1 upper
+// side) and the Lagrangian is  1/2 x'Hx + g'x - sum u_j (n_j'x - b_j),  u_j >= 0
+// for inequalities. Invariant (the "S-pair" of Goldfarb-Idnani): x minimises the
+// objective on the working set W taken as equalities, with multipliers u.
+// Factorisation: H = L L', J = L^-T Q, and L^-1 N_W = Q [R; 0] with R upper
+// triangular (q x q, packed). Then H^-1 = J J' and, with d = J'n_p for a new
+// constraint p, the primal step direction is z = J2 d2 (J2 = last n-q columns)
+// and the dual direction r = R^-1 d1, which satisfy n_p = H z + N_W r.
+//
+// Published sign convention: H x + g + A'y_eq + C'y_ineq + y_bound = 0 with
+// y = -sigma*u, so y <= 0 at a lower bound, >= 0 at an upper bound.
+//
+// Order of work: input checks; Cholesky (kNonConvex if not positive
+// definite); equalities A x = b and fixed rows/bounds (cl == cu, xl == xu)
+// forced in and never dropped (dependent and consistent ones are skipped,
+// dependent inconsistent ones are kInfeasible); warm-start constraints forced
+// in, then those with a negative multiplier dropped until dual feasible; then
+// the Goldfarb-Idnani loop on the most violated constraint (by distance);
+// finally Newton refinement on the working set.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "sailopt/settings.hpp"
+
+namespace sailopt {
+
+enum class QpStatus : unsigned char {
+  kOptimal,           // KKT point found (the unique minimiser)
+  kInfeasible,        // constraints contradict each other
+  kNonConvex,         // H not (numerically) positive definite
+  kIterationLimit,    // settings.max_iterations working-set changes reached
+  kNumericalFailure,  // NaN/inf in the data, or produced during the solve
+};
+
+inline const char* to_string(QpStatus status) {
+  switch (status) {
+    case QpStatus::kOptimal: return "optimal";
+    case QpStatus::kInfeasible: return "infeasible";
+    case QpStatus::kNonConvex: return "non_convex";
+    case QpStatus::kIterationLimit: return "iteration_limit";
+    case QpStatus::kNumericalFailure: return "numerical_failure";
+  }
+  return "unknown";
+}
+
+// Only the lower triangle of H is read (H is taken as symmetric). Infinite
+// bounds (std::numeric_limits<double>::infinity()) mean "absent".
+template <int kVars, int kEq, int kIneq>
+struct QpProblem {
+  static_assert(kVars > 0, "a QP needs at least one variable");
+  static_assert(kEq >= 0 && kIneq >= 0, "constraint counts are non-negative");
+  static_assert(kEq <= kVars, "more equalities than variables");
+  Eigen::Matrix<double, kVars, kVars> H;  // n x n, symmetric positive definite
+  Eigen::Matrix<double, kVars, 1> g;      // n
+  Eigen::Matrix<double, kEq, kVars> A;    // me x n
+  Eigen::Matrix<double, kEq, 1> b;        // me
+  Eigen::Matrix<double, kIneq, kVars> C;  // mi x n
+  Eigen::Matrix<double, kIneq, 1> cl, cu; // mi, cl <= cu
+  Eigen::Matrix<double, kVars, 1> xl, xu; // n, xl <= xu
+};
+
+// -1 active at the lower bound, +1 at the upper bound, 0 inactive. Fixed rows
+// and bounds (cl == cu) are always reported active, with the sign of their
+// multiplier (-1 when it is zero).
+template <int kVars, int kIneq>
+struct QpWorkingSet {
+  std::array<signed char, kIneq> rows;
+  std::array<signed char, kVars> bounds;
+  void clear() {
+    rows.fill(0);
+    bounds.fill(0);
+  }
+};
+
+// Infinity norms at the returned point: stationarity |Hx+g+A'y+C'y+yb|,
+// feasibility = largest violation of any constraint (absolute), and
+// complementarity = max |y_i| * |slack to the side y_i belongs to|.
+struct QpKkt {
+  double stationarity, feasibility, complementarity;
+};
+
+template <int kVars, int kEq, int kIneq>
+struct QpResult {
+  QpStatus status;
+  int iterations;  // working-set changes after the equalities and warm start
+  Eigen::Matrix<double, kVars, 1> x;
+  Eigen::Matrix<double, kEq, 1> y_eq;
+  Eigen::Matrix<double, kIneq, 1> y_ineq;
+  Eigen::Matrix<double, kVars, 1> y_bound;
+  QpWorkingSet<kVars, kIneq> working_set;
+  QpKkt kkt;
+  double objective;  // 1/2 x'Hx + g'x at x
+};
+
+template <int kVars, int kEq, int kIneq>
+class QpSolver {
+  static_assert(kVars > 0, "a QP needs at least one variable");
+  static_assert(kEq >= 0 && kIneq >= 0, "constraint counts are non-negative");
+  static_assert(kEq <= kVars, "more equalities than variables");
+  static_assert(kVars <= 1000 && kIneq <= 100000, "sized for small dense QPs");
+
+ public:
+  using Problem = QpProblem<kVars, kEq, kIneq>;
+  using Result = QpResult<kVars, kEq, kIneq>;
+  using WorkingSet = QpWorkingSet<kVars, kIneq>;
+
+  // Solves qp; the result lives in the solver until the next solve.
+  // warm_start: a working set (e.g. a previous result's) to start from.
+  [[nodiscard]] const Result& solve(const Problem& qp, const QpSettings& settings = {},
+                                    const WorkingSet* warm_start = nullptr) {
+    qp_ = &qp;
+    set_ = settings;
+    max_iterations_ = settings.max_iterations > 0
+                          ? settings.max_iterations
+                          : qp_auto_max_iterations(kVars, kEq, kIneq);
+    iterations_ = 0;
+    q_ = 0;
+    x_.setZero();
+    u_.setZero();
+    state_.fill(kFree);
+
+    QpStatus status = check_inputs();
+    if (status != QpStatus::kOptimal) return finish(status);
+    if (!factorize()) return finish(QpStatus::kNonConvex);
+    x_.noalias() = J_.transpose() * qp.g;  // x0 = -H^-1 g = -J J' g
+    tmp_ = x_;
+    x_.noalias() = -J_ * tmp_;
+
+    status = add_equalities();
+    if (status == QpStatus::kOptimal && warm_start != nullptr) status = add_warm_start(*warm_start);
+    if (status == QpStatus::kOptimal) status = dual_loop();
+    return finish(status);
+  }
+
+  const Result& result() const { return result_; }
+
+ private:
+  static constexpr int kRows = kEq + kIneq;    // general rows: A then C
+  static constexpr int kCons = kRows + kVars;  // then the bounds
+  static constexpr int kPacked = kVars * (kVars + 1) / 2;
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  using Vec = Eigen::Matrix<double, kVars, 1>;
+
+  // Per-constraint state.
+  static constexpr signed char kFree = 0;      // candidate for the dual loop
+  static constexpr signed char kActive = 1;    // in the working set
+  static constexpr signed char kSettled = 2;   // never a candidate (redundant, absent)
+
+  // ---- constraint access: id in [0,kEq) A rows, [kEq,kRows) C rows, then bounds
+  double row_dot(int id, const Vec& v) const {
+    if constexpr (kEq > 0) {
+      if (id < kEq) return qp_->A.row(id).dot(v);
+    }
+    if constexpr (kIneq > 0) {
+      if (id < kRows) return qp_->C.row(id - kEq).dot(v);
+    }
+    return v[id - kRows];
+  }
+  void add_row(int id, double alpha, Vec& v) const {  // v += alpha * row(id)'
+    if constexpr (kEq > 0) {
+      if (id < kEq) {
+        v += alpha * qp_->A.row(id).transpose();
+        return;
+      }
+    }
+    if constexpr (kIneq > 0) {
+      if (id < kRows) {
+        v += alpha * qp_->C.row(id - kEq).transpose();
+        return;
+      }
+    }
+    v[id - kRows] += alpha;
+  }
+  double lower_of(int id) const {
+    if constexpr (kEq > 0) {
+      if (id < kEq) return qp_->b[id];
+    }
+    if constexpr (kIneq > 0) {
+      if (id < kRows) return qp_->cl[id - kEq];
+    }
+    return qp_->xl[id - kRows];
+  }
+  double upper_of(int id) const {
+    if constexpr (kEq > 0) {
+      if (id < kEq) return qp_->b[id];
+    }
+    if constexpr (kIneq > 0) {
+      if (id < kRows) return qp_->cu[id - kEq];
+    }
+    return qp_->xu[id - kRows];
+  }
+  bool is_equality(int id) const { return id < kEq || lower_of(id) == upper_of(id); }
+  // One-sided form n'x >= rhs with n = sigma*row: rhs = sigma * (bound of that side).
+  double rhs(int id, int sigma) const { return sigma > 0 ? lower_of(id) : -upper_of(id); }
+  // s = n'x - rhs (< 0: violated).
+  double slack(int id, int sigma) const { return sigma * row_dot(id, x_) - rhs(id, sigma); }
+  // d = J' n for n = sigma*row(id).
+  void load_d(int id, int sigma) {
+    if constexpr (kEq > 0) {
+      if (id < kEq) {
+        d_.noalias() = J_.transpose() * qp_->A.row(id).transpose();
+        if (sigma < 0) d_ = -d_;
+        return;
+      }
+    }
+    if constexpr (kIneq > 0) {
+      if (id < kRows) {
+        d_.noalias() = J_.transpose() * qp_->C.row(id - kEq).transpose();
+        if (sigma < 0) d_ = -d_;
+        return;
+      }
+    }
+    d_ = double(sigma) * J_.row(id - kRows).transpose();
+  }
+
+  double& rr(int i, int j) { return rpack_[static_cast<std::size_t>(j * (j + 1) / 2 + i)]; }
+  double rr(int i, int j) const { return rpack_[static_cast<std::size_t>(j * (j + 1) / 2 + i)]; }
+
+  // out = H x with H symmetric, lower triangle read.
+  void sym_mul(const Vec& x, Vec& out) const {
+    const auto& H = qp_->H;
+    out.setZero();
+    for (int j = 0; j < kVars; ++j) {
+      out[j] += H(j, j) * x[j];
+      for (int i = j + 1; i < kVars; ++i) {
+        out[i] += H(i, j) * x[j];
+        out[j] += H(i, j) * x[i];
+      }
+    }
+  }
+
+  double tol_dist() const { return set_.feasibility_tol * (1.0 + x_.template lpNorm<Eigen::Infinity>()); }
+
+  // ---- set-up
+  QpStatus check_inputs() {
+    const Problem& qp = *qp_;
+    if (!qp.H.allFinite() || !qp.g.allFinite() || !qp.A.allFinite() || !qp.b.allFinite() ||
+        !qp.C.allFinite())
+      return QpStatus::kNumericalFailure;
+    for (int id = 0; id < kCons; ++id) {
+      const double lo = lower_of(id), up = upper_of(id);
+      if (std::isnan(lo) || std::isnan(up)) return QpStatus::kNumericalFailure;
+    }
+    QpStatus status = QpStatus::kOptimal;
+    const double ftol = set_.feasibility_tol;
+    for (int id = 0; id < kCons; ++id) {
+      const double lo = lower_of(id), up = upper_of(id);
+      norm_[static_cast<std::size_t>(id)] = 1.0;
+      if (id < kRows) {
+        const double nrm = id < kEq ? row_norm_eq(id) : row_norm_ineq(id - kEq);
+        if (!std::isfinite(nrm)) return QpStatus::kNumericalFailure;
+        norm_[static_cast<std::size_t>(id)] = nrm;
+        if (nrm == 0.0) {  // all-zero row: 0 must lie in [lo, up]
+          state_[static_cast<std::size_t>(id)] = kSettled;
+          if (lo > ftol || up < -ftol) status = QpStatus::kInfeasible;
+          continue;
+        }
+      }
+      if (lo > up || lo == kInf || up == -kInf) status = QpStatus::kInfeasible;
+      if (lo == -kInf && up == kInf) state_[static_cast<std::size_t>(id)] = kSettled;
+    }
+    return status;
+  }
+  double row_norm_eq(int i) const {
+    if constexpr (kEq > 0) return qp_->A.row(i).norm();
+    (void)i;
+    return 0.0;
+  }
+  double row_norm_ineq(int i) const {
+    if constexpr (kIneq > 0) return qp_->C.row(i).norm();
+    (void)i;
+    return 0.0;
+  }
+
+  // H = L L' (lower triangle of H), then J = L^-T, all in J_. False if not
+  // numerically positive definite.
+  bool factorize() {
+    const auto& H = qp_->H;
+    double hmax = 0.0;
+    for (int i = 0; i < kVars; ++i) hmax = std::fmax(hmax, std::fabs(H(i, i)));
+    const double pivot_min = set_.hessian_pivot_tol * hmax;
+    if (!(hmax > 0.0)) return false;
+    for (int j = 0; j < kVars; ++j) {  // column Cholesky
+      double djj = H(j, j);
+      for (int k = 0; k < j; ++k) djj -= J_(j, k) * J_(j, k);
+      if (!(djj > pivot_min)) return false;
+      const double ljj = std::sqrt(djj);
+      J_(j, j) = ljj;
+      for (int i = j + 1; i < kVars; ++i) {
+        double s = H(i, j);
+        for (int k = 0; k < j; ++k) s -= J_(i, k) * J_(j, k);
+        J_(i, j) = s / ljj;
+      }
+    }
+    // In place M = L^-1, column by column (column j needs L's columns > j only).
+    for (int j = 0; j < kVars; ++j) {
+      J_(j, j) = 1.0 / J_(j, j);
+      for (int i = j + 1; i < kVars; ++i) {
+        double s = 0.0;
+        for (int k = j; k < i; ++k) s += J_(i, k) * J_(k, j);  // L(i,k) M(k,j); (i,j) read before write
+        J_(i, j) = -s / J_(i, i);                              // L(i,i) not yet overwritten
+      }
+    }
+    // J = M' (upper triangular); clear the lower part.
+    for (int j = 0; j < kVars; ++j)
+      for (int i = j + 1; i < kVars; ++i) {
+        J_(j, i) = J_(i, j);
+        J_(i, j) = 0.0;
+      }
+    return true;
+  }
+
+  // ---- working-set linear algebra
+  // With d_ = J'n loaded: |d|^2 and |d2|^2 (components q..n-1).
+  void d_norms(double& dsq, double& d2sq) const {
+    dsq = 0.0;
+    d2sq = 0.0;
+    for (int j = 0; j < kVars; ++j) {
+      const double v = d_[j] * d_[j];
+      dsq += v;
+      if (j >= q_) d2sq += v;
+    }
+  }
+  bool dependent(double dsq, double d2sq) const {
+    return d2sq <= set_.dependency_tol * set_.dependency_tol * dsq;
+  }
+  // z = J2 d2 (primal direction).
+  void primal_direction() {
+    z_.setZero();
+    for (int j = q_; j < kVars; ++j) z_ += d_[j] * J_.col(j);
+  }
+  // v[0..q) <- R^-1 v[0..q) (column-oriented back substitution).
+  void solve_r(Vec& v) const {
+    for (int j = q_ - 1; j >= 0; --j) {
+      v[j] /= rr(j, j);
+      for (int i = 0; i < j; ++i) v[i] -= rr(i, j) * v[j];
+    }
+  }
+  // v[0..q) <- R^-T v[0..q).
+  void solve_rt(Vec& v) const {
+    for (int i = 0; i < q_; ++i) {
+      double s = v[i];
+      for (int k = 0; k < i; ++k) s -= rr(k, i) * v[k];
+      v[i] = s / rr(i, i);
+    }
+  }
+  // r = R^-1 d1 (dual direction).
+  void dual_direction() {
+    for (int i = 0; i < q_; ++i) r_[i] = d_[i];
+    solve_r(r_);
+  }
+  static void givens(double a, double b, double& c, double& s, double& h) {
+    h = std::hypot(a, b);
+    c = a / h;
+    s = b / h;
+  }
+  void rotate_cols(int a, int b, double c, double s) {  // [Ja Jb] <- [Ja Jb] G
+    for (int i = 0; i < kVars; ++i) {
+      const double ja = J_(i, a), jb = J_(i, b);
+      J_(i, a) = c * ja + s * jb;
+      J_(i, b) = -s * ja + c * jb;
+    }
+  }
+  // Append constraint (id, sigma) with multiplier u; d_ must hold J'n for the
+  // current J. Rotations zero d[q+1..n-1] into d[q]: J <- J G, R(:,q) = d[0..q].
+  void push_active(int id, int sigma, double u) {
+    if (q_ < 0 || q_ >= kVars) return;  // unreachable: dependent normals are never pushed
+    for (int j = kVars - 1; j > q_; --j) {
+      if (d_[j] == 0.0) continue;
+      double c, s, h;
+      givens(d_[j - 1], d_[j], c, s, h);
+      d_[j - 1] = h;
+      d_[j] = 0.0;
+      rotate_cols(j - 1, j, c, s);
+    }
+    for (int i = 0; i <= q_; ++i) rr(i, q_) = d_[i];
+    const auto q = static_cast<std::size_t>(q_);
+    active_id_[q] = id;
+    active_sigma_[q] = static_cast<signed char>(sigma);
+    u_[q_] = u;
+    state_[static_cast<std::size_t>(id)] = kActive;
+    ++q_;
+  }
+  // Remove working-set entry k: shift R's columns left and restore the
+  // triangle with rotations G_k..G_{q-2} on row pairs (m, m+1), applied to
+  // J's column pairs in the same order (keeps J'N = [R; 0]).
+  void drop_active(int k) {
+    state_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(k)])] = kFree;
+    for (int j = k; j < q_ - 1; ++j) {
+      // new column j <- old column j+1 (rows 0..j+1) with earlier rotations.
+      for (int i = 0; i <= j + 1; ++i) col_[i] = rr(i, j + 1);
+      for (int m = k; m < j; ++m) {
+        const double a = col_[m], b = col_[m + 1];
+        col_[m] = rc_[m] * a + rs_[m] * b;
+        col_[m + 1] = -rs_[m] * a + rc_[m] * b;
+      }
+      double c, s, h;
+      if (col_[j + 1] == 0.0) {
+        c = 1.0;
+        s = 0.0;
+      } else {
+        givens(col_[j], col_[j + 1], c, s, h);
+        col_[j] = h;
+      }
+      rc_[j] = c;
+      rs_[j] = s;
+      for (int i = 0; i <= j; ++i) rr(i, j) = col_[i];
+      const auto jj = static_cast<std::size_t>(j);
+      active_id_[jj] = active_id_[jj + 1];
+      active_sigma_[jj] = active_sigma_[jj + 1];
+      u_[j] = u_[j + 1];
+    }
+    for (int m = k; m < q_ - 1; ++m)
+      if (rs_[m] != 0.0) rotate_cols(m, m + 1, rc_[m], rs_[m]);
+    --q_;
+    u_[q_] = 0.0;
+  }
+  bool dropable(int j) const { return !is_equality(active_id_[static_cast<std::size_t>(j)]); }
+  void clamp_multipliers() {
+    for (int j = 0; j < q_; ++j)
+      if (dropable(j) && u_[j] < 0.0) u_[j] = 0.0;
+  }
+  // Full step length t along (z, -r, +1): x += t z, u -= t r.
+  void take_step(double t, bool move_x) {
+    if (move_x) x_ += t * z_;
+    for (int j = 0; j < q_; ++j) u_[j] -= t * r_[j];
+  }
+
+  // One Newton step on the working set's KKT system (exact for a QP):
+  //   H dx - N du = -rs, N'dx = e,  rs = Hx+g-N u, e = b_W - N'x.
+  // With H = L L', J = L^-T Q, L^-1 N = Q1 R:  w1 = R^-T e, w2 = -J2' rs,
+  //   dx = J1 w1 + J2 w2,  du = R^-1 (w1 + J1' rs).
+  void kkt_correct() {
+    stationarity_residual(tmp_);
+    d_.noalias() = J_.transpose() * tmp_;
+    for (int j = 0; j < q_; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      r_[j] = -slack(active_id_[jj], active_sigma_[jj]);
+    }
+    solve_rt(r_);
+    z_.setZero();
+    for (int j = 0; j < q_; ++j) z_ += r_[j] * J_.col(j);
+    for (int j = q_; j < kVars; ++j) z_ -= d_[j] * J_.col(j);
+    for (int j = 0; j < q_; ++j) r_[j] += d_[j];
+    solve_r(r_);
+    x_ += z_;
+    for (int j = 0; j < q_; ++j) u_[j] += r_[j];
+  }
+  // out = H x + g - sum_W u_j n_j.
+  void stationarity_residual(Vec& out) const {
+    sym_mul(x_, out);
+    out += qp_->g;
+    for (int j = 0; j < q_; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      add_row(active_id_[jj], -active_sigma_[jj] * u_[j], out);
+    }
+  }
+  // Scaled residual of the working-set KKT system (for accepting refinement).
+  double kkt_measure() {
+    stationarity_residual(tmp_);
+    double gscale = 1.0 + qp_->g.template lpNorm<Eigen::Infinity>();
+    for (int j = 0; j < q_; ++j) gscale = std::fmax(gscale, std::fabs(u_[j]) * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])]);
+    double m = tmp_.template lpNorm<Eigen::Infinity>() / gscale;
+    const double xs = 1.0 + x_.template lpNorm<Eigen::Infinity>();
+    for (int j = 0; j < q_; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      const int id = active_id_[jj];
+      m = std::fmax(m, std::fabs(slack(id, active_sigma_[jj])) / (norm_[static_cast<std::size_t>(id)] * xs));
+    }
+    return m;
+  }
+
+  // ---- phases
+  // Equalities and fixed rows/bounds, forced in with either sign, never dropped.
+  QpStatus add_equalities() {
+    for (int id = 0; id < kCons; ++id) {
+      const auto ii = static_cast<std::size_t>(id);
+      if (state_[ii] != kFree || !is_equality(id)) continue;
+      const double s0 = row_dot(id, x_) - lower_of(id);
+      const int sigma = s0 > 0.0 ? -1 : 1;  // orient so that n'x - rhs <= 0
+      load_d(id, sigma);
+      double dsq, d2sq;
+      d_norms(dsq, d2sq);
+      if (dependent(dsq, d2sq)) {  // in the span of earlier equalities
+        if (std::fabs(s0) > tol_dist() * norm_[ii]) return QpStatus::kInfeasible;
+        state_[ii] = kSettled;
+        continue;
+      }
+      dual_direction();
+      primal_direction();
+      const double t = -sigma * s0 / d2sq;  // >= 0
+      take_step(t, true);
+      push_active(id, sigma, t);
+    }
+    return QpStatus::kOptimal;
+  }
+
+  // Force the warm-start constraints in (any sign), re-solve the working-set
+  // KKT system, then drop the most negative multiplier until dual feasible.
+  QpStatus add_warm_start(const WorkingSet& ws) {
+    bool added = false;
+    for (int id = kEq; id < kCons; ++id) {
+      const auto ii = static_cast<std::size_t>(id);
+      if (state_[ii] != kFree) continue;
+      const signed char side =
+          id < kRows ? ws.rows[static_cast<std::size_t>(id - kEq)] : ws.bounds[static_cast<std::size_t>(id - kRows)];
+      int sigma = 0;
+      if (side == -1 && lower_of(id) > -kInf) sigma = 1;
+      if (side == 1 && upper_of(id) < kInf) sigma = -1;
+      if (sigma == 0) continue;
+      load_d(id, sigma);
+      double dsq, d2sq;
+      d_norms(dsq, d2sq);
+      if (dependent(dsq, d2sq)) continue;
+      dual_direction();
+      primal_direction();
+      const double t = -slack(id, sigma) / d2sq;  // any sign
+      take_step(t, true);
+      push_active(id, sigma, t);
+      added = true;
+    }
+    if (!added) return QpStatus::kOptimal;
+    kkt_correct();
+    for (;;) {
+      double scale = 1.0;
+      for (int j = 0; j < q_; ++j)
+        scale = std::fmax(scale, std::fabs(u_[j]) * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])]);
+      int k = -1;
+      double worst = -set_.multiplier_tol * scale;
+      for (int j = 0; j < q_; ++j) {
+        if (!dropable(j)) continue;
+        const double v = u_[j] * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])];
+        if (v < worst) {
+          worst = v;
+          k = j;
+        }
+      }
+      if (k < 0) break;
+      if (iterations_ >= max_iterations_) return QpStatus::kIterationLimit;
+      drop_active(k);
+      ++iterations_;
+      kkt_correct();
+    }
+    clamp_multipliers();
+    return QpStatus::kOptimal;
+  }
+
+  // Most violated free one-sided constraint by distance; false if none.
+  bool most_violated(int& id_out, int& sigma_out) const {
+    double best = tol_dist();
+    id_out = -1;
+    for (int id = kEq; id < kCons; ++id) {
+      if (state_[static_cast<std::size_t>(id)] != kFree) continue;
+      const double v = row_dot(id, x_);
+      const double inv = 1.0 / norm_[static_cast<std::size_t>(id)];
+      const double lo = (lower_of(id) - v) * inv, up = (v - upper_of(id)) * inv;
+      if (lo > best) {
+        best = lo;
+        id_out = id;
+        sigma_out = 1;
+      }
+      if (up > best) {
+        best = up;
+        id_out = id;
+        sigma_out = -1;
+      }
+    }
+    return id_out >= 0;
+  }
+
+  // Goldfarb-Idnani: bring violated constraints in one at a time.
+  QpStatus dual_loop() {
+    bool refined = false;
+    for (;;) {
+      int id, sigma;
+      if (!most_violated(id, sigma)) {
+        if (refined || set_.refinement_steps <= 0) return QpStatus::kOptimal;
+        refine();
+        refined = true;
+        continue;  // re-check feasibility of the refined point
+      }
+      refined = false;
+      const QpStatus status = add_violated(id, sigma);
+      if (status != QpStatus::kOptimal) return status;
+    }
+  }
+
+  QpStatus add_violated(int id, int sigma) {
+    const double nrm_p = norm_[static_cast<std::size_t>(id)];
+    double up = 0.0;  // multiplier of p, grown by partial steps
+    for (;;) {
+      if (iterations_ >= max_iterations_) return QpStatus::kIterationLimit;
+      load_d(id, sigma);
+      double dsq, d2sq;
+      d_norms(dsq, d2sq);
+      const bool dep = dependent(dsq, d2sq);
+      dual_direction();
+      // Ratio test: largest dual step keeping the dropable multipliers >= 0.
+      int k = -1;
+      double t1 = kInf, rk = 0.0;
+      for (int j = 0; j < q_; ++j) {
+        if (!dropable(j)) continue;
+        const double rj = r_[j];
+        if (!(rj * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])] >
+              set_.multiplier_tol * nrm_p))
+          continue;
+        const double t = u_[j] / rj;
+        if (t < t1 || (t == t1 && rj > rk)) {
+          t1 = t;
+          k = j;
+          rk = rj;
+        }
+      }
+      if (dep) {
+        // n_p is in span(N_W): no primal move can reduce its violation.
+        if (k < 0) return QpStatus::kInfeasible;
+        take_step(t1, false);
+        up += t1;
+        u_[k] = 0.0;
+        clamp_multipliers();
+        drop_active(k);
+        ++iterations_;
+        continue;
+      }
+      primal_direction();
+      const double s = slack(id, sigma);
+      const double t2 = s < 0.0 ? -s / d2sq : 0.0;  // z'n_p = |d2|^2
+      if (k < 0 || t2 <= t1) {  // full step: p joins the working set
+        take_step(t2, true);
+        up += t2;
+        clamp_multipliers();
+        push_active(id, sigma, up);
+        ++iterations_;
+        return QpStatus::kOptimal;
+      }
+      take_step(t1, true);  // partial step: constraint k leaves
+      up += t1;
+      u_[k] = 0.0;
+      clamp_multipliers();
+      drop_active(k);
+      ++iterations_;
+    }
+  }
+
+  // Newton refinement on the final working set; keep a step only if the
+  // scaled KKT residual drops and no multiplier turns clearly negative.
+  void refine() {
+    double m0 = kkt_measure();
+    for (int it = 0; it < set_.refinement_steps; ++it) {
+      if (m0 == 0.0) return;
+      x_save_ = x_;
+      u_save_ = u_;
+      kkt_correct();
+      bool bad_sign = false;
+      for (int j = 0; j < q_; ++j)
+        if (dropable(j) && u_[j] < -set_.multiplier_tol * (1.0 + std::fabs(u_save_[j]))) bad_sign = true;
+      const double m1 = kkt_measure();
+      if (bad_sign || !(m1 < m0)) {
+        x_ = x_save_;
+        u_ = u_save_;
+        return;
+      }
+      clamp_multipliers();
+      m0 = m1;
+    }
+  }
+
+  // ---- result
+  const Result& finish(QpStatus status) {
+    Result& res = result_;
+    res.iterations = iterations_;
+    res.working_set.clear();
+    res.y_eq.setZero();
+    res.y_ineq.setZero();
+    res.y_bound.setZero();
+    if (status == QpStatus::kNumericalFailure) {
+      res.status = status;
+      res.x.setZero();
+      res.kkt = {kInf, kInf, kInf};
+      res.objective = kInf;
+      return res;
+    }
+    res.x = x_;
+    for (int j = 0; j < q_; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      const int id = active_id_[jj];
+      const int sigma = active_sigma_[jj];
+      const double y = -sigma * u_[j];  // published sign convention
+      const signed char side =
+          is_equality(id) ? static_cast<signed char>(y > 0.0 ? 1 : -1) : static_cast<signed char>(-sigma);
+      if (id < kEq) {
+        res.y_eq[id] = y;
+      } else if (id < kRows) {
+        res.y_ineq[id - kEq] = y;
+        res.working_set.rows[static_cast<std::size_t>(id - kEq)] = side;
+      } else {
+        res.y_bound[id - kRows] = y;
+        res.working_set.bounds[static_cast<std::size_t>(id - kRows)] = side;
+      }
+    }
+    // Fixed rows/bounds skipped as redundant are still at their value.
+    for (int id = kEq; id < kCons; ++id) {
+      if (state_[static_cast<std::size_t>(id)] == kActive || !is_equality(id)) continue;
+      if (!(lower_of(id) > -kInf)) continue;
+      if (id < kRows)
+        res.working_set.rows[static_cast<std::size_t>(id - kEq)] = -1;
+      else
+        res.working_set.bounds[static_cast<std::size_t>(id - kRows)] = -1;
+    }
+    compute_kkt(res);
+    res.status = status;
+    if (!res.x.allFinite() || !std::isfinite(res.kkt.stationarity) || !std::isfinite(res.objective))
+      res.status = QpStatus::kNumericalFailure;
+    return res;
+  }
+
+  void compute_kkt(Result& res) {
+    const Problem& qp = *qp_;
+    sym_mul(res.x, tmp_);
+    res.objective = 0.5 * res.x.dot(tmp_) + qp.g.dot(res.x);
+    tmp_ += qp.g;
+    if constexpr (kEq > 0) tmp_.noalias() += qp.A.transpose() * res.y_eq;
+    if constexpr (kIneq > 0) tmp_.noalias() += qp.C.transpose() * res.y_ineq;
+    tmp_ += res.y_bound;
+    res.kkt.stationarity = tmp_.template lpNorm<Eigen::Infinity>();
+    double feas = 0.0, comp = 0.0;
+    for (int id = 0; id < kCons; ++id) {
+      const double v = row_dot(id, res.x), lo = lower_of(id), up = upper_of(id);
+      feas = std::fmax(feas, std::fmax(lo - v, v - up));
+      const double y = id < kEq ? res.y_eq[id] : id < kRows ? res.y_ineq[id - kEq] : res.y_bound[id - kRows];
+      if (y < 0.0) comp = std::fmax(comp, -y * std::fabs(v - lo));
+      if (y > 0.0) comp = std::fmax(comp, y * std::fabs(up - v));
+    }
+    res.kkt.feasibility = feas;
+    res.kkt.complementarity = comp;
+  }
+
+  const Problem* qp_ = nullptr;
+  QpSettings set_{};
+  int max_iterations_ = 0;
+  int iterations_ = 0;
+  int q_ = 0;  // working-set size
+  Eigen::Matrix<double, kVars, kVars> J_;  // L^-T Q, n x n
+  std::array<double, kPacked> rpack_{};    // R, q x q upper triangular, column-packed
+  Vec x_, u_;          // iterate; multipliers u_[0..q) of the working set (GI sign, >= 0)
+  Vec d_, z_, r_;      // J'n_p (n), primal direction (n), dual direction (q)
+  Vec tmp_, col_;      // scratch (n)
+  Vec rc_, rs_;        // Givens cosines/sines of a drop (n-1)
+  Vec x_save_, u_save_;
+  std::array<int, kVars> active_id_{};
+  std::array<signed char, kVars> active_sigma_{};
+  std::array<signed char, kCons> state_{};
+  std::array<double, kCons> norm_{};  // 2-norm of each row (1 for bounds)
+  Result result_{};
+};
+
+}  // namespace sailopt

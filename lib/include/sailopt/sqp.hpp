@@ -1,0 +1,348 @@
+// A dense SQP for small NLPs with compile-time sizes (nlp.hpp).
+//
+// Each iteration solves a convex QP subproblem built by a Subproblem type
+// (DenseSubproblem for any dense NLP, CondensedSubproblem for the shooting
+// OCPs), then takes a backtracking line search on the l1 exact penalty
+// merit function f + rho (|c_E|_1 + inequality violation), with a
+// second-order correction when a full step is rejected (Maratos effect).
+// An infeasible linearisation falls back to the elastic QP (every linearised
+// constraint relaxed by 1 - xi, xi penalised); when even that cannot reduce
+// the violation the point is reported locally infeasible.
+// Bounds are kept satisfied by every iterate.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sailopt/nlp.hpp"
+#include "sailopt/qp.hpp"
+#include "sailopt/settings.hpp"
+
+namespace sailopt {
+
+enum class SqpStatus : unsigned char {
+  kSolved,             // KKT residuals within the tolerances of SqpSettings
+  kIterationLimit,
+  kLocallyInfeasible,  // no step reduces the linearised constraint violation
+  kLineSearchFailure,  // no acceptable step length above min_step
+  kQpFailure,          // the QP subproblem failed (non-convex beyond regularisation, numerical)
+  kEvaluationFailure,  // the model could not be evaluated (singular or non-finite)
+  kInvalidInput,       // non-finite initial guess, or lower bound above upper bound
+};
+
+constexpr const char* to_string(SqpStatus s) {
+  switch (s) {
+    case SqpStatus::kSolved: return "solved";
+    case SqpStatus::kIterationLimit: return "iteration_limit";
+    case SqpStatus::kLocallyInfeasible: return "locally_infeasible";
+    case SqpStatus::kLineSearchFailure: return "line_search_failure";
+    case SqpStatus::kQpFailure: return "qp_failure";
+    case SqpStatus::kEvaluationFailure: return "evaluation_failure";
+    case SqpStatus::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+struct KktResiduals {
+  double stationarity = std::numeric_limits<double>::infinity();
+  double feasibility = std::numeric_limits<double>::infinity();
+  double complementarity = std::numeric_limits<double>::infinity();
+};
+
+template <int kVars, int kCons>
+struct [[nodiscard]] SqpResult {
+  SqpStatus status = SqpStatus::kInvalidInput;
+  int iterations = 0;
+  int qp_iterations = 0;
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  KktResiduals kkt;
+  Eigen::Matrix<double, kVars, 1> x = Eigen::Matrix<double, kVars, 1>::Zero();  // last iterate
+  Eigen::Matrix<double, kCons, 1> y = Eigen::Matrix<double, kCons, 1>::Zero();  // constraint multipliers
+  Eigen::Matrix<double, kVars, 1> y_bound = Eigen::Matrix<double, kVars, 1>::Zero();  // bound multipliers
+  bool solved() const { return status == SqpStatus::kSolved; }
+};
+
+template <class Nlp, class Subproblem>
+class Sqp {
+ public:
+  static constexpr int kVars = Nlp::kVars, kEq = Nlp::kEq, kIneq = Nlp::kIneq;
+  static constexpr int kCons = kEq + kIneq;
+  using Vector = Eigen::Matrix<double, kVars, 1>;
+  using ConVector = Eigen::Matrix<double, kCons, 1>;
+  using Result = SqpResult<kVars, kCons>;
+  static constexpr int kQpEq = decltype(Subproblem::QpData::A)::RowsAtCompileTime;
+  static constexpr int kQpIneq = Subproblem::kQpIneq;
+
+  explicit Sqp(const SqpSettings& settings = {}) : settings_(settings) {}
+  const SqpSettings& settings() const { return settings_; }
+
+  // Solves from x0; the result lives in this object until the next solve.
+  [[nodiscard]] const Result& solve(Nlp& nlp, const Vector& x0) {
+    Result& r = result_;
+    r.status = SqpStatus::kInvalidInput;
+    r.iterations = r.qp_iterations = 0;
+    r.objective = std::numeric_limits<double>::quiet_NaN();
+    r.kkt = KktResiduals{};
+    r.x = x0;
+    r.y.setZero();
+    r.y_bound.setZero();
+    nlp.bounds(xl_, xu_);
+    nlp.inequality_bounds(cl_, cu_);
+    if (!x0.allFinite() || (xl_.array() > xu_.array()).any() || (cl_.array() > cu_.array()).any()) {
+      r.status = SqpStatus::kInvalidInput;
+      return r;
+    }
+    Vector& x = r.x;
+    x = x.cwiseMax(xl_).cwiseMin(xu_);
+    double f;
+    ConVector c;
+    if (!evaluate(nlp, x, f, c)) return fail(SqpStatus::kEvaluationFailure);
+    sub_.reset_quasi_newton();
+    if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail(SqpStatus::kEvaluationFailure);
+    working_set_.clear();
+    convexify_rho_ = convexify_delta_ = 0.0;
+    weights_.setZero();
+    for (r.iterations = 0;; ++r.iterations) {
+      r.objective = f;
+      r.kkt = residuals(x, c, r.y, r.y_bound);
+      if (r.kkt.stationarity <= settings_.stationarity_tol &&
+          r.kkt.feasibility <= settings_.feasibility_tol &&
+          r.kkt.complementarity <= settings_.complementarity_tol) {
+        r.status = SqpStatus::kSolved;
+        return r;
+      }
+      if (r.iterations >= settings_.max_iterations) return fail(SqpStatus::kIterationLimit);
+
+      // The QP step, elastic if the linearisation is infeasible.
+      const double violation = weighted_violation(c);
+      Vector d, y_bound;
+      ConVector y;
+      double xi = 0.0;
+      QpStatus qs = solve_qp(nlp, x, c, 0.0, d, y, y_bound, xi);
+      const bool elastic = qs == QpStatus::kInfeasible;
+      if (elastic) {
+        // Weighting xi by the violation it leaves makes the QP's objective a
+        // model of the merit function, so its multipliers stay near the weights.
+        const double weight = settings_.elastic_weight * (violation + unit_violation(c));
+        qs = solve_qp(nlp, x, c, weight, d, y, y_bound, xi);
+        if (qs == QpStatus::kOptimal && xi >= settings_.infeasible_xi) {
+          return fail(SqpStatus::kLocallyInfeasible);
+        }
+      }
+      if (qs != QpStatus::kOptimal) return fail(SqpStatus::kQpFailure);
+
+      // l1 merit with one weight per constraint, Powell's rule
+      // w_i = max(|y_i|, (w_i + |y_i|) / 2): never below the multiplier, so
+      // d is a descent direction, but free to fall again after a spike. (The
+      // elastic QP's multipliers scale with its weight: they are not used.)
+      if (!elastic) weights_ = y.cwiseAbs().cwiseMax(0.5 * (weights_ + y.cwiseAbs()));
+      const double merit = f + weighted_violation(c);
+      // Directional derivative of the merit along d: the QP reduces the
+      // linearised violation by the factor xi.
+      const double slope = sub_.objective_slope(d) - (1.0 - xi) * weighted_violation(c);
+
+      double t = 1.0, f_trial = f;
+      ConVector c_trial;
+      Vector x_trial;
+      bool accepted = false;
+      bool tried_correction = !settings_.second_order_correction;
+      while (t >= settings_.min_step) {
+        x_trial = (x + t * d).cwiseMax(xl_).cwiseMin(xu_);
+        if (evaluate(nlp, x_trial, f_trial, c_trial)) {
+          const double merit_trial = f_trial + weighted_violation(c_trial);
+          if (merit_trial <= merit + settings_.armijo * t * slope ||
+              slope > -64 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(merit))) {
+            accepted = true;
+            break;
+          }
+          if (!tried_correction && t == 1.0) {
+            tried_correction = true;
+            Vector x_soc;
+            double f_soc;
+            ConVector c_soc;
+            if (second_order_correction(nlp, x, c_trial, d, merit, slope, x_soc, f_soc, c_soc)) {
+              x_trial = x_soc;
+              f_trial = f_soc;
+              c_trial = c_soc;
+              accepted = true;
+              break;
+            }
+          }
+        }
+        t *= settings_.backtrack;
+      }
+      if (!accepted) return fail(SqpStatus::kLineSearchFailure);
+
+      // New multipliers are the QP's (full step in the dual variables).
+      Vector grad_old;
+      if (settings_.hessian == HessianMode::kBfgs) sub_.lagrangian_gradient(y, grad_old);
+      const Vector s = x_trial - x;
+      x = x_trial;
+      f = f_trial;
+      c = c_trial;
+      r.y = y;
+      r.y_bound = y_bound;
+      if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail(SqpStatus::kEvaluationFailure);
+      if (settings_.hessian == HessianMode::kBfgs) {
+        Vector grad_new;
+        sub_.lagrangian_gradient(y, grad_new);
+        sub_.bfgs_update(s, grad_new - grad_old);
+      }
+    }
+  }
+
+ private:
+  const Result& fail(SqpStatus status) {
+    result_.status = status;
+    return result_;
+  }
+
+  bool evaluate(Nlp& nlp, const Vector& x, double& f, ConVector& c) {
+    return nlp.evaluate(x, f, c) && std::isfinite(f) && c.allFinite();
+  }
+
+  // Violation of each constraint: |c_E|, and the inequality rows' distance to [cl, cu].
+  double violation_of(const ConVector& c, int i) const {
+    return i < kEq ? std::abs(c[i]) : std::abs(violation_shift(c[i], cl_[i - kEq], cu_[i - kEq]));
+  }
+  double weighted_violation(const ConVector& c) const {
+    double v = 0.0;
+    for (int i = 0; i < kCons; ++i) v += weights_[i] * violation_of(c, i);
+    return v;
+  }
+  double unit_violation(const ConVector& c) const {
+    double v = 0.0;
+    for (int i = 0; i < kCons; ++i) v += violation_of(c, i);
+    return v;
+  }
+
+  KktResiduals residuals(const Vector& x, const ConVector& c, const ConVector& y,
+                         const Vector& y_bound) const {
+    KktResiduals k;
+    Vector grad;
+    sub_.lagrangian_gradient(y, grad);
+    k.stationarity = (grad + y_bound).template lpNorm<Eigen::Infinity>();
+    k.feasibility = c.template head<kEq>().template lpNorm<Eigen::Infinity>();
+    k.complementarity = 0.0;
+    const auto side = [&k](double value, double lower, double upper, double multiplier) {
+      k.feasibility = std::max(k.feasibility, std::abs(violation_shift(value, lower, upper)));
+      if (multiplier == 0.0) return;
+      const double slack = multiplier < 0 ? value - lower : upper - value;
+      k.complementarity = std::max(k.complementarity, std::abs(multiplier) * std::max(slack, 0.0));
+    };
+    for (int i = 0; i < kIneq; ++i) side(c[kEq + i], cl_[i], cu_[i], y[kEq + i]);
+    for (int i = 0; i < kVars; ++i) side(x[i], xl_[i], xu_[i], y_bound[i]);
+    return k;
+  }
+
+  // Solves the QP subproblem, convexified when its Hessian is not positive
+  // definite. First rho/2 |a'd - b|^2 is added for every equality row and
+  // every row or bound in the working set the last QP ended with: where that
+  // prediction of the active set is right this leaves the QP's solution
+  // unchanged (a'd = b holds there), and by Finsler's lemma makes H positive
+  // definite for large rho when it is so on the active constraints' null
+  // space, as at a strict local minimum - so exact-Hessian steps survive. If
+  // that is not enough, delta I is added. Both start from the last values
+  // that worked, reduced.
+  QpStatus solve_qp(Nlp& nlp, const Vector& x, const ConVector& c, double elastic_weight, Vector& d,
+                    ConVector& y, Vector& y_bound, double& xi) {
+    sub_.assemble(nlp, x, c, xl_, xu_, elastic_weight, qp_);
+    const double h_scale = 1.0 + qp_.H.cwiseAbs().maxCoeff();
+    double a_scale = 1.0;
+    if constexpr (kQpEq > 0) a_scale += qp_.A.cwiseAbs2().rowwise().sum().maxCoeff();
+    if constexpr (kQpIneq > 0) a_scale += qp_.C.cwiseAbs2().rowwise().sum().maxCoeff();
+    const double rho_start = settings_.regularisation_start * h_scale / a_scale;
+    const double rho_max = settings_.regularisation_max * h_scale / a_scale;
+    double rho = convexify_rho_ / settings_.regularisation_growth;
+    double delta = convexify_delta_ / settings_.regularisation_growth;
+    if (rho < rho_start) rho = 0.0;
+    if (delta < settings_.regularisation_start * h_scale) delta = 0.0;
+    for (;;) {
+      augment(rho, delta);
+      const auto& out = qp_solver_.solve(qp_, settings_.qp, &working_set_);
+      result_.qp_iterations += out.iterations;
+      if (out.status == QpStatus::kNonConvex) {
+        augment(-rho, -delta);
+        if (rho < rho_max) {
+          rho = rho == 0.0 ? rho_start : rho * settings_.regularisation_growth;
+          continue;
+        }
+        delta = delta == 0.0 ? settings_.regularisation_start * h_scale : delta * settings_.regularisation_growth;
+        if (delta > settings_.regularisation_max * h_scale) return QpStatus::kNonConvex;
+        continue;
+      }
+      convexify_rho_ = rho;
+      convexify_delta_ = delta;
+      if (out.status != QpStatus::kOptimal) {
+        working_set_.clear();
+        return out.status;
+      }
+      working_set_ = out.working_set;
+      sub_.recover(x, c, out, d, y, y_bound, xi);
+      return QpStatus::kOptimal;
+    }
+  }
+
+  // Adds rho/2 |a'd - b|^2 over the equality rows and the working set, and
+  // delta/2 |d|^2, to the QP's objective (negative values undo it).
+  void augment(double rho, double delta) {
+    if (delta != 0.0) qp_.H.diagonal().array() += delta;
+    if (rho == 0.0) return;
+    if constexpr (kQpEq > 0) {
+      qp_.H.noalias() += rho * (qp_.A.transpose() * qp_.A);
+      qp_.g.noalias() -= rho * (qp_.A.transpose() * qp_.b);
+    }
+    for (int i = 0; i < kQpIneq; ++i) {
+      if (working_set_.rows[i] == 0) continue;
+      const double target = working_set_.rows[i] < 0 ? qp_.cl[i] : qp_.cu[i];
+      if (!std::isfinite(target)) continue;
+      qp_.H.noalias() += rho * (qp_.C.row(i).transpose() * qp_.C.row(i));
+      qp_.g.noalias() -= (rho * target) * qp_.C.row(i).transpose();
+    }
+    for (int j = 0; j < Subproblem::kQpVars; ++j) {
+      if (working_set_.bounds[j] == 0) continue;
+      const double target = working_set_.bounds[j] < 0 ? qp_.xl[j] : qp_.xu[j];
+      if (!std::isfinite(target)) continue;
+      qp_.H(j, j) += rho;
+      qp_.g[j] -= rho * target;
+    }
+  }
+
+  // Maratos effect: when the full step x + d is rejected, solve the QP at x
+  // again with the constraint values c(x + d) - J d, which corrects d for the
+  // constraints' curvature (Nocedal & Wright, section 18.3).
+  bool second_order_correction(Nlp& nlp, const Vector& x, const ConVector& c_full, const Vector& d,
+                               double merit, double slope, Vector& x_out,
+                               double& f_out, ConVector& c_out) {
+    ConVector jd;
+    sub_.jacobian_times(d, jd);
+    const ConVector shifted = c_full - jd;
+    Vector d2, yb2;
+    ConVector y2;
+    double xi2 = 0.0;
+    const QpWorkingSet<Subproblem::kQpVars, kQpIneq> kept = working_set_;
+    if (solve_qp(nlp, x, shifted, 0.0, d2, y2, yb2, xi2) != QpStatus::kOptimal) {
+      working_set_ = kept;
+      return false;
+    }
+    working_set_ = kept;
+    x_out = (x + d2).cwiseMax(xl_).cwiseMin(xu_);
+    return evaluate(nlp, x_out, f_out, c_out) &&
+           f_out + weighted_violation(c_out) <= merit + settings_.armijo * slope;
+  }
+
+  SqpSettings settings_;
+  Subproblem sub_;
+  typename Subproblem::Qp qp_solver_;
+  typename Subproblem::QpData qp_;
+  QpWorkingSet<Subproblem::kQpVars, kQpIneq> working_set_;
+  double convexify_rho_ = 0.0, convexify_delta_ = 0.0;
+  ConVector weights_;  // merit function weights, one per constraint
+  Vector xl_, xu_;
+  Eigen::Matrix<double, kIneq, 1> cl_, cu_;
+  Result result_;
+};
+
+}  // namespace sailopt
