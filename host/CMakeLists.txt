@@ -1,0 +1,15 @@
+# Ipopt adapter (ipopt_solver.hpp) and multistart (multistart.hpp): host
+# only, so Ipopt never reaches lib/ or firmware/.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+add_library(sailopt_ipopt STATIC ipopt_solver.cpp)
+add_library(sailopt::ipopt ALIAS sailopt_ipopt)
+target_include_directories(sailopt_ipopt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sailopt_ipopt PUBLIC PkgConfig::IPOPT sailopt::sailopt)
+target_compile_options(sailopt_ipopt PRIVATE -Wall -Wextra -Wpedantic -Werror)
+
+# The sailopt command-line program.
+add_executable(sailopt_cli main.cpp)
+set_target_properties(sailopt_cli PROPERTIES OUTPUT_NAME sailopt)
+target_link_libraries(sailopt_cli PRIVATE sailopt::ipopt)
+target_compile_options(sailopt_cli PRIVATE -Wall -Wextra -Wpedantic -Werror)

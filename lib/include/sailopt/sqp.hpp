@@ -80,17 +80,23 @@ class Sqp {
 
   // Solves from x0; the result lives in this object until the next solve.
   [[nodiscard]] const Result& solve(Nlp& nlp, const Vector& x0) {
+    return solve(nlp, x0, ConVector::Zero(), Vector::Zero());
+  }
+  // Warm start: from x0 with multiplier estimates y0, y_bound0 (the exact
+  // Hessian of the first QP uses them).
+  [[nodiscard]] const Result& solve(Nlp& nlp, const Vector& x0, const ConVector& y0,
+                                    const Vector& y_bound0) {
     Result& r = result_;
     r.status = SqpStatus::kInvalidInput;
     r.iterations = r.qp_iterations = 0;
     r.objective = std::numeric_limits<double>::quiet_NaN();
     r.kkt = KktResiduals{};
     r.x = x0;
-    r.y.setZero();
-    r.y_bound.setZero();
+    r.y = y0;
+    r.y_bound = y_bound0;
     nlp.bounds(xl_, xu_);
     nlp.inequality_bounds(cl_, cu_);
-    if (!x0.allFinite() || (xl_.array() > xu_.array()).any() || (cl_.array() > cu_.array()).any()) {
+    if (!x0.allFinite() || !y0.allFinite() || !y_bound0.allFinite() || (xl_.array() > xu_.array()).any() || (cl_.array() > cu_.array()).any()) {
       r.status = SqpStatus::kInvalidInput;
       return r;
     }
@@ -294,12 +300,14 @@ class Sqp {
       qp_.H.noalias() += rho * (qp_.A.transpose() * qp_.A);
       qp_.g.noalias() -= rho * (qp_.A.transpose() * qp_.b);
     }
-    for (int i = 0; i < kQpIneq; ++i) {
-      if (working_set_.rows[i] == 0) continue;
-      const double target = working_set_.rows[i] < 0 ? qp_.cl[i] : qp_.cu[i];
-      if (!std::isfinite(target)) continue;
-      qp_.H.noalias() += rho * (qp_.C.row(i).transpose() * qp_.C.row(i));
-      qp_.g.noalias() -= (rho * target) * qp_.C.row(i).transpose();
+    if constexpr (kQpIneq > 0) {
+      for (int i = 0; i < kQpIneq; ++i) {
+        if (working_set_.rows[i] == 0) continue;
+        const double target = working_set_.rows[i] < 0 ? qp_.cl[i] : qp_.cu[i];
+        if (!std::isfinite(target)) continue;
+        qp_.H.noalias() += rho * (qp_.C.row(i).transpose() * qp_.C.row(i));
+        qp_.g.noalias() -= (rho * target) * qp_.C.row(i).transpose();
+      }
     }
     for (int j = 0; j < Subproblem::kQpVars; ++j) {
       if (working_set_.bounds[j] == 0) continue;

@@ -1,0 +1,135 @@
+// Multistart for the shooting OCPs (ocp.hpp): the paper's initial guess, then
+// seeded random perturbations of its controls, each turned into a consistent
+// multiple-shooting guess by forward RK4 simulation from the guess's z0 (as
+// appendix A/B build theirs, (58), (64)), each solved by a caller-supplied
+// solver. The tack problems have many local optima (SPEC.md): this is how we
+// look for better ones, not a proof that none exists.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "sailopt/model.hpp"
+
+namespace sailopt {
+
+struct MultistartOptions {
+  int starts = 20;         // perturbed starts, after the unperturbed guess
+  std::uint64_t seed = 1;  // std::mt19937_64: the same starts on every platform
+  double spread = 1.0;     // perturbation amplitude, fraction of each control's bound half-width
+  // A solved trial whose step-halving defect exceeds this is spurious: the
+  // RK4 map has fixed points far from any solution of the ODE (Ipopt reaches
+  // close-hauled "optima" at v_x = 158 and 958 m/s, defects 177 and 703).
+  // Every tack optimum found so far has a defect below 0.1.
+  double max_halving_defect = 1.0;
+};
+
+template <class Ocp>
+struct MultistartTrial {
+  int start = 0;           // 0: the problem's initial guess; 1..starts: perturbed
+  bool simulated = false;  // the forward simulation of the perturbed controls succeeded
+  bool solved = false;     // the solver reported a KKT point
+  bool spurious = false;   // solved, but halving_defect > max_halving_defect: never the best
+  double vmg = std::numeric_limits<double>::quiet_NaN();             // ocp.vmg of the solution, if solved
+  double halving_defect = std::numeric_limits<double>::quiet_NaN();  // of the solution, if solved
+  typename Ocp::Vector x0;  // the start
+  typename Ocp::Vector x;   // the solver's last point (x0 if never solved)
+};
+
+template <class Ocp>
+struct MultistartResult {
+  std::vector<MultistartTrial<Ocp>> trials;
+  int best = -1;  // index in trials of the solved, not spurious trial with the largest vmg; -1: none
+};
+
+// z_{i+1} = x_RK4(dt; z_i, q_i) for i = 0..N-1, from x's z0 and controls.
+template <class Ocp>
+[[nodiscard]] ModelStatus simulate_forward(const Ocp& ocp, typename Ocp::Vector& x) {
+  for (int i = 0; i < Ocp::kN; ++i) {
+    State<double> z, next;
+    Control<double> q;
+    for (int k = 0; k < kStateDim; ++k) z[k] = x[Ocp::state_index(i, k)];
+    for (int k = 0; k < kControlDim; ++k) q[k] = x[Ocp::control_index(i, k)];
+    if (const ModelStatus s = rk4_step(z, q, ocp.dt(), ocp.params(), next); s != ModelStatus::kOk) {
+      return s;
+    }
+    for (int k = 0; k < kStateDim; ++k) x[Ocp::state_index(i + 1, k)] = next[k];
+  }
+  return ModelStatus::kOk;
+}
+
+// RK4 step-halving error estimate of a shooting point: the largest
+// |x_RK4(dt; z_i, q_i) - x_RK4(dt/2; x_RK4(dt/2; z_i, q_i), q_i)| over the
+// intervals and state components, about 15/16 of the full step's local error
+// (Hairer, Norsett & Wanner I, II.4). Infinite if the model cannot be evaluated.
+template <class Ocp>
+double halving_defect(const Ocp& ocp, const typename Ocp::Vector& x) {
+  double defect = 0.0;
+  for (int i = 0; i < Ocp::kN; ++i) {
+    State<double> z, full, mid, half;
+    Control<double> q;
+    for (int k = 0; k < kStateDim; ++k) z[k] = x[Ocp::state_index(i, k)];
+    for (int k = 0; k < kControlDim; ++k) q[k] = x[Ocp::control_index(i, k)];
+    const double dt = ocp.dt();
+    if (rk4_step(z, q, dt, ocp.params(), full) != ModelStatus::kOk ||
+        rk4_step(z, q, 0.5 * dt, ocp.params(), mid) != ModelStatus::kOk ||
+        rk4_step(mid, q, 0.5 * dt, ocp.params(), half) != ModelStatus::kOk) {
+      return std::numeric_limits<double>::infinity();
+    }
+    for (int k = 0; k < kStateDim; ++k) defect = std::max(defect, std::abs(full[k] - half[k]));
+  }
+  return defect;
+}
+
+// solve(ocp, x0, x) -> bool: solves from x0, writes its point to x, and
+// returns true when that point is a KKT point.
+template <class Ocp, class Solve>
+MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOptions& options = {}) {
+  using Vector = typename Ocp::Vector;
+  MultistartResult<Ocp> result;
+  Vector guess, lower, upper;
+  if (!ocp.initial_guess(guess)) return result;
+  ocp.bounds(lower, upper);
+  std::mt19937_64 rng(options.seed);
+  const auto uniform = [&rng] {  // in [-1, 1), from the top 53 bits
+    return 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
+  };
+  for (int start = 0; start <= options.starts; ++start) {
+    MultistartTrial<Ocp> trial;
+    trial.start = start;
+    trial.x0 = guess;
+    if (start > 0) {
+      for (int i = 0; i < Ocp::kN; ++i) {
+        for (int k = 0; k < kControlDim; ++k) {
+          const int j = Ocp::control_index(i, k);
+          const double half_width = 0.5 * (upper[j] - lower[j]);
+          trial.x0[j] = std::clamp(guess[j] + options.spread * half_width * uniform(), lower[j],
+                                   upper[j]);
+        }
+      }
+    }
+    trial.simulated = simulate_forward(ocp, trial.x0) == ModelStatus::kOk;
+    trial.x = trial.x0;
+    if (trial.simulated) {
+      trial.solved = solve(ocp, static_cast<const Vector&>(trial.x0), trial.x);
+      if (trial.solved) {
+        trial.vmg = ocp.vmg(trial.x);
+        trial.halving_defect = halving_defect(ocp, trial.x);
+        trial.spurious = !(trial.halving_defect <= options.max_halving_defect);
+      }
+    }
+    result.trials.push_back(trial);
+    const auto& t = result.trials.back();
+    if (t.solved && !t.spurious && (result.best < 0 || t.vmg > result.trials[result.best].vmg)) {
+      result.best = static_cast<int>(result.trials.size()) - 1;
+    }
+  }
+  return result;
+}
+
+}  // namespace sailopt
