@@ -1,82 +1,76 @@
-// PROVISIONAL firmware main: the reporting and measurement are final, the
-// workload is a stand-in until lib/ provides the solver API. Swap: replace
-// solve_quadratic<> and the scenario list with the sailopt solves, fill the
-// remaining contract keys (N, dt, solver, vmg, kkt) in report().
-#include <Eigen/Cholesky>
-#include <Eigen/Core>
-#include <limits>
-#include <string_view>
+// The firmware: solves the paper's three problems with lib's SQP from the
+// paper's initial guesses (SPEC.md), one JSON line each, measured by the
+// board's instruction counter and painted stack, then DONE and PASS or FAIL.
+#include <cstdint>
 
 #include "board.hpp"
 #include "json_line.hpp"
+#include "sailopt/scenarios.hpp"
 
 namespace {
 
+using namespace sailopt;
+
 struct Outcome {
-  const char* status;  // "solved" or a failure name
+  SqpStatus status;
+  ModelStatus model_status;
   int iterations;
-  double objective;
+  double objective, vmg;
+  KktResiduals kkt;
 };
 
-// Stand-in workload: minimise 0.5 x'Ax - b'x for a fixed symmetric, strictly
-// diagonally dominant (so positive definite) A: a fixed-size Cholesky
-// factorisation, then iterative refinement until the residual is negligible.
-template <int kN>
-[[gnu::noinline]] Outcome solve_quadratic() {
-  using Matrix = Eigen::Matrix<double, kN, kN>;
-  using Vector = Eigen::Matrix<double, kN, 1>;
-  constexpr int kMaxRefinements = 5;
-  const Matrix a = Matrix::NullaryExpr([](Eigen::Index i, Eigen::Index j) {
-    return i == j ? double{kN} : static_cast<double>((i * j + i + j) % 11) / 11.0 - 0.5;
-  });
-  const Vector b = Vector::LinSpaced(-1.0, 1.0);
-  const Eigen::LLT<Matrix> llt(a);
-  if (llt.info() != Eigen::Success) {
-    return {"factorization_failed", 0, std::numeric_limits<double>::quiet_NaN()};
+// One cold solve. The solver's workspace lives in this frame, so the peak
+// stack of the image is that of its largest problem, not the sum of all three.
+// noinline keeps the whole solve between the two counter reads.
+template <class Ocp>
+[[gnu::noinline]] Outcome solve(const Scenario& s) {
+  Ocp ocp(s.dt);
+  typename Ocp::Vector x0;
+  if (!ocp.initial_guess(x0)) {
+    return {SqpStatus::kEvaluationFailure, ocp.last_model_status(), 0, 0.0, 0.0, {}};
   }
-  Vector x = llt.solve(b);
-  for (int iteration = 1; iteration <= kMaxRefinements; ++iteration) {
-    const Vector residual = b - a * x;
-    if (residual.template lpNorm<Eigen::Infinity>() <= 1e-15 * b.template lpNorm<Eigen::Infinity>()) {
-      return {"solved", iteration, 0.5 * x.dot(a * x) - b.dot(x)};
-    }
-    x += llt.solve(residual);
-  }
-  return {"iteration_limit", kMaxRefinements, 0.5 * x.dot(a * x) - b.dot(x)};
+  OcpSqp<Ocp> sqp;
+  const auto& r = sqp.solve(ocp, x0);
+  return {r.status, ocp.last_model_status(), r.iterations, r.objective, ocp.vmg(r.x), r.kkt};
 }
 
-// Runs one scenario, measured from a freshly painted stack, and prints its
-// line. `solve` must not be inlined ([[gnu::noinline]]), so that all of its
-// work stays inside the call that the counter reads bracket.
-bool report(const char* scenario, Outcome (*solve)()) {
+template <class Ocp>
+bool run(const Scenario& s) {
   board::stack_paint();
   board::instruction_counter_start();
-  const Outcome outcome = solve();
+  const Outcome out = solve<Ocp>(s);
   const std::uint64_t instructions = board::instruction_counter_read();
   const std::size_t stack_peak = board::stack_peak_bytes();
 
   JsonLine line;
-  line.text("scenario", scenario)
-      .text("status", outcome.status)
-      .integer("iterations", outcome.iterations)
-      .number("objective", outcome.objective)
+  line.text("scenario", s.name)
+      .integer("N", Ocp::kN)
+      .number("dt", s.dt)
+      .text("solver", "sqp")
+      .text("status", to_string(out.status));
+  if (out.status == SqpStatus::kEvaluationFailure) line.text("model_status", to_string(out.model_status));
+  line.integer("iterations", out.iterations)
+      .number("objective", out.objective)
+      .number("vmg", out.vmg)
+      .begin("kkt")
+      .number("stationarity", out.kkt.stationarity)
+      .number("feasibility", out.kkt.feasibility)
+      .number("complementarity", out.kkt.complementarity)
+      .end()
       .integer("instructions", static_cast<std::int64_t>(instructions))
       .integer("stack_peak_bytes", static_cast<std::int64_t>(stack_peak));
   line.finish();
 
-  const bool solved = std::string_view(outcome.status) == "solved";
   const bool stack_ok = stack_peak < board::stack_size_bytes();
-  if (!stack_ok) {
-    board::write("stack overflow\n");
-  }
-  return solved && stack_ok;
+  if (!stack_ok) board::write("stack overflow\n");
+  return out.status == SqpStatus::kSolved && stack_ok;
 }
 
 }  // namespace
 
 int main() {
-  bool ok = report("llt5", solve_quadratic<5>);
-  ok = report("llt25", solve_quadratic<25>) && ok;
+  bool ok = true;
+  for_each_scenario([&]<class Ocp>(const Scenario& s) { ok = run<Ocp>(s) && ok; });
   board::write(ok ? "DONE\nPASS\n" : "DONE\nFAIL\n");
   return ok ? 0 : 1;
 }

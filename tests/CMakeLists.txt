@@ -1,18 +1,30 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-# One executable; every TEST_CASE becomes a CTest test. The whole executable
-# is built with Eigen's runtime allocation check compiled in, so that tests
-# can forbid the heap around a solve (test_nomalloc.cpp).
+# One executable; every TEST_CASE becomes a CTest test. It is built with
+# Eigen's runtime allocation check compiled in, and with assertions on in
+# every build type (the check is an eigen_assert), so that tests can forbid
+# the heap around a solve.
 add_executable(sailopt_tests
   main.cpp
   test_model.cpp
   test_derivatives.cpp
   test_ocp.cpp
+  test_qp.cpp
+  test_sqp.cpp
   test_ipopt.cpp
 )
 target_compile_definitions(sailopt_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_compile_options(sailopt_tests PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(sailopt_tests PRIVATE -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2)
 target_link_libraries(sailopt_tests PRIVATE sailopt::ipopt)
 catch_discover_tests(sailopt_tests)
+
+# The firmware image against the host build (needs a firmware build tree).
+set(SAILOPT_FIRMWARE_ELF "" CACHE FILEPATH "Firmware image to check against the host build (optional)")
+if(SAILOPT_FIRMWARE_ELF)
+  target_sources(sailopt_tests PRIVATE test_firmware.cpp)
+  target_compile_definitions(sailopt_tests PRIVATE
+    SAILOPT_FIRMWARE_ELF="${SAILOPT_FIRMWARE_ELF}"
+    SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
+endif()

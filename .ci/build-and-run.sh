@@ -1,0 +1,13 @@
+#!/bin/sh
+# The main job: build everything, then solve the paper's problems on the
+# host and on the Cortex-M7 in QEMU, cross-check against Ipopt, and redraw
+# the paper's figures and the benchmark report into build/report.
+set -eu
+cd "$(dirname "$0")/.."
+.ci/build.sh
+echo "== sailopt paper (host)"
+build/host/host/sailopt paper
+echo "== sailopt crosscheck (host, against Ipopt)"
+build/host/host/sailopt crosscheck
+echo "== firmware in QEMU (mps2-an500, Cortex-M7)"
+cross/qemu-run.sh build/firmware/firmware/sailopt_fw.elf
