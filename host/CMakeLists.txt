@@ -13,3 +13,8 @@ add_executable(sailopt_cli main.cpp)
 set_target_properties(sailopt_cli PROPERTIES OUTPUT_NAME sailopt)
 target_link_libraries(sailopt_cli PRIVATE sailopt::ipopt)
 target_compile_options(sailopt_cli PRIVATE -Wall -Wextra -Wpedantic -Werror)
+
+# Benchmark: sailopt's SQP against Ipopt per scenario (host/bench/run_benchmark.sh).
+add_executable(sailopt_bench bench/bench.cpp)
+target_link_libraries(sailopt_bench PRIVATE sailopt::ipopt)
+target_compile_options(sailopt_bench PRIVATE -Wall -Wextra -Wpedantic -Werror)

@@ -1,0 +1,205 @@
+// The SQP on the paper's problems, on small NLPs built to reach each failure
+// status, and without the heap.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "sailopt/scenarios.hpp"
+
+using namespace sailopt;
+
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The solver objects are large (fixed-size workspace), so tests keep them on
+// the heap, outside the solve.
+template <class Ocp>
+std::unique_ptr<OcpSqp<Ocp>> make_sqp(const SqpSettings& s = {}) {
+  return std::make_unique<OcpSqp<Ocp>>(s);
+}
+
+// KKT conditions checked from the dense derivatives of ocp.hpp, independently
+// of the condensed subproblem the SQP used: returns the residuals.
+template <class Ocp>
+KktResiduals dense_kkt(Ocp& ocp, const SqpResult<Ocp::kVars, Ocp::kCons>& r) {
+  typename Ocp::Vector grad, xl, xu;
+  typename Ocp::Jacobian jac;
+  typename Ocp::ConVector c;
+  double f;
+  REQUIRE(ocp.evaluate(r.x, f, c));
+  REQUIRE(ocp.gradients(r.x, grad, jac));
+  ocp.bounds(xl, xu);
+  KktResiduals k;
+  k.stationarity = (grad + jac.transpose() * r.y + r.y_bound).template lpNorm<Eigen::Infinity>();
+  k.feasibility = c.template lpNorm<Eigen::Infinity>();
+  k.complementarity = 0.0;
+  for (int i = 0; i < Ocp::kVars; ++i) {
+    k.feasibility = std::max({k.feasibility, xl[i] - r.x[i], r.x[i] - xu[i]});
+    const double yb = r.y_bound[i];
+    if (yb < 0) k.complementarity = std::max(k.complementarity, -yb * (r.x[i] - xl[i]));
+    if (yb > 0) k.complementarity = std::max(k.complementarity, yb * (xu[i] - r.x[i]));
+  }
+  return k;
+}
+
+template <class Ocp>
+void check_verified_kkt_point(const Scenario& s) {
+  Ocp ocp(s.dt);
+  typename Ocp::Vector x0;
+  REQUIRE(ocp.initial_guess(x0));
+  auto sqp = make_sqp<Ocp>();
+  const auto& r = sqp->solve(ocp, x0);
+  INFO(s.name << ": " << to_string(r.status) << " after " << r.iterations << " iterations, vmg "
+               << ocp.vmg(r.x) << " (paper " << s.paper_vmg << ")");
+  REQUIRE(r.status == SqpStatus::kSolved);
+  // The termination tolerances of the issue: 1e-8, 1e-9, 1e-9 (unscaled).
+  const KktResiduals k = dense_kkt(ocp, r);
+  CHECK(k.stationarity <= 1e-8);
+  CHECK(k.feasibility <= 1e-9);
+  CHECK(k.complementarity <= 1e-9);
+  // The target: fewer iterations than fmincon's in the paper.
+  CHECK(r.iterations < s.paper_iterations);
+}
+
+// min x0^2 + x1^2 subject to x0 + x1 = rhs, 0 <= x <= upper: optimum (0.5, 0.5)
+// for rhs = 1.
+// Variants break one thing each to reach one status.
+struct SmallNlp {
+  static constexpr int kVars = 2, kEq = 1, kIneq = 0, kCons = 1;
+  using Vector = Eigen::Vector2d;
+  using ConVector = Eigen::Matrix<double, 1, 1>;
+  using IneqVector = Eigen::Matrix<double, 0, 1>;
+  using Jacobian = Eigen::Matrix<double, 1, 2>;
+  using Hessian = Eigen::Matrix2d;
+  double rhs = 1.0;               // equality right-hand side
+  double upper = 10.0;            // bound on both variables
+  bool nan_jacobian = false;      // derivatives poisoned
+  bool evaluable_only_at_start = false;
+  Vector start{2.0, 3.0};
+
+  void bounds(Vector& l, Vector& u) const { l.setZero(), u.setConstant(upper); }
+  void inequality_bounds(IneqVector&, IneqVector&) const {}
+  bool evaluate(const Vector& x, double& f, ConVector& c) const {
+    if (evaluable_only_at_start && x != start) return false;
+    f = x.squaredNorm();
+    c[0] = x[0] + x[1] - rhs;
+    return true;
+  }
+  bool gradients(const Vector& x, Vector& g, Jacobian& j) const {
+    g = 2 * x;
+    j << 1.0, nan_jacobian ? kNan : 1.0;
+    return true;
+  }
+  bool lagrangian_hessian(const Vector&, double obj_factor, const ConVector&, Hessian& h) const {
+    h = 2 * obj_factor * Hessian::Identity();
+    return true;
+  }
+};
+using SmallSqp = Sqp<SmallNlp, DenseSubproblem<SmallNlp>>;
+
+}  // namespace
+
+TEST_CASE("sqp: close-hauled reproduces the paper's (37)-(39)") {
+  CloseHauled ocp(kCloseHauledScenario.dt);
+  CloseHauled::Vector x0;
+  REQUIRE(ocp.initial_guess(x0));
+  auto sqp = make_sqp<CloseHauled>();
+  const auto& r = sqp->solve(ocp, x0);
+  REQUIRE(r.status == SqpStatus::kSolved);
+  // The paper prints 4 decimals: each value within 5e-5 of the printed one.
+  const double rad_to_deg = 180.0 / std::numbers::pi;
+  CHECK(std::abs(r.x[CloseHauled::state_index(1, kVx)] - 4.6432) <= 5e-5);  // (37)
+  CHECK(std::abs(r.x[CloseHauled::state_index(1, kVy)] - 3.8115) <= 5e-5);
+  CHECK(std::abs(r.x[CloseHauled::control_index(0, kAlpha)] * rad_to_deg - 9.6073) <= 5e-5);  // (38)
+  CHECK(std::abs(r.x[CloseHauled::state_index(0, kGamma)] * rad_to_deg - (-0.3922)) <= 5e-5);  // (39)
+  // "its rate of change is, as expected, zero" (section IV-D)
+  CHECK(std::abs(r.x[CloseHauled::control_index(0, kOmega)]) <= 1e-9);
+  check_verified_kkt_point<CloseHauled>(kCloseHauledScenario);
+}
+
+TEST_CASE("sqp: tack7 ends at a verified KKT point") { check_verified_kkt_point<Tack7>(kTack7Scenario); }
+TEST_CASE("sqp: tack10 ends at a verified KKT point") { check_verified_kkt_point<Tack10>(kTack10Scenario); }
+
+TEST_CASE("sqp: BFGS solves the close-hauled problem too") {
+  SqpSettings s;
+  s.hessian = HessianMode::kBfgs;
+  CloseHauled ocp(kCloseHauledScenario.dt);
+  CloseHauled::Vector x0;
+  REQUIRE(ocp.initial_guess(x0));
+  auto sqp = make_sqp<CloseHauled>(s);
+  const auto& r = sqp->solve(ocp, x0);
+  REQUIRE(r.status == SqpStatus::kSolved);
+  CHECK(std::abs(r.x[CloseHauled::state_index(1, kVx)] - 4.6432) <= 5e-5);
+}
+
+TEST_CASE("sqp: a small dense NLP is solved") {
+  SmallNlp nlp;
+  SmallSqp sqp;
+  const auto& r = sqp.solve(nlp, nlp.start);
+  REQUIRE(r.status == SqpStatus::kSolved);
+  // Convex QP: one exact Newton step from any start, then the check.
+  CHECK((r.x - Eigen::Vector2d(0.5, 0.5)).norm() <= 1e-12);
+  CHECK(std::abs(r.y[0] + 1.0) <= 1e-12);  // grad f = -y grad c: 2 * 0.5 = -y
+}
+
+TEST_CASE("sqp: every failure status is reached on a problem built for it") {
+  SECTION("iteration limit: tack10 with one iteration allowed") {
+    SqpSettings s;
+    s.max_iterations = 1;
+    Tack10 ocp(0.3);
+    Tack10::Vector x0;
+    REQUIRE(ocp.initial_guess(x0));
+    auto sqp = make_sqp<Tack10>(s);
+    const auto& r = sqp->solve(ocp, x0);
+    CHECK(r.status == SqpStatus::kIterationLimit);
+    CHECK(r.iterations == 1);
+  }
+  SECTION("invalid input: NaN in the initial guess, or crossed bounds") {
+    SmallNlp nlp;
+    SmallSqp sqp;
+    CHECK(sqp.solve(nlp, Eigen::Vector2d(kNan, 1.0)).status == SqpStatus::kInvalidInput);
+    nlp.upper = -1.0;
+    CHECK(sqp.solve(nlp, nlp.start).status == SqpStatus::kInvalidInput);
+  }
+  SECTION("evaluation failure: the boat at rest, where (12) and (19) are undefined") {
+    CloseHauled ocp(0.1);
+    CloseHauled::Vector x0 = CloseHauled::Vector::Zero();
+    auto sqp = make_sqp<CloseHauled>();
+    CHECK(sqp->solve(ocp, x0).status == SqpStatus::kEvaluationFailure);
+    CHECK(ocp.last_model_status() == ModelStatus::kZeroBoatSpeed);
+  }
+  SECTION("locally infeasible: x0 + x1 = 30 with x <= 10") {
+    SmallNlp nlp;
+    nlp.rhs = 30.0;
+    SmallSqp sqp;
+    CHECK(sqp.solve(nlp, nlp.start).status == SqpStatus::kLocallyInfeasible);
+  }
+  SECTION("line-search failure: the functions cannot be evaluated away from the start") {
+    SmallNlp nlp;
+    nlp.evaluable_only_at_start = true;
+    SmallSqp sqp;
+    CHECK(sqp.solve(nlp, nlp.start).status == SqpStatus::kLineSearchFailure);
+  }
+  SECTION("QP failure: a NaN in the constraint Jacobian") {
+    SmallNlp nlp;
+    nlp.nan_jacobian = true;
+    SmallSqp sqp;
+    CHECK(sqp.solve(nlp, nlp.start).status == SqpStatus::kQpFailure);
+  }
+}
+
+TEST_CASE("sqp: a full tack10 solve does not touch the heap") {
+  // Positive control of the check itself: "qp: positive control, the Eigen
+  // malloc hook aborts" (test_qp.cpp).
+  Tack10 ocp(0.3);
+  Tack10::Vector x0;
+  REQUIRE(ocp.initial_guess(x0));
+  auto sqp = make_sqp<Tack10>();
+  Eigen::internal::set_is_malloc_allowed(false);
+  const SqpStatus status = sqp->solve(ocp, x0).status;
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(status == SqpStatus::kSolved);
+}
