@@ -12,6 +12,8 @@ add_executable(sailopt_tests
   test_ocp.cpp
   test_qp.cpp
   test_sqp.cpp
+  test_hs.cpp
+  test_crosscheck.cpp
   test_ipopt.cpp
 )
 target_compile_definitions(sailopt_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
