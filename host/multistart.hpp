@@ -35,16 +35,17 @@ struct MultistartTrial {
   bool simulated = false;  // the forward simulation of the perturbed controls succeeded
   bool solved = false;     // the solver reported a KKT point
   bool spurious = false;   // solved, but halving_defect > max_halving_defect: never the best
-  double vmg = std::numeric_limits<double>::quiet_NaN();             // ocp.vmg of the solution, if solved
-  double halving_defect = std::numeric_limits<double>::quiet_NaN();  // of the solution, if solved
+  // ocp.vmg and halving_defect of the solution, if solved.
+  double vmg = std::numeric_limits<double>::quiet_NaN();
+  double halving_defect = std::numeric_limits<double>::quiet_NaN();
   typename Ocp::Vector x0;  // the start
-  typename Ocp::Vector x;   // the solver's last point (x0 if never solved)
+  typename Ocp::Vector x;   // the solver's last point (x0 if the solver never ran)
 };
 
 template <class Ocp>
 struct MultistartResult {
   std::vector<MultistartTrial<Ocp>> trials;
-  int best = -1;  // index in trials of the solved, not spurious trial with the largest vmg; -1: none
+  int best = -1;  // index of the solved, not spurious trial with the largest vmg; -1: none
 };
 
 // z_{i+1} = x_RK4(dt; z_i, q_i) for i = 0..N-1, from x's z0 and controls.

@@ -3,8 +3,10 @@
 // close-hauled optimum (37)-(39), KKT points of the tack problems, warm
 // starts, failures, and the multistart (host/multistart.hpp).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <numbers>
 
 #include "hs_problems.hpp"
 #include "ipopt_solver.hpp"
@@ -15,9 +17,10 @@ using namespace sailopt;
 
 namespace {
 
-// KKT residuals Ipopt's tol = 1e-10 implies: its error is scaled by at most
-// 100/|grad|max (gradient-based scaling) and by the multiplier size s_d <= 1e2
-// (Waechter & Biegler 2006, eq. 5), so the unscaled residuals are below ~1e-8.
+// Ipopt stops when its scaled KKT error is below tol = 1e-10: the residuals
+// divided by s_d >= 1 (the mean multiplier size over 100; Waechter & Biegler
+// 2006, eq. 5) and by its gradient-based problem scaling. Multipliers and
+// gradients here are at most O(100), so the unscaled residuals stay below 1e-8.
 constexpr double kKktTol = 1e-8;
 
 void require_kkt(const NlpKkt& k) {
@@ -212,7 +215,8 @@ TEST_CASE("ipopt: multistart keeps the best solved start of seeded perturbations
     CHECK(trial.x0 == b.trials[t].x0);  // seeded: the same starts every run
     CHECK((trial.x0.array() >= xl.array()).all());
     CHECK((trial.x0.array() <= xu.array()).all());
-    if (trial.solved) CHECK(trial.vmg <= a.trials[a.best].vmg);
+    if (trial.solved && !trial.spurious) CHECK(trial.vmg <= a.trials[a.best].vmg);
+    if (trial.solved) CHECK(trial.halving_defect < 0.1);
     // Each start is a consistent shooting guess: zero continuity defect.
     double f;
     Tack7::ConVector c;
@@ -220,4 +224,21 @@ TEST_CASE("ipopt: multistart keeps the best solved start of seeded perturbations
     CHECK(c.head<Tack7::kContinuity>().cwiseAbs().maxCoeff() == 0.0);
   }
   CHECK(a.trials[1].x0 != guess);
+}
+
+TEST_CASE("ipopt: the step-halving defect separates optima from spurious RK4 fixed points") {
+  CloseHauled ocp(0.1);
+  CloseHauled::Vector x0;
+  REQUIRE(ocp.initial_guess(x0));
+  const auto out = solve_with_ipopt(ocp, x0);
+  REQUIRE(out.success);
+  // (37)-(39) is a steady state, on which RK4 is exact up to rounding.
+  CHECK(halving_defect(ocp, out.x) <= 1e-12);
+  // A KKT point Ipopt's adaptive barrier strategy reached from a perturbed
+  // start (8 digits): v_x = 958 m/s into the wind, a fixed point of the RK4
+  // map only (p_x advances 14.3 m in 0.1 s, not 95.8 m).
+  CloseHauled::Vector spurious;
+  spurious << 0.00029286701, 0, 0, 958.2024, -0.38364115, 0, -0.20943951, 0.00029286701, 14.281547,
+      -0.13397733, 958.2024, -0.38364115;
+  CHECK(halving_defect(ocp, spurious) > 100.0);
 }
