@@ -18,3 +18,8 @@ target_compile_options(sailopt_cli PRIVATE -Wall -Wextra -Wpedantic -Werror)
 add_executable(sailopt_bench bench/bench.cpp)
 target_link_libraries(sailopt_bench PRIVATE sailopt::ipopt)
 target_compile_options(sailopt_bench PRIVATE -Wall -Wextra -Wpedantic -Werror)
+
+# Benchmark of the QP alone on the sizes the SQP uses.
+add_executable(bench_qp bench_qp.cpp)
+target_link_libraries(bench_qp PRIVATE sailopt::sailopt)
+target_compile_options(bench_qp PRIVATE -O3 -Wall -Wextra -Wpedantic -Werror)

@@ -4,8 +4,18 @@
 // here: it must be the same in every translation unit of the executable).
 #include <catch2/catch.hpp>
 
+// GCC 12 reports a false -Wuse-after-free inside Eigen 3.4's aligned_free
+// when dynamic-size temporaries are inlined at -O2; the warning is Eigen's.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuse-after-free"
 #include <Eigen/Dense>
+#pragma GCC diagnostic pop
+#else
+#include <Eigen/Dense>
+#endif
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,7 +33,6 @@
 namespace {
 
 using sailopt::QpProblem;
-using sailopt::QpResult;
 using sailopt::QpSettings;
 using sailopt::QpSolver;
 using sailopt::QpStatus;
@@ -31,7 +40,36 @@ using sailopt::QpWorkingSet;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double inf_norm(const Eigen::VectorXd& v) { return v.size() == 0 ? 0.0 : v.lpNorm<Eigen::Infinity>(); }
+
+// Test-side data are dynamic-size Eigen objects: each fixed-size Eigen
+// expression type costs GCC compile time superlinearly, so only the solver
+// and the copies into and out of it are instantiated per size.
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+struct DynQp {
+  MatrixXd H, A, C;
+  VectorXd g, b, cl, cu, xl, xu;
+};
+struct DynWs {
+  std::vector<signed char> rows, bounds;
+};
+struct DynResult {
+  QpStatus status = QpStatus::kNumericalFailure;
+  int iterations = 0;
+  VectorXd x, y_eq, y_ineq, y_bound;
+  DynWs ws;
+  sailopt::QpKkt kkt{};
+  double objective = 0;
+};
+struct DynGen {
+  DynQp qp;
+  VectorXd x_star, y_eq, y_ineq, y_bound;
+  DynWs ws_star;
+};
+
+double dinf(const VectorXd& a, const VectorXd& b) { return a.size() == 0 ? 0.0 : (a - b).lpNorm<Eigen::Infinity>(); }
+double ninf(const VectorXd& a) { return a.size() == 0 ? 0.0 : a.lpNorm<Eigen::Infinity>(); }
 
 // Options of the known-optimum generator.
 struct GenOptions {
@@ -42,16 +80,7 @@ struct GenOptions {
   int weakly_active = 0;    // extra constraints at x* with zero multiplier (degenerate)
   double p_fixed = 0.1;     // probability that an active row/bound is fixed (cl == cu)
   double p_infinite = 0.3;  // probability that an inactive side is infinite
-};
-
-template <int kVars, int kEq, int kIneq>
-struct Generated {
-  QpProblem<kVars, kEq, kIneq> qp;
-  Eigen::Matrix<double, kVars, 1> x_star;
-  Eigen::Matrix<double, kEq, 1> y_eq;
-  Eigen::Matrix<double, kIneq, 1> y_ineq;
-  Eigen::Matrix<double, kVars, 1> y_bound;
-  QpWorkingSet<kVars, kIneq> ws_star;
+  int negative_eigenvalue = -1;  // >= 0: flip this eigenvalue of H to -1e-3 (non-convex)
 };
 
 // QP with a known optimum, built from the KKT conditions (DAQP-style): choose
@@ -60,60 +89,76 @@ struct Generated {
 // then g = -(H x* + A'y + C'y_ineq + y_bound), b = A x*, and bounds so that
 // active constraints hold with equality and inactive ones have slack in
 // [0.1, 1] (or are absent). H positive definite makes x* the unique optimum.
-template <int kVars, int kEq, int kIneq>
-Generated<kVars, kEq, kIneq> make_qp(unsigned seed, const GenOptions& opt = {}) {
+DynGen make_qp(int n, int me, int mi, unsigned seed, const GenOptions& opt = {}) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
-  Generated<kVars, kEq, kIneq> out;
-  auto& qp = out.qp;
-
-  Eigen::Matrix<double, kVars, kVars> M;
-  for (int i = 0; i < kVars; ++i)
-    for (int j = 0; j < kVars; ++j) M(i, j) = normal(rng);
-  Eigen::HouseholderQR<Eigen::Matrix<double, kVars, kVars>> qr(M);
-  const Eigen::Matrix<double, kVars, kVars> Q = qr.householderQ();
-  Eigen::Matrix<double, kVars, 1> lambda;
-  for (int i = 0; i < kVars; ++i)
-    lambda[i] = opt.h_scale * std::pow(opt.cond, kVars == 1 ? 0.0 : -double(i) / (kVars - 1));
+  DynGen out;
+  DynQp& qp = out.qp;
+  MatrixXd M(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) M(i, j) = normal(rng);
+  MatrixXd Q = M;  // random orthogonal: Gram-Schmidt, twice for orthogonality to eps
+  for (int j = 0; j < n; ++j) {
+    for (int pass = 0; pass < 2; ++pass)
+      for (int k = 0; k < j; ++k) Q.col(j) -= Q.col(k).dot(Q.col(j)) * Q.col(k);
+    Q.col(j).normalize();
+  }
+  VectorXd lambda(n);
+  for (int i = 0; i < n; ++i) lambda[i] = opt.h_scale * std::pow(opt.cond, n == 1 ? 0.0 : -double(i) / (n - 1));
+  if (opt.negative_eigenvalue >= 0) lambda[opt.negative_eigenvalue % n] = -1e-3 * opt.h_scale;
   qp.H = Q * lambda.asDiagonal() * Q.transpose();
-  qp.H = 0.5 * (qp.H + qp.H.transpose()).eval();
+  qp.H = (0.5 * (qp.H + qp.H.transpose())).eval();
 
-  for (int i = 0; i < kVars; ++i) out.x_star[i] = uniform(-1.0, 1.0);
-  const auto& x = out.x_star;
-  for (int i = 0; i < kEq; ++i)
-    for (int j = 0; j < kVars; ++j) qp.A(i, j) = normal(rng);
-  for (int i = 0; i < kIneq; ++i)
-    for (int j = 0; j < kVars; ++j) qp.C(i, j) = opt.row_scale * normal(rng);
+  out.x_star.resize(n);
+  for (int i = 0; i < n; ++i) out.x_star[i] = uniform(-1.0, 1.0);
+  const VectorXd& x = out.x_star;
+  qp.A.resize(me, n);
+  qp.C.resize(mi, n);
+  for (int i = 0; i < me; ++i)
+    for (int j = 0; j < n; ++j) qp.A(i, j) = normal(rng);
+  for (int i = 0; i < mi; ++i)
+    for (int j = 0; j < n; ++j) qp.C(i, j) = opt.row_scale * normal(rng);
   qp.b = qp.A * x;
-  for (int i = 0; i < kEq; ++i) out.y_eq[i] = normal(rng);
+  out.y_eq.resize(me);
+  // Multipliers scaled so that every term of g = -(Hx* + A'y + C'y + y_b)
+  // is of the size of |H||x*|: otherwise rounding the larger terms alone
+  // moves x* by cond(H) * eps * |term| / |H|, far beyond the tolerance.
+  const double y_scale = opt.h_scale, yc_scale = opt.h_scale / opt.row_scale;
+  for (int i = 0; i < me; ++i) out.y_eq[i] = y_scale * normal(rng);
 
-  // Active set: a random subset of rows and bounds, at most kVars - kEq of
-  // them (random rows/unit vectors are independent with probability one).
-  std::vector<int> cand(static_cast<std::size_t>(kIneq + kVars));
+  // Active set: a random subset of rows and bounds, at most n - me of them
+  // (random rows and unit vectors are independent with probability one).
+  std::vector<int> cand(static_cast<std::size_t>(mi + n));
   std::iota(cand.begin(), cand.end(), 0);
   std::shuffle(cand.begin(), cand.end(), rng);
-  const int room = std::min<int>(kVars - kEq, kIneq + kVars);
+  const int room = std::min(n - me, mi + n);
   int n_active = std::uniform_int_distribution<int>(0, room)(rng);
   n_active = std::max(n_active, std::min(opt.min_active, room));
   std::vector<int> kind(cand.size(), 0);  // 0 inactive, 1 active, 2 weakly active
   for (int k = 0; k < n_active; ++k) kind[static_cast<std::size_t>(cand[static_cast<std::size_t>(k)])] = 1;
-  for (int k = n_active; k < std::min<int>(n_active + opt.weakly_active, int(cand.size())); ++k)
+  for (int k = n_active; k < std::min(n_active + opt.weakly_active, int(cand.size())); ++k)
     kind[static_cast<std::size_t>(cand[static_cast<std::size_t>(k)])] = 2;
 
-  out.ws_star.clear();
-  Eigen::Matrix<double, kIneq, 1> cx = qp.C * x;
+  const VectorXd cx = qp.C * x;
+  qp.cl.resize(mi);
+  qp.cu.resize(mi);
+  qp.xl.resize(n);
+  qp.xu.resize(n);
+  out.y_ineq.setZero(mi);
+  out.y_bound.setZero(n);
+  out.ws_star.rows.assign(static_cast<std::size_t>(mi), 0);
+  out.ws_star.bounds.assign(static_cast<std::size_t>(n), 0);
   auto set_side = [&](int c, double v, double& lo, double& up, double& y, signed char& ws) {
     const int k = kind[static_cast<std::size_t>(c)];
-    y = 0.0;
-    ws = 0;
+    const double ys = c < mi ? yc_scale : y_scale;
     if (k == 0) {
       lo = unit(rng) < opt.p_infinite ? -kInf : v - uniform(0.1, 1.0);
       up = unit(rng) < opt.p_infinite ? kInf : v + uniform(0.1, 1.0);
       return;
     }
-    const double mag = k == 2 ? 0.0 : uniform(0.1, 1.0);
+    const double mag = k == 2 ? 0.0 : ys * uniform(0.1, 1.0);
     if (k == 1 && unit(rng) < opt.p_fixed) {  // fixed row: either sign
       lo = up = v;
       y = unit(rng) < 0.5 ? -mag : mag;
@@ -135,32 +180,136 @@ Generated<kVars, kEq, kIneq> make_qp(unsigned seed, const GenOptions& opt = {}) 
     }
     if (k == 2) ws = 0;  // zero multiplier: either membership is optimal
   };
-  for (int i = 0; i < kIneq; ++i)
+  for (int i = 0; i < mi; ++i)
     set_side(i, cx[i], qp.cl[i], qp.cu[i], out.y_ineq[i], out.ws_star.rows[static_cast<std::size_t>(i)]);
-  for (int i = 0; i < kVars; ++i)
-    set_side(kIneq + i, x[i], qp.xl[i], qp.xu[i], out.y_bound[i], out.ws_star.bounds[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < n; ++i)
+    set_side(mi + i, x[i], qp.xl[i], qp.xu[i], out.y_bound[i], out.ws_star.bounds[static_cast<std::size_t>(i)]);
   qp.g = -(qp.H * x + qp.A.transpose() * out.y_eq + qp.C.transpose() * out.y_ineq + out.y_bound);
   return out;
 }
 
+// Unconstrained problem min 1/2|x|^2 + g0 sum x, all rows and bounds absent.
+DynQp unconstrained_box(int n, int me, int mi, double g0) {
+  DynQp qp;
+  qp.H = MatrixXd::Identity(n, n);
+  qp.g = VectorXd::Constant(n, g0);
+  qp.A = MatrixXd::Zero(me, n);
+  qp.b = VectorXd::Zero(me);
+  qp.C = MatrixXd::Zero(mi, n);
+  qp.cl = VectorXd::Constant(mi, -kInf);
+  qp.cu = VectorXd::Constant(mi, kInf);
+  qp.xl = VectorXd::Constant(n, -kInf);
+  qp.xu = VectorXd::Constant(n, kInf);
+  return qp;
+}
+
+// Append rows to the inequality block.
+void append_rows(DynQp& qp, const MatrixXd& C, const VectorXd& cl, const VectorXd& cu) {
+  const Eigen::Index m = qp.C.rows(), k = C.rows();
+  MatrixXd Cn(m + k, qp.C.cols());
+  Cn << qp.C, C;
+  VectorXd ln(m + k), un(m + k);
+  ln << qp.cl, cl;
+  un << qp.cu, cu;
+  qp.C = Cn;
+  qp.cl = ln;
+  qp.cu = un;
+}
+
+template <int kVars, int kEq, int kIneq>
+void to_fixed(const DynQp& d, QpProblem<kVars, kEq, kIneq>& qp) {
+  REQUIRE(d.H.rows() == kVars);
+  REQUIRE(d.A.rows() == kEq);
+  REQUIRE(d.C.rows() == kIneq);
+  qp.H = d.H;
+  qp.g = d.g;
+  qp.A = d.A;
+  qp.b = d.b;
+  qp.C = d.C;
+  qp.cl = d.cl;
+  qp.cu = d.cu;
+  qp.xl = d.xl;
+  qp.xu = d.xu;
+}
+
+// Solve a dynamic problem with the solver of the matching size (static
+// objects: a <26,4,10> solver is ~10 KiB, the test's stack stays small).
+template <int kVars, int kEq, int kIneq>
+DynResult solve(const DynQp& d, const QpSettings& settings = {}, const DynWs* warm = nullptr) {
+  static QpSolver<kVars, kEq, kIneq> solver;
+  static QpProblem<kVars, kEq, kIneq> qp;
+  static QpWorkingSet<kVars, kIneq> ws;
+  to_fixed(d, qp);
+  if (warm != nullptr) {
+    for (int i = 0; i < kIneq; ++i) ws.rows[static_cast<std::size_t>(i)] = warm->rows[static_cast<std::size_t>(i)];
+    for (int i = 0; i < kVars; ++i) ws.bounds[static_cast<std::size_t>(i)] = warm->bounds[static_cast<std::size_t>(i)];
+  }
+  const auto& r = solver.solve(qp, settings, warm != nullptr ? &ws : nullptr);
+  DynResult out;
+  out.status = r.status;
+  out.iterations = r.iterations;
+  out.x = r.x;
+  out.y_eq = r.y_eq;
+  out.y_ineq = r.y_ineq;
+  out.y_bound = r.y_bound;
+  out.ws.rows.assign(r.working_set.rows.begin(), r.working_set.rows.end());
+  out.ws.bounds.assign(r.working_set.bounds.begin(), r.working_set.bounds.end());
+  out.kkt = r.kkt;
+  out.objective = r.objective;
+  return out;
+}
+
+using Solve = DynResult (*)(const DynQp&, const QpSettings&, const DynWs*);
+
+// Small hand-written problems run on a few padded sizes (absent rows
+// [-inf, inf], zero equality rows 0 = 0) to keep the number of solver
+// instantiations, and so the compile time, down. The result is cut back.
+DynResult solve_small(const DynQp& qp, const QpSettings& settings = {}, const DynWs* warm = nullptr) {
+  const int n = int(qp.H.rows()), me = int(qp.A.rows()), mi = int(qp.C.rows());
+  int pe = 0, pi = 0;
+  Solve fn = nullptr;
+  if (n == 2 && me <= 1 && mi <= 3) {
+    pe = 1, pi = 3, fn = solve<2, 1, 3>;
+  } else if (n == 3 && me <= 2 && mi <= 2) {
+    pe = 2, pi = 2, fn = solve<3, 2, 2>;
+  } else if (n == 6 && me <= 1 && mi <= 9) {
+    pe = 1, pi = 9, fn = solve<6, 1, 9>;
+  }
+  REQUIRE(fn != nullptr);
+  DynQp p = qp;
+  p.A = MatrixXd::Zero(pe, n);
+  p.A.topRows(me) = qp.A;
+  p.b = VectorXd::Zero(pe);
+  p.b.head(me) = qp.b;
+  p.C = MatrixXd::Zero(pi, n);
+  p.C.topRows(mi) = qp.C;
+  p.cl = VectorXd::Constant(pi, -kInf);
+  p.cu = VectorXd::Constant(pi, kInf);
+  p.cl.head(mi) = qp.cl;
+  p.cu.head(mi) = qp.cu;
+  DynWs w;
+  if (warm != nullptr) {
+    w = *warm;
+    w.rows.resize(static_cast<std::size_t>(pi), 0);
+  }
+  DynResult r = fn(p, settings, warm != nullptr ? &w : nullptr);
+  r.y_eq = r.y_eq.head(me).eval();
+  r.y_ineq = r.y_ineq.head(mi).eval();
+  r.ws.rows.resize(static_cast<std::size_t>(mi));
+  return r;
+}
+
 // Independent checks of a returned point: stationarity with the published
 // sign convention, feasibility, complementarity and multiplier signs.
-template <int kVars, int kEq, int kIneq>
 struct Check {
   double stationarity = 0, feasibility = 0, complementarity = 0;
   bool signs_ok = true;
 };
-template <int kVars, int kEq, int kIneq>
-Check<kVars, kEq, kIneq> check(const QpProblem<kVars, kEq, kIneq>& qp, const QpResult<kVars, kEq, kIneq>& r) {
-  Check<kVars, kEq, kIneq> c;
-  // Dynamic copies: plain reference arithmetic, no fixed-size corner cases.
-  const Eigen::MatrixXd H = qp.H.template selfadjointView<Eigen::Lower>();
-  const Eigen::MatrixXd A = qp.A, C = qp.C;
-  const Eigen::VectorXd x = r.x, ye = r.y_eq, yi = r.y_ineq, yb = r.y_bound;
-  Eigen::VectorXd st = H * x + Eigen::VectorXd(qp.g) + yb;
-  if (kEq > 0) st += A.transpose() * ye;
-  if (kIneq > 0) st += C.transpose() * yi;
-  c.stationarity = inf_norm(st);
+Check check(const DynQp& qp, const DynResult& r) {
+  Check c;
+  const MatrixXd H = qp.H.selfadjointView<Eigen::Lower>();
+  const VectorXd st = H * r.x + qp.g + qp.A.transpose() * r.y_eq + qp.C.transpose() * r.y_ineq + r.y_bound;
+  c.stationarity = ninf(st);
   auto side = [&](double v, double lo, double up, double y, signed char ws) {
     c.feasibility = std::max({c.feasibility, lo - v, v - up});
     if (lo == up) return;  // fixed: either sign
@@ -170,11 +319,12 @@ Check<kVars, kEq, kIneq> check(const QpProblem<kVars, kEq, kIneq>& qp, const QpR
     if (y < 0.0) c.complementarity = std::max(c.complementarity, -y * std::fabs(v - lo));
     if (y > 0.0) c.complementarity = std::max(c.complementarity, y * std::fabs(up - v));
   };
-  for (int i = 0; i < kEq; ++i) c.feasibility = std::max(c.feasibility, std::fabs(A.row(i).dot(x) - qp.b[i]));
-  for (int i = 0; i < kIneq; ++i)
-    side(C.row(i).dot(x), qp.cl[i], qp.cu[i], yi[i], r.working_set.rows[static_cast<std::size_t>(i)]);
-  for (int i = 0; i < kVars; ++i)
-    side(x[i], qp.xl[i], qp.xu[i], yb[i], r.working_set.bounds[static_cast<std::size_t>(i)]);
+  for (Eigen::Index i = 0; i < qp.A.rows(); ++i)
+    c.feasibility = std::max(c.feasibility, std::fabs(qp.A.row(i).dot(r.x) - qp.b[i]));
+  for (Eigen::Index i = 0; i < qp.C.rows(); ++i)
+    side(qp.C.row(i).dot(r.x), qp.cl[i], qp.cu[i], r.y_ineq[i], r.ws.rows[static_cast<std::size_t>(i)]);
+  for (Eigen::Index i = 0; i < qp.H.rows(); ++i)
+    side(r.x[i], qp.xl[i], qp.xu[i], r.y_bound[i], r.ws.bounds[static_cast<std::size_t>(i)]);
   return c;
 }
 
@@ -190,9 +340,7 @@ Check<kVars, kEq, kIneq> check(const QpProblem<kVars, kEq, kIneq>& qp, const QpR
 constexpr double kXTol = 1e-8;
 constexpr double kKktTol = 1e-9;
 
-template <int kVars, int kEq, int kIneq>
-void run_known_optimum(const char* label, int seeds, unsigned seed0) {
-  static QpSolver<kVars, kEq, kIneq> solver;  // static: keeps the test's stack small
+void run_known_optimum(int n, int me, int mi, Solve solve_fn, int seeds, unsigned seed0) {
   const double conds[] = {1.0, 1e4, 1e8};
   double worst_x = 0, worst_kkt = 0;
   int total_iter = 0, max_iter = 0;
@@ -201,25 +349,25 @@ void run_known_optimum(const char* label, int seeds, unsigned seed0) {
       GenOptions opt;
       opt.cond = cond;
       const unsigned seed = seed0 + unsigned(s) * 7919u + unsigned(std::log10(cond)) * 104729u;
-      const auto gen = make_qp<kVars, kEq, kIneq>(seed, opt);
-      const auto& r = solver.solve(gen.qp);
-      INFO(label << " cond " << cond << " seed " << seed << " status " << sailopt::to_string(r.status));
+      const DynGen gen = make_qp(n, me, mi, seed, opt);
+      const DynResult r = solve_fn(gen.qp, {}, nullptr);
+      INFO("<" << n << "," << me << "," << mi << "> cond " << cond << " seed " << seed << " status "
+               << sailopt::to_string(r.status));
       REQUIRE(r.status == QpStatus::kOptimal);
-      const double ex = (r.x - gen.x_star).template lpNorm<Eigen::Infinity>();
-      const double xs = gen.x_star.template lpNorm<Eigen::Infinity>();
+      const double ex = dinf(r.x, gen.x_star);
+      const double xs = ninf(gen.x_star);
       CHECK(ex <= kXTol * (1.0 + xs));
       CHECK(r.kkt.stationarity <= kKktTol);
       CHECK(r.kkt.feasibility <= kKktTol);
       CHECK(r.kkt.complementarity <= kKktTol);
-      const auto c = check(gen.qp, r);  // independent of the solver's own kkt
+      const Check c = check(gen.qp, r);  // independent of the solver's own kkt
       CHECK(c.stationarity <= kKktTol);
       CHECK(c.feasibility <= kKktTol);
       CHECK(c.complementarity <= kKktTol);
       CHECK(c.signs_ok);
       // Multipliers are unique here (independent active normals, strictly
       // complementary): they must match the construction.
-      const double ey = std::max({inf_norm(r.y_eq - gen.y_eq), inf_norm(r.y_ineq - gen.y_ineq),
-                                  inf_norm(r.y_bound - gen.y_bound)});
+      const double ey = std::max({dinf(r.y_eq, gen.y_eq), dinf(r.y_ineq, gen.y_ineq), dinf(r.y_bound, gen.y_bound)});
       CHECK(ey <= 1e-6);
       worst_x = std::max(worst_x, ex / (1.0 + xs));
       worst_kkt = std::max({worst_kkt, r.kkt.stationarity, r.kkt.feasibility, r.kkt.complementarity});
@@ -227,36 +375,21 @@ void run_known_optimum(const char* label, int seeds, unsigned seed0) {
       max_iter = std::max(max_iter, r.iterations);
     }
   }
-  WARN(label << ": worst |x-x*|/(1+|x*|) " << worst_x << ", worst KKT " << worst_kkt << ", iterations mean "
-             << double(total_iter) / (3 * seeds) << " max " << max_iter);
-}
-
-template <int kVars, int kEq, int kIneq>
-QpProblem<kVars, kEq, kIneq> unconstrained_box(double g0) {
-  QpProblem<kVars, kEq, kIneq> qp;
-  qp.H.setIdentity();
-  qp.g.setConstant(g0);
-  qp.A.setZero();
-  qp.b.setZero();
-  qp.C.setZero();
-  qp.cl.setConstant(-kInf);
-  qp.cu.setConstant(kInf);
-  qp.xl.setConstant(-kInf);
-  qp.xu.setConstant(kInf);
-  return qp;
+  WARN("<" << n << "," << me << "," << mi << ">: worst |x-x*|/(1+|x*|) " << worst_x << ", worst KKT " << worst_kkt
+           << ", iterations mean " << double(total_iter) / (3 * seeds) << " max " << max_iter);
 }
 
 }  // namespace
 
 TEST_CASE("qp: random known-optimum problems", "[qp]") {
-  run_known_optimum<8, 3, 0>("<8,3,0>", 40, 1u);
-  run_known_optimum<20, 4, 7>("<20,4,7>", 40, 2u);
-  run_known_optimum<26, 4, 10>("<26,4,10>", 40, 3u);
-  run_known_optimum<4, 1, 1>("<4,1,1>", 40, 4u);
-  run_known_optimum<2, 0, 2>("<2,0,2>", 40, 5u);
-  run_known_optimum<1, 0, 0>("<1,0,0>", 10, 6u);
-  run_known_optimum<6, 0, 15>("<6,0,15>", 40, 7u);  // more rows than variables
-  run_known_optimum<5, 5, 3>("<5,5,3>", 20, 8u);    // equalities fix x
+  run_known_optimum(8, 3, 0, solve<8, 3, 0>, 40, 1u);
+  run_known_optimum(20, 4, 7, solve<20, 4, 7>, 40, 2u);
+  run_known_optimum(26, 4, 10, solve<26, 4, 10>, 40, 3u);
+  run_known_optimum(4, 1, 1, solve<4, 1, 1>, 40, 4u);
+  run_known_optimum(2, 0, 2, solve<2, 0, 2>, 40, 5u);
+  run_known_optimum(1, 0, 0, solve<1, 0, 0>, 10, 6u);
+  run_known_optimum(6, 0, 15, solve<6, 0, 15>, 40, 7u);  // more rows than variables
+  run_known_optimum(5, 5, 3, solve<5, 5, 3>, 20, 8u);    // equalities fix x
 }
 
 TEST_CASE("qp: status names", "[qp]") {
@@ -268,209 +401,183 @@ TEST_CASE("qp: status names", "[qp]") {
 }
 
 TEST_CASE("qp: unconstrained and box problems", "[qp]") {
-  QpSolver<3, 0, 1> solver;
-  auto qp = unconstrained_box<3, 0, 1>(-2.0);
-  const auto& r = solver.solve(qp);
+  DynQp qp = unconstrained_box(3, 0, 1, -2.0);
+  const DynResult r = solve_small(qp);
   REQUIRE(r.status == QpStatus::kOptimal);
-  CHECK((r.x - Eigen::Vector3d(2, 2, 2)).norm() < 1e-14);
+  CHECK(dinf(r.x, Eigen::Vector3d(2, 2, 2)) < 1e-14);
   CHECK(r.iterations == 0);
   CHECK(r.objective == Approx(-6.0));
   qp.xu.setConstant(1.0);
   qp.xl << -kInf, 1.0, -kInf;  // x1 fixed at 1 by xl == xu
   qp.C << 1, 1, 1;
-  qp.cl[0] = -kInf;
   qp.cu[0] = 2.5;
-  const auto& r2 = solver.solve(qp);
+  const DynResult r2 = solve_small(qp);
   REQUIRE(r2.status == QpStatus::kOptimal);
   // x1 = 1 fixed; x0 + x2 <= 1.5 with x0 = x2 by symmetry
-  CHECK((r2.x - Eigen::Vector3d(0.75, 1.0, 0.75)).norm() < 1e-14);
+  CHECK(dinf(r2.x, Eigen::Vector3d(0.75, 1.0, 0.75)) < 1e-14);
   CHECK(r2.y_ineq[0] == Approx(1.25));  // >= 0 at the upper side
-  CHECK(r2.working_set.rows[0] == 1);
-  CHECK(r2.working_set.bounds[1] != 0);  // fixed bound reported active
-  CHECK(r2.working_set.bounds[0] == 0);
+  CHECK(r2.ws.rows[0] == 1);
+  CHECK(r2.ws.bounds[1] != 0);  // fixed bound reported active
+  CHECK(r2.ws.bounds[0] == 0);
   CHECK(r2.kkt.stationarity < 1e-14);
 }
 
 TEST_CASE("qp: iteration limit", "[qp]") {
-  QpSolver<2, 0, 0> solver;
-  auto qp = unconstrained_box<2, 0, 0>(-10.0);
+  DynQp qp = unconstrained_box(2, 0, 0, -10.0);
   qp.xu.setConstant(1.0);  // two bounds to add: needs 2 iterations
   QpSettings s;
   s.max_iterations = 1;
-  const auto& r = solver.solve(qp, s);
+  const DynResult r = solve_small(qp, s);
   CHECK(r.status == QpStatus::kIterationLimit);
   CHECK(r.iterations == 1);
   s.max_iterations = 2;
-  CHECK(solver.solve(qp, s).status == QpStatus::kOptimal);
-  // A bigger one: every seed that needs >= 2 iterations stops at 1.
-  QpSolver<26, 4, 10> big;
+  CHECK(solve_small(qp, s).status == QpStatus::kOptimal);
+  // A bigger one: every seed needs >= 2 iterations and stops at 1.
   GenOptions opt;
   opt.min_active = 8;
   for (unsigned seed = 0; seed < 20; ++seed) {
-    const auto gen = make_qp<26, 4, 10>(100 + seed, opt);
-    const int cold = big.solve(gen.qp).iterations;
+    const DynGen gen = make_qp(26, 4, 10, 100 + seed, opt);
+    const int cold = solve<26, 4, 10>(gen.qp).iterations;
     REQUIRE(cold >= 2);
     s.max_iterations = 1;
-    CHECK(big.solve(gen.qp, s).status == QpStatus::kIterationLimit);
+    CHECK(solve<26, 4, 10>(gen.qp, s).status == QpStatus::kIterationLimit);
     s.max_iterations = cold;
-    CHECK(big.solve(gen.qp, s).status == QpStatus::kOptimal);
+    CHECK(solve<26, 4, 10>(gen.qp, s).status == QpStatus::kOptimal);
   }
 }
 
 TEST_CASE("qp: infeasible problems are detected", "[qp]") {
-  QpSolver<2, 0, 1> s01;
   SECTION("contradictory bounds and row") {
-    auto qp = unconstrained_box<2, 0, 1>(0.0);
+    DynQp qp = unconstrained_box(2, 0, 1, 0.0);
     qp.xu.setZero();  // x <= 0
     qp.C << 1, 1;     // x0 + x1 >= 1
     qp.cl[0] = 1;
-    CHECK(s01.solve(qp).status == QpStatus::kInfeasible);
+    CHECK(solve_small(qp).status == QpStatus::kInfeasible);
     qp.cl[0] = 0;  // touching: feasible, x = 0
-    const auto& r = s01.solve(qp);
+    const DynResult r = solve_small(qp);
     CHECK(r.status == QpStatus::kOptimal);
     CHECK(r.x.norm() < 1e-14);
   }
-  SECTION("bound interval empty, row interval empty") {
-    auto qp = unconstrained_box<2, 0, 1>(0.0);
+  SECTION("empty bound or row interval") {
+    DynQp qp = unconstrained_box(2, 0, 1, 0.0);
     qp.xl[0] = 1;
     qp.xu[0] = 0;
-    CHECK(s01.solve(qp).status == QpStatus::kInfeasible);
-    qp = unconstrained_box<2, 0, 1>(0.0);
+    CHECK(solve_small(qp).status == QpStatus::kInfeasible);
+    qp = unconstrained_box(2, 0, 1, 0.0);
     qp.C << 1, 0;
     qp.cl[0] = 2;
     qp.cu[0] = 1;
-    CHECK(s01.solve(qp).status == QpStatus::kInfeasible);
+    CHECK(solve_small(qp).status == QpStatus::kInfeasible);
     qp.cl[0] = kInf;  // lower side at +inf cannot hold
     qp.cu[0] = kInf;
-    CHECK(s01.solve(qp).status == QpStatus::kInfeasible);
+    CHECK(solve_small(qp).status == QpStatus::kInfeasible);
   }
   SECTION("inconsistent equalities") {
-    QpSolver<3, 2, 0> s;
-    auto qp = unconstrained_box<3, 2, 0>(1.0);
+    DynQp qp = unconstrained_box(3, 2, 0, 1.0);
     qp.A << 1, 1, 0, 2, 2, 0;
     qp.b << 1, 3;
-    CHECK(s.solve(qp).status == QpStatus::kInfeasible);
+    CHECK(solve_small(qp).status == QpStatus::kInfeasible);
     qp.b << 1, 2;  // consistent
-    const auto& r = s.solve(qp);
+    const DynResult r = solve_small(qp);
     CHECK(r.status == QpStatus::kOptimal);
     CHECK(r.kkt.feasibility < 1e-14);
   }
   SECTION("equality against bounds") {
-    QpSolver<2, 1, 0> s;
-    auto qp = unconstrained_box<2, 1, 0>(0.0);
+    DynQp qp = unconstrained_box(2, 1, 0, 0.0);
     qp.A << 1, 1;
     qp.b << 3;
     qp.xu.setConstant(1.0);
-    CHECK(s.solve(qp).status == QpStatus::kInfeasible);
+    CHECK(solve_small(qp).status == QpStatus::kInfeasible);
   }
   SECTION("contradictory fixed rows") {
-    QpSolver<3, 0, 2> s;
-    auto qp = unconstrained_box<3, 0, 2>(0.0);
+    DynQp qp = unconstrained_box(3, 0, 2, 0.0);
     qp.C << 1, 2, 3, 2, 4, 6;
     qp.cl << 1, 3;  // 2*(row 0) = 2 != 3
     qp.cu = qp.cl;
-    CHECK(s.solve(qp).status == QpStatus::kInfeasible);
+    CHECK(solve_small(qp).status == QpStatus::kInfeasible);
     qp.cl << 1, 2;
     qp.cu = qp.cl;
-    CHECK(s.solve(qp).status == QpStatus::kOptimal);
+    CHECK(solve_small(qp).status == QpStatus::kOptimal);
   }
-  SECTION("random: a generated problem plus a row cutting off its feasible set") {
-    QpSolver<6, 1, 4> s;
+  SECTION("random problems plus a row beyond the box") {
     for (unsigned seed = 0; seed < 30; ++seed) {
-      const auto gen = make_qp<6, 1, 3>(200 + seed);
-      QpProblem<6, 1, 4> qp;
-      qp.H = gen.qp.H;
-      qp.g = gen.qp.g;
-      qp.A = gen.qp.A;
-      qp.b = gen.qp.b;
-      qp.xl = gen.qp.xl;
-      qp.xu = gen.qp.xu;
-      qp.C.topRows<3>() = gen.qp.C;
-      qp.cl.head<3>() = gen.qp.cl;
-      qp.cu.head<3>() = gen.qp.cu;
-      // Box -2 <= x <= 2 in rows would not cut; instead: x0 >= 10 and the
-      // equality row, with x bounded by [-5, 5].
+      DynQp qp = make_qp(6, 1, 3, 200 + seed).qp;
       qp.xl = qp.xl.cwiseMax(-5.0);
       qp.xu = qp.xu.cwiseMin(5.0);
-      qp.C.row(3).setZero();
-      qp.C(3, 0) = 1;
-      qp.cl[3] = 10;
-      qp.cu[3] = kInf;
-      CHECK(s.solve(qp).status == QpStatus::kInfeasible);
+      MatrixXd row = MatrixXd::Zero(1, 6);
+      row(0, seed % 6) = seed % 2 ? 1.0 : -1.0;  // +-x_k >= 10
+      append_rows(qp, row, VectorXd::Constant(1, 10.0), VectorXd::Constant(1, kInf));
+      CHECK(solve_small(qp).status == QpStatus::kInfeasible);
     }
   }
 }
 
 TEST_CASE("qp: non-convex Hessian", "[qp]") {
-  QpSolver<2, 0, 1> s;
-  auto qp = unconstrained_box<2, 0, 1>(1.0);
+  DynQp qp = unconstrained_box(2, 0, 1, 1.0);
   qp.H << 1, 0, 0, -1;
-  CHECK(s.solve(qp).status == QpStatus::kNonConvex);
+  CHECK(solve_small(qp).status == QpStatus::kNonConvex);
   qp.H << 1, 2, 2, 1;  // eigenvalues 3, -1
-  CHECK(s.solve(qp).status == QpStatus::kNonConvex);
+  CHECK(solve_small(qp).status == QpStatus::kNonConvex);
   qp.H.setZero();  // LP: not strictly convex
-  CHECK(s.solve(qp).status == QpStatus::kNonConvex);
-  qp.H << 1, 0, 0, 0;  // singular semidefinite: GI needs H > 0
-  CHECK(s.solve(qp).status == QpStatus::kNonConvex);
+  CHECK(solve_small(qp).status == QpStatus::kNonConvex);
+  qp.H << 1, 0, 0, 0;  // singular semidefinite: Goldfarb-Idnani needs H > 0
+  CHECK(solve_small(qp).status == QpStatus::kNonConvex);
   qp.H << 1, 0, 0, 1e-9;  // ill-conditioned but definite: fine
-  CHECK(s.solve(qp).status == QpStatus::kOptimal);
+  CHECK(solve_small(qp).status == QpStatus::kOptimal);
+  for (unsigned seed = 0; seed < 10; ++seed) {  // one negative eigenvalue in 20
+    GenOptions opt;
+    opt.cond = 1e3;
+    opt.negative_eigenvalue = int(seed) * 2;
+    const DynQp g = make_qp(20, 4, 7, 250 + seed, opt).qp;
+    CHECK(solve<20, 4, 7>(g).status == QpStatus::kNonConvex);
+  }
 }
 
 TEST_CASE("qp: NaN or inf in the data is a numerical failure", "[qp]") {
-  QpSolver<2, 1, 1> s;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  auto base = unconstrained_box<2, 1, 1>(1.0);
+  DynQp base = unconstrained_box(2, 1, 1, 1.0);
   base.A << 1, 1;
   base.C << 1, -1;
   base.cl[0] = -1;
-  CHECK(s.solve(base).status == QpStatus::kOptimal);
-  auto qp = base;
+  CHECK(solve_small(base).status == QpStatus::kOptimal);
+  DynQp qp = base;
   qp.g[1] = nan;
-  const auto& r = s.solve(qp);
+  const DynResult r = solve_small(qp);
   CHECK(r.status == QpStatus::kNumericalFailure);
   CHECK(r.x.allFinite());
   qp = base;
   qp.H(0, 1) = kInf;
-  CHECK(s.solve(qp).status == QpStatus::kNumericalFailure);
+  CHECK(solve_small(qp).status == QpStatus::kNumericalFailure);
   qp = base;
   qp.A(0, 0) = nan;
-  CHECK(s.solve(qp).status == QpStatus::kNumericalFailure);
+  CHECK(solve_small(qp).status == QpStatus::kNumericalFailure);
   qp = base;
   qp.b[0] = kInf;
-  CHECK(s.solve(qp).status == QpStatus::kNumericalFailure);
+  CHECK(solve_small(qp).status == QpStatus::kNumericalFailure);
   qp = base;
   qp.C(0, 1) = nan;
-  CHECK(s.solve(qp).status == QpStatus::kNumericalFailure);
+  CHECK(solve_small(qp).status == QpStatus::kNumericalFailure);
   qp = base;
   qp.cu[0] = nan;
-  CHECK(s.solve(qp).status == QpStatus::kNumericalFailure);
+  CHECK(solve_small(qp).status == QpStatus::kNumericalFailure);
   qp = base;
   qp.xl[1] = nan;
-  CHECK(s.solve(qp).status == QpStatus::kNumericalFailure);
+  CHECK(solve_small(qp).status == QpStatus::kNumericalFailure);
 }
 
 TEST_CASE("qp: all-zero rows never yield an infeasible point marked optimal", "[qp]") {
-  QpSolver<6, 1, 4> s;
   for (unsigned seed = 0; seed < 20; ++seed) {
-    const auto gen = make_qp<6, 1, 3>(300 + seed);
-    QpProblem<6, 1, 4> qp;
-    qp.H = gen.qp.H;
-    qp.g = gen.qp.g;
-    qp.A = gen.qp.A;
-    qp.b = gen.qp.b;
-    qp.xl = gen.qp.xl;
-    qp.xu = gen.qp.xu;
-    qp.C.topRows<3>() = gen.qp.C;
-    qp.cl.head<3>() = gen.qp.cl;
-    qp.cu.head<3>() = gen.qp.cu;
-    qp.C.row(3).setZero();
+    const DynGen gen = make_qp(6, 1, 3, 300 + seed);
+    DynQp qp = gen.qp;
+    append_rows(qp, MatrixXd::Zero(1, 6), VectorXd::Zero(1), VectorXd::Zero(1));
     const double ok[][2] = {{-1, 2}, {0, 0}, {-kInf, 0}, {0, kInf}, {-kInf, kInf}};
     for (const auto& b : ok) {
       qp.cl[3] = b[0];
       qp.cu[3] = b[1];
-      const auto& r = s.solve(qp);
+      const DynResult r = solve_small(qp);
+      INFO("seed " << seed << " [" << b[0] << ", " << b[1] << "]");
       REQUIRE(r.status == QpStatus::kOptimal);
-      CHECK((r.x - gen.x_star).lpNorm<Eigen::Infinity>() <= 1e-8);
+      CHECK(dinf(r.x, gen.x_star) <= kXTol * (1 + ninf(gen.x_star)));
       CHECK(r.kkt.feasibility <= kKktTol);
       CHECK(r.y_ineq[3] == 0.0);
     }
@@ -478,166 +585,152 @@ TEST_CASE("qp: all-zero rows never yield an infeasible point marked optimal", "[
     for (const auto& b : bad) {
       qp.cl[3] = b[0];
       qp.cu[3] = b[1];
-      CHECK(s.solve(qp).status == QpStatus::kInfeasible);
+      CHECK(solve_small(qp).status == QpStatus::kInfeasible);
     }
   }
   // All-zero equality row: 0 = 0 is fine, 0 = 1 is not.
-  QpSolver<3, 2, 0> se;
-  auto qp = unconstrained_box<3, 2, 0>(1.0);
+  DynQp qp = unconstrained_box(3, 2, 0, 1.0);
   qp.A << 1, 2, 3, 0, 0, 0;
   qp.b << 1, 0;
-  CHECK(se.solve(qp).status == QpStatus::kOptimal);
+  CHECK(solve_small(qp).status == QpStatus::kOptimal);
   qp.b << 1, 1;
-  CHECK(se.solve(qp).status == QpStatus::kInfeasible);
+  CHECK(solve_small(qp).status == QpStatus::kInfeasible);
 }
 
 TEST_CASE("qp: duplicated and opposite-sign duplicated rows", "[qp]") {
-  QpSolver<6, 1, 9> s;
   for (unsigned seed = 0; seed < 40; ++seed) {
     GenOptions opt;
     opt.min_active = 2;
-    const auto gen = make_qp<6, 1, 3>(400 + seed, opt);
-    QpProblem<6, 1, 9> qp;
-    qp.H = gen.qp.H;
-    qp.g = gen.qp.g;
-    qp.A = gen.qp.A;
-    qp.b = gen.qp.b;
-    qp.xl = gen.qp.xl;
-    qp.xu = gen.qp.xu;
-    qp.C.topRows<3>() = gen.qp.C;  // original
-    qp.cl.head<3>() = gen.qp.cl;
-    qp.cu.head<3>() = gen.qp.cu;
-    qp.C.middleRows<3>(3) = -gen.qp.C;  // opposite sign, same set
-    qp.cl.segment<3>(3) = -gen.qp.cu;
-    qp.cu.segment<3>(3) = -gen.qp.cl;
-    qp.C.bottomRows<3>() = gen.qp.C;  // exact duplicate
-    qp.cl.tail<3>() = gen.qp.cl;
-    qp.cu.tail<3>() = gen.qp.cu;
-    const auto& r = s.solve(qp);
+    const DynGen gen = make_qp(6, 1, 3, 400 + seed, opt);
+    DynQp qp = gen.qp;
+    append_rows(qp, -gen.qp.C, -gen.qp.cu, -gen.qp.cl);      // opposite sign, same set
+    append_rows(qp, gen.qp.C, gen.qp.cl, gen.qp.cu);         // exact duplicate
+    const DynResult r = solve_small(qp);
     INFO("seed " << seed);
     REQUIRE(r.status == QpStatus::kOptimal);
-    CHECK((r.x - gen.x_star).lpNorm<Eigen::Infinity>() <= 1e-8 * (1 + gen.x_star.lpNorm<Eigen::Infinity>()));
+    CHECK(dinf(r.x, gen.x_star) <= kXTol * (1 + ninf(gen.x_star)));
     CHECK(r.kkt.feasibility <= kKktTol);
     CHECK(r.kkt.stationarity <= kKktTol);
-    const auto c = check(qp, r);
+    const Check c = check(qp, r);
     CHECK(c.signs_ok);
     CHECK(c.feasibility <= kKktTol);
     // The three copies of each row together carry the original multiplier.
-    for (int i = 0; i < 3; ++i) CHECK(r.y_ineq[i] - r.y_ineq[i + 3] + r.y_ineq[i + 6] == Approx(gen.y_ineq[i]).margin(1e-7));
-    // Now make the opposite copy of an active row contradict it.
+    for (int i = 0; i < 3; ++i)
+      CHECK(r.y_ineq[i] - r.y_ineq[i + 3] + r.y_ineq[i + 6] == Approx(gen.y_ineq[i]).margin(1e-7));
+    // Make the opposite copy of each row contradict the original.
     for (int i = 0; i < 3; ++i) {
-      if (gen.ws_star.rows[static_cast<std::size_t>(i)] == 0) continue;
-      auto bad = qp;
-      if (gen.qp.cu[i] < kInf) {  // original: c x <= cu; copy: -c x <= -cu - 0.5, i.e. c x >= cu + 0.5
+      DynQp bad = qp;
+      if (gen.qp.cu[i] < kInf) {  // c x <= cu; copy: -c x <= -cu - 0.5, i.e. c x >= cu + 0.5
         bad.cl[i + 3] = -kInf;
         bad.cu[i + 3] = -gen.qp.cu[i] - 0.5;
-      } else {  // c x >= cl; copy: -c x >= -cl + 0.5, i.e. c x <= cl - 0.5
+      } else if (gen.qp.cl[i] > -kInf) {  // c x >= cl; copy: -c x >= -cl + 0.5, i.e. c x <= cl - 0.5
         bad.cl[i + 3] = -gen.qp.cl[i] + 0.5;
         bad.cu[i + 3] = kInf;
+      } else {
+        continue;
       }
-      const auto& rb = s.solve(bad);
+      const DynResult rb = solve_small(bad);
       CHECK(rb.status == QpStatus::kInfeasible);
-      if (rb.status == QpStatus::kOptimal) CHECK(rb.kkt.feasibility <= kKktTol);
     }
   }
 }
 
 TEST_CASE("qp: linearly dependent consistent equalities", "[qp]") {
-  QpSolver<7, 5, 3> s;
   for (unsigned seed = 0; seed < 40; ++seed) {
-    const auto gen = make_qp<7, 2, 3>(500 + seed);
-    QpProblem<7, 5, 3> qp;
-    qp.H = gen.qp.H;
-    qp.g = gen.qp.g;
-    qp.C = gen.qp.C;
-    qp.cl = gen.qp.cl;
-    qp.cu = gen.qp.cu;
-    qp.xl = gen.qp.xl;
-    qp.xu = gen.qp.xu;
-    qp.A.topRows<2>() = gen.qp.A;
-    qp.b.head<2>() = gen.qp.b;
+    const DynGen gen = make_qp(7, 2, 3, 500 + seed);
+    DynQp qp = gen.qp;
+    qp.A.resize(5, 7);
+    qp.b.resize(5);
+    qp.A.topRows(2) = gen.qp.A;
+    qp.b.head(2) = gen.qp.b;
     qp.A.row(2) = gen.qp.A.row(0) + gen.qp.A.row(1);  // sum
     qp.b[2] = gen.qp.b[0] + gen.qp.b[1];
     qp.A.row(3) = -3.0 * gen.qp.A.row(0);  // multiple
     qp.b[3] = -3.0 * gen.qp.b[0];
     qp.A.row(4) = gen.qp.A.row(1);  // duplicate
     qp.b[4] = gen.qp.b[1];
-    const auto& r = s.solve(qp);
+    const DynResult r = solve<7, 5, 3>(qp);
     INFO("seed " << seed);
     REQUIRE(r.status == QpStatus::kOptimal);
-    CHECK((r.x - gen.x_star).lpNorm<Eigen::Infinity>() <= 1e-8 * (1 + gen.x_star.lpNorm<Eigen::Infinity>()));
+    CHECK(dinf(r.x, gen.x_star) <= kXTol * (1 + ninf(gen.x_star)));
     CHECK(r.kkt.feasibility <= kKktTol);
     CHECK(r.kkt.stationarity <= kKktTol);
-    CHECK(r.y_ineq.isApprox(gen.y_ineq, 1e-6));
-    auto bad = qp;
+    CHECK(dinf(r.y_ineq, gen.y_ineq) <= 1e-6);
+    DynQp bad = qp;
     bad.b[3] += 1e-3;  // inconsistent
-    CHECK(s.solve(bad).status == QpStatus::kInfeasible);
+    CHECK(solve<7, 5, 3>(bad).status == QpStatus::kInfeasible);
   }
 }
 
 TEST_CASE("qp: H and C with norms 1e6 return feasible optimal points", "[qp]") {
-  QpSolver<20, 4, 7> s;
-  GenOptions opt;
-  opt.h_scale = 1e6;
-  opt.row_scale = 1e6;
-  opt.cond = 1e4;
-  opt.min_active = 6;
-  for (unsigned seed = 0; seed < 40; ++seed) {
-    const auto gen = make_qp<20, 4, 7>(600 + seed, opt);
-    const auto& r = s.solve(gen.qp);
-    INFO("seed " << seed);
+  const double scales[][2] = {{1e6, 1e6}, {1e6, 1.0}, {1.0, 1e6}, {1e-6, 1e-6}};
+  for (unsigned seed = 0; seed < 80; ++seed) {
+    GenOptions opt;
+    opt.h_scale = scales[seed % 4][0];
+    opt.row_scale = scales[seed % 4][1];
+    opt.cond = 1e4;
+    opt.min_active = 6;
+    const DynGen gen = make_qp(20, 4, 7, 600 + seed, opt);
+    const DynResult r = solve<20, 4, 7>(gen.qp);
+    INFO("seed " << seed << " |H| " << opt.h_scale << " |C| " << opt.row_scale);
     REQUIRE(r.status == QpStatus::kOptimal);
-    const double xs = gen.x_star.lpNorm<Eigen::Infinity>();
-    CHECK((r.x - gen.x_star).lpNorm<Eigen::Infinity>() <= kXTol * (1 + xs));
-    // No inequality violated beyond the rounding of c'x: |c| |x| * 1e-15,
-    // i.e. relative to the row's norm (absolute feasibility ~1e-9 here).
+    const double xs = ninf(gen.x_star);
+    CHECK(dinf(r.x, gen.x_star) <= kXTol * (1 + xs));
+    // No inequality violated beyond the rounding of c'x (~1e-16 |c||x| per
+    // term): checked relative to the row's norm, i.e. as a distance.
     for (int i = 0; i < 7; ++i) {
       const double v = gen.qp.C.row(i).dot(r.x);
-      const double scale = gen.qp.C.row(i).norm() * (1 + r.x.lpNorm<Eigen::Infinity>());
+      const double scale = gen.qp.C.row(i).norm() * (1 + ninf(r.x));
       CHECK(gen.qp.cl[i] - v <= 1e-13 * scale);
       CHECK(v - gen.qp.cu[i] <= 1e-13 * scale);
     }
-    CHECK(r.kkt.feasibility <= 1e-13 * 1e6 * 10 * (1 + xs));
-    CHECK(r.kkt.stationarity <= 1e-14 * 1e6 * 10);
+    // The reported (absolute) feasibility agrees: |C rows| ~ row_scale * sqrt(20);
+    // stationarity is ~eps times the largest term |H||x|, |g|, |C'y|.
+    const double big = std::max({opt.h_scale, opt.row_scale, 1.0});
+    CHECK(r.kkt.feasibility <= 1e-13 * 5 * std::max(opt.row_scale, 1.0) * (1 + xs));
+    CHECK(r.kkt.stationarity <= 1e-13 * (1 + ninf(gen.qp.g) + big));
   }
   // A single steep row violated by a tiny absolute amount at the
   // unconstrained minimum must still be brought in.
-  QpSolver<2, 0, 1> s1;
-  auto qp = unconstrained_box<2, 0, 1>(0.0);
+  DynQp qp = unconstrained_box(2, 0, 1, 0.0);
   qp.H *= 1e6;
   qp.C << 1e6, 1e6;
   qp.cl[0] = 1e-3;  // distance 7e-10 from x = 0
-  const auto& r = s1.solve(qp);
+  const DynResult r = solve_small(qp);
   REQUIRE(r.status == QpStatus::kOptimal);
   CHECK(qp.C.row(0).dot(r.x) >= 1e-3 * (1 - 1e-12));
-  CHECK(r.working_set.rows[0] == -1);
+  CHECK(r.ws.rows[0] == -1);
   CHECK(r.y_ineq[0] < 0.0);
 }
 
 TEST_CASE("qp: ties in the ratio test and degenerate vertices", "[qp]") {
   // Five constraints through (1,1), the optimum: x0 <= 1, x1 <= 1,
   // x0 + x1 <= 2, 2x0 + x1 <= 3, x0 + 2x1 <= 3.
-  QpSolver<2, 0, 3> s;
-  auto qp = unconstrained_box<2, 0, 3>(-2.0);
+  DynQp qp = unconstrained_box(2, 0, 3, -2.0);
   qp.xu << 1, 1;
   qp.C << 1, 1, 2, 1, 1, 2;
   qp.cu << 2, 3, 3;
-  const auto& r = s.solve(qp);
+  const DynResult r = solve_small(qp);
   REQUIRE(r.status == QpStatus::kOptimal);
-  CHECK((r.x - Eigen::Vector2d(1, 1)).norm() < 1e-14);
+  CHECK(dinf(r.x, Eigen::Vector2d(1, 1)) < 1e-14);
   CHECK(check(qp, r).signs_ok);
   CHECK(r.kkt.stationarity < 1e-14);
+  // Same with symmetric g: equal ratios u/r in the dual step.
+  qp.g << -3, -3;
+  const DynResult r3 = solve_small(qp);
+  REQUIRE(r3.status == QpStatus::kOptimal);
+  CHECK(dinf(r3.x, Eigen::Vector2d(1, 1)) < 1e-14);
+  CHECK(check(qp, r3).signs_ok);
   // Random problems with extra constraints active at x* with zero multiplier.
-  QpSolver<20, 4, 7> s20;
   for (unsigned seed = 0; seed < 60; ++seed) {
     GenOptions opt;
     opt.weakly_active = 4;
     opt.cond = seed % 2 ? 1e6 : 1.0;
-    const auto gen = make_qp<20, 4, 7>(700 + seed, opt);
-    const auto& rr = s20.solve(gen.qp);
+    const DynGen gen = make_qp(20, 4, 7, 700 + seed, opt);
+    const DynResult rr = solve<20, 4, 7>(gen.qp);
     INFO("seed " << seed);
     REQUIRE(rr.status == QpStatus::kOptimal);
-    CHECK((rr.x - gen.x_star).lpNorm<Eigen::Infinity>() <= kXTol * (1 + gen.x_star.lpNorm<Eigen::Infinity>()));
+    CHECK(dinf(rr.x, gen.x_star) <= kXTol * (1 + ninf(gen.x_star)));
     CHECK(rr.kkt.stationarity <= kKktTol);
     CHECK(rr.kkt.feasibility <= kKktTol);
     CHECK(rr.kkt.complementarity <= kKktTol);
@@ -646,38 +739,36 @@ TEST_CASE("qp: ties in the ratio test and degenerate vertices", "[qp]") {
 }
 
 TEST_CASE("qp: warm start with the optimal working set", "[qp]") {
-  QpSolver<26, 4, 10> s;
   GenOptions opt;
   opt.min_active = 10;
   for (unsigned seed = 0; seed < 30; ++seed) {
     opt.cond = seed % 3 == 0 ? 1e6 : 10.0;
-    const auto gen = make_qp<26, 4, 10>(800 + seed, opt);
-    const auto cold = s.solve(gen.qp);  // copy
+    const DynGen gen = make_qp(26, 4, 10, 800 + seed, opt);
+    const DynResult cold = solve<26, 4, 10>(gen.qp);
     REQUIRE(cold.status == QpStatus::kOptimal);
     REQUIRE(cold.iterations >= 2);
-    const auto& w1 = s.solve(gen.qp, {}, &cold.working_set);
+    const DynResult w1 = solve<26, 4, 10>(gen.qp, {}, &cold.ws);
     INFO("seed " << seed);
     CHECK(w1.status == QpStatus::kOptimal);
     CHECK(w1.iterations <= 1);
-    CHECK((w1.x - cold.x).lpNorm<Eigen::Infinity>() <= 1e-9);
-    const auto& w2 = s.solve(gen.qp, {}, &gen.ws_star);  // the constructed one
+    CHECK(dinf(w1.x, cold.x) <= 1e-9);
+    const DynResult w2 = solve<26, 4, 10>(gen.qp, {}, &gen.ws_star);  // the constructed one
     CHECK(w2.status == QpStatus::kOptimal);
     CHECK(w2.iterations <= 1);
-    CHECK((w2.x - gen.x_star).lpNorm<Eigen::Infinity>() <= kXTol * (1 + gen.x_star.lpNorm<Eigen::Infinity>()));
+    CHECK(dinf(w2.x, gen.x_star) <= kXTol * (1 + ninf(gen.x_star)));
   }
 }
 
 TEST_CASE("qp: warm start on a perturbed problem needs fewer iterations", "[qp]") {
-  QpSolver<26, 4, 10> s;
   GenOptions opt;
   opt.min_active = 10;
   int cold_total = 0, warm_total = 0;
   for (unsigned seed = 0; seed < 30; ++seed) {
-    const auto gen = make_qp<26, 4, 10>(900 + seed, opt);
-    const auto base = s.solve(gen.qp);
+    const DynGen gen = make_qp(26, 4, 10, 900 + seed, opt);
+    const DynResult base = solve<26, 4, 10>(gen.qp);
     REQUIRE(base.status == QpStatus::kOptimal);
-    // Perturb g and the bounds (as between two SQP iterations).
-    auto qp = gen.qp;
+    // Perturb g, b and the row bounds (as between two SQP iterations).
+    DynQp qp = gen.qp;
     std::mt19937 rng(seed);
     std::normal_distribution<double> normal(0.0, 1e-3);
     for (int i = 0; i < 26; ++i) qp.g[i] += normal(rng);
@@ -686,14 +777,14 @@ TEST_CASE("qp: warm start on a perturbed problem needs fewer iterations", "[qp]"
       qp.cl[i] += shift;
       qp.cu[i] += shift;
     }
-    qp.b += Eigen::Vector4d::Constant(normal(rng));
-    const auto cold = s.solve(qp);
+    for (int i = 0; i < 4; ++i) qp.b[i] += normal(rng);
+    const DynResult cold = solve<26, 4, 10>(qp);
     REQUIRE(cold.status == QpStatus::kOptimal);
-    const auto& warm = s.solve(qp, {}, &base.working_set);
+    const DynResult warm = solve<26, 4, 10>(qp, {}, &base.ws);
     INFO("seed " << seed << " cold " << cold.iterations << " warm " << warm.iterations);
     REQUIRE(warm.status == QpStatus::kOptimal);
     CHECK(warm.iterations < cold.iterations);
-    CHECK((warm.x - cold.x).lpNorm<Eigen::Infinity>() <= 1e-9);
+    CHECK(dinf(warm.x, cold.x) <= 1e-9);
     cold_total += cold.iterations;
     warm_total += warm.iterations;
   }
@@ -701,18 +792,17 @@ TEST_CASE("qp: warm start on a perturbed problem needs fewer iterations", "[qp]"
 }
 
 TEST_CASE("qp: warm start from a wrong working set still solves", "[qp]") {
-  QpSolver<20, 4, 7> s;
   for (unsigned seed = 0; seed < 40; ++seed) {
-    const auto gen = make_qp<20, 4, 7>(1000 + seed);
+    const DynGen gen = make_qp(20, 4, 7, 1000 + seed);
     std::mt19937 rng(seed);
-    QpWorkingSet<20, 7> ws;
-    for (auto& v : ws.rows) v = static_cast<signed char>(int(rng() % 3) - 1);
-    for (auto& v : ws.bounds) v = static_cast<signed char>(int(rng() % 3) - 1);
+    DynWs ws;
+    for (int i = 0; i < 7; ++i) ws.rows.push_back(static_cast<signed char>(int(rng() % 3) - 1));
+    for (int i = 0; i < 20; ++i) ws.bounds.push_back(static_cast<signed char>(int(rng() % 3) - 1));
     ws.rows[0] = 7;  // garbage values are ignored
-    const auto& r = s.solve(gen.qp, {}, &ws);
+    const DynResult r = solve<20, 4, 7>(gen.qp, {}, &ws);
     INFO("seed " << seed);
     REQUIRE(r.status == QpStatus::kOptimal);
-    CHECK((r.x - gen.x_star).lpNorm<Eigen::Infinity>() <= kXTol * (1 + gen.x_star.lpNorm<Eigen::Infinity>()));
+    CHECK(dinf(r.x, gen.x_star) <= kXTol * (1 + ninf(gen.x_star)));
     CHECK(r.kkt.stationarity <= kKktTol);
     CHECK(r.kkt.feasibility <= kKktTol);
     CHECK(r.kkt.complementarity <= kKktTol);
@@ -734,10 +824,12 @@ TEST_CASE("qp: positive control, the Eigen malloc hook aborts", "[qp]") {
   CHECK(Eigen::internal::is_malloc_allowed());
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
-  if (pid == 0) {  // child: a dynamic allocation with malloc forbidden
-    std::signal(SIGABRT, SIG_DFL);  // bypass Catch's handler
+  if (pid == 0) {                   // child: a dynamic allocation with malloc forbidden
+    std::signal(SIGABRT, SIG_DFL);  // bypass Catch's fatal-signal handler
+    const int devnull = open("/dev/null", O_WRONLY);
+    if (devnull >= 0) dup2(devnull, 2);  // the expected assertion message would look like a failure
     Eigen::internal::set_is_malloc_allowed(false);
-    Eigen::MatrixXd m(10, 10);
+    MatrixXd m(10, 10);
     m.setOnes();
     _exit(m.sum() == 100.0 ? 0 : 1);
   }
@@ -751,27 +843,30 @@ TEST_CASE("qp: no heap allocation during a solve", "[qp]") {
   static QpSolver<26, 4, 10> s26;
   static QpSolver<8, 3, 0> s8;
   static QpSolver<20, 4, 7> s20;
+  static QpProblem<26, 4, 10> p26;
+  static QpProblem<8, 3, 0> p8;
+  static QpProblem<20, 4, 7> p20, bad;
   GenOptions opt;
   opt.min_active = 8;
-  const auto g26 = make_qp<26, 4, 10>(1100, opt);
-  const auto g8 = make_qp<8, 3, 0>(1101);
-  const auto g20 = make_qp<20, 4, 7>(1102, opt);
-  auto bad = g20.qp;
+  to_fixed(make_qp(26, 4, 10, 1100, opt).qp, p26);
+  to_fixed(make_qp(8, 3, 0, 1101).qp, p8);
+  to_fixed(make_qp(20, 4, 7, 1102, opt).qp, p20);
+  bad = p20;
   bad.xl[0] = 1;
   bad.xu[0] = -1;
   QpStatus st[6];
   int iters = 0;
   Eigen::internal::set_is_malloc_allowed(false);
-  st[0] = s26.solve(g26.qp).status;
+  st[0] = s26.solve(p26).status;
   const QpWorkingSet<26, 10> ws = s26.result().working_set;
-  st[1] = s26.solve(g26.qp, {}, &ws).status;
+  st[1] = s26.solve(p26, {}, &ws).status;
   iters = s26.result().iterations;
-  st[2] = s8.solve(g8.qp).status;
-  st[3] = s20.solve(g20.qp).status;
+  st[2] = s8.solve(p8).status;
+  st[3] = s20.solve(p20).status;
   st[4] = s20.solve(bad).status;
   QpSettings lim;
   lim.max_iterations = 1;
-  st[5] = s26.solve(g26.qp, lim).status;
+  st[5] = s26.solve(p26, lim).status;
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK(st[0] == QpStatus::kOptimal);
   CHECK(st[1] == QpStatus::kOptimal);

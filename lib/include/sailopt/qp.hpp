@@ -24,13 +24,23 @@
 // Published sign convention: H x + g + A'y_eq + C'y_ineq + y_bound = 0 with
 // y = -sigma*u, so y <= 0 at a lower bound, >= 0 at an upper bound.
 //
-// Order of work: input checks; Cholesky (kNonConvex if not positive
-// definite); equalities A x = b and fixed rows/bounds (cl == cu, xl == xu)
-// forced in and never dropped (dependent and consistent ones are skipped,
-// dependent inconsistent ones are kInfeasible); warm-start constraints forced
-// in, then those with a negative multiplier dropped until dual feasible; then
-// the Goldfarb-Idnani loop on the most violated constraint (by distance);
-// finally Newton refinement on the working set.
+// Order of work: input checks (NaN/inf -> kNumericalFailure, empty
+// intervals and all-zero rows excluding 0 -> kInfeasible); Cholesky
+// (kNonConvex if not positive definite); equalities A x = b and fixed
+// rows/bounds (cl == cu, xl == xu) forced in and never dropped (dependent
+// consistent ones are skipped, dependent inconsistent ones are kInfeasible);
+// warm-start constraints forced in, the working-set KKT system re-solved, and
+// negative multipliers dropped until dual feasible; then the Goldfarb-Idnani
+// loop on the most violated constraint (largest violation / row norm). A
+// violated constraint dependent on W with nothing to drop means kInfeasible,
+// but only after W's KKT system is re-solved and it is still violated, so
+// rounding drift is never mistaken for infeasibility. Finally Newton
+// refinement on W (kept only if it lowers the residual), signs restored, and
+// feasibility re-checked. Every loop is bounded by max_iterations.
+//
+// Cost per working-set change O(n^2) (+ O(n m) for the violation scan); no
+// heap; the workspace (J: n x n, R packed: n(n+1)/2, a dozen n-vectors and
+// the result) lives in the object, the call stack stays below ~1 KiB.
 #pragma once
 
 #include <array>
@@ -213,23 +223,25 @@ class QpSolver {
   double rhs(int id, int sigma) const { return sigma > 0 ? lower_of(id) : -upper_of(id); }
   // s = n'x - rhs (< 0: violated).
   double slack(int id, int sigma) const { return sigma * row_dot(id, x_) - rhs(id, sigma); }
-  // d = J' n for n = sigma*row(id).
+  // d = J' n for n = sigma*row(id): d_j = sigma * J(:,j)'row (columns of J
+  // are contiguous; no temporary copy of the row).
   void load_d(int id, int sigma) {
+    const double sg = sigma;
     if constexpr (kEq > 0) {
       if (id < kEq) {
-        d_.noalias() = J_.transpose() * qp_->A.row(id).transpose();
-        if (sigma < 0) d_ = -d_;
+        const auto row = qp_->A.row(id);
+        for (int j = 0; j < kVars; ++j) d_[j] = sg * J_.col(j).dot(row.transpose());
         return;
       }
     }
     if constexpr (kIneq > 0) {
       if (id < kRows) {
-        d_.noalias() = J_.transpose() * qp_->C.row(id - kEq).transpose();
-        if (sigma < 0) d_ = -d_;
+        const auto row = qp_->C.row(id - kEq);
+        for (int j = 0; j < kVars; ++j) d_[j] = sg * J_.col(j).dot(row.transpose());
         return;
       }
     }
-    d_ = double(sigma) * J_.row(id - kRows).transpose();
+    d_ = sg * J_.row(id - kRows).transpose();
   }
 
   double& rr(int i, int j) { return rpack_[static_cast<std::size_t>(j * (j + 1) / 2 + i)]; }
@@ -540,12 +552,20 @@ class QpSolver {
     }
     if (!added) return QpStatus::kOptimal;
     kkt_correct();
+    return restore_dual_feasibility(set_.multiplier_tol);
+  }
+
+  // Drop the most negative inequality multiplier (u_j |n_j| below -threshold
+  // times the largest |u_j| |n_j|, at least 1) and re-solve on the smaller
+  // working set, until none is left; then clamp the remaining ones to >= 0.
+  // Restores the invariant after forced adds or a refinement step.
+  QpStatus restore_dual_feasibility(double threshold) {
     for (;;) {
       double scale = 1.0;
       for (int j = 0; j < q_; ++j)
         scale = std::fmax(scale, std::fabs(u_[j]) * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])]);
       int k = -1;
-      double worst = -set_.multiplier_tol * scale;
+      double worst = -threshold * scale;
       for (int j = 0; j < q_; ++j) {
         if (!dropable(j)) continue;
         const double v = u_[j] * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])];
@@ -564,10 +584,22 @@ class QpSolver {
     return QpStatus::kOptimal;
   }
 
+  // Largest distance by which the working set's constraints miss equality.
+  double working_set_drift() const {
+    double m = 0.0;
+    for (int j = 0; j < q_; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      const int id = active_id_[jj];
+      m = std::fmax(m, std::fabs(slack(id, active_sigma_[jj])) / norm_[static_cast<std::size_t>(id)]);
+    }
+    return m;
+  }
+
   // Most violated free one-sided constraint by distance; false if none.
   bool most_violated(int& id_out, int& sigma_out) const {
     double best = tol_dist();
     id_out = -1;
+    sigma_out = 1;
     for (int id = kEq; id < kCons; ++id) {
       if (state_[static_cast<std::size_t>(id)] != kFree) continue;
       const double v = row_dot(id, x_);
@@ -591,12 +623,23 @@ class QpSolver {
   QpStatus dual_loop() {
     bool refined = false;
     for (;;) {
-      int id, sigma;
+      // Steps along z keep N_W'x = b_W only up to rounding (~eps*sqrt(cond H)
+      // per step); once the drift exceeds the tolerance, re-solve the
+      // working-set KKT system, or constraints dependent on W look violated.
+      if (working_set_drift() > tol_dist()) {
+        kkt_correct();
+        clamp_multipliers();
+      }
+      int id = -1, sigma = 1;
       if (!most_violated(id, sigma)) {
         if (refined || set_.refinement_steps <= 0) return QpStatus::kOptimal;
         refine();
         refined = true;
-        continue;  // re-check feasibility of the refined point
+        // Multipliers that were ~0 may come out slightly negative: clamp
+        // those, drop clearly negative ones, then re-check feasibility.
+        const QpStatus status = restore_dual_feasibility(set_.refinement_sign_tol);
+        if (status != QpStatus::kOptimal) return status;
+        continue;
       }
       refined = false;
       const QpStatus status = add_violated(id, sigma);
@@ -607,6 +650,7 @@ class QpSolver {
   QpStatus add_violated(int id, int sigma) {
     const double nrm_p = norm_[static_cast<std::size_t>(id)];
     double up = 0.0;  // multiplier of p, grown by partial steps
+    bool corrected = false;
     for (;;) {
       if (iterations_ >= max_iterations_) return QpStatus::kIterationLimit;
       load_d(id, sigma);
@@ -631,8 +675,17 @@ class QpSolver {
         }
       }
       if (dep) {
-        // n_p is in span(N_W): no primal move can reduce its violation.
-        if (k < 0) return QpStatus::kInfeasible;
+        // n_p is in span(N_W): no primal move can reduce its violation. With
+        // nothing to drop the problem is infeasible, unless the violation is
+        // only the rounding left in N_W'x = b_W: re-solve on W and look again.
+        if (k < 0) {
+          if (corrected) return QpStatus::kInfeasible;
+          kkt_correct();
+          clamp_multipliers();
+          corrected = true;
+          if (slack(id, sigma) >= -tol_dist() * nrm_p) return QpStatus::kOptimal;  // p holds: go on
+          continue;
+        }
         take_step(t1, false);
         up += t1;
         u_[k] = 0.0;
@@ -662,7 +715,7 @@ class QpSolver {
   }
 
   // Newton refinement on the final working set; keep a step only if the
-  // scaled KKT residual drops and no multiplier turns clearly negative.
+  // scaled KKT residual drops (signs are restored by the caller).
   void refine() {
     double m0 = kkt_measure();
     for (int it = 0; it < set_.refinement_steps; ++it) {
@@ -670,16 +723,12 @@ class QpSolver {
       x_save_ = x_;
       u_save_ = u_;
       kkt_correct();
-      bool bad_sign = false;
-      for (int j = 0; j < q_; ++j)
-        if (dropable(j) && u_[j] < -set_.multiplier_tol * (1.0 + std::fabs(u_save_[j]))) bad_sign = true;
       const double m1 = kkt_measure();
-      if (bad_sign || !(m1 < m0)) {
+      if (!(m1 < m0)) {
         x_ = x_save_;
         u_ = u_save_;
         return;
       }
-      clamp_multipliers();
       m0 = m1;
     }
   }

@@ -37,6 +37,11 @@ struct QpSettings {
   // Newton corrections on the final working set's KKT system (each kept only
   // if it reduces the residual): restore digits lost to the updates.
   int refinement_steps = 2;
+  // After refinement, multipliers of weakly active constraints (true value
+  // ~0) come out with rounding noise of either sign, up to ~cond * eps of the
+  // largest u_j |n_j|: those are clamped to 0; more negative ones are dropped
+  // from the working set and the method goes on.
+  double refinement_sign_tol = 1e-8;
 };
 
 }  // namespace sailopt

@@ -1,0 +1,155 @@
+// Benchmark of the dense QP (lib/include/sailopt/qp.hpp) on random problems
+// of the sizes the SQP uses: median solve time and iterations, cold and
+// warm-started. No pass/fail.
+//
+// Problems are built from chosen KKT data (x*, an active set, multipliers),
+// H = Q diag(lambda) Q' with cond(H) = 1e4. "warm" solves a perturbed copy
+// (g, b, row bounds moved by ~1e-3, as between SQP iterations) from the
+// working set of the unperturbed optimum; "cold" solves the same perturbed
+// copy from scratch.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "sailopt/qp.hpp"
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+template <int kVars, int kEq, int kIneq>
+void make_problem(std::mt19937& rng, sailopt::QpProblem<kVars, kEq, kIneq>& qp) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int n = kVars;
+  Eigen::MatrixXd M(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) M(i, j) = normal(rng);
+  Eigen::MatrixXd Q = M;  // random orthogonal: Gram-Schmidt, twice for orthogonality to eps
+  for (int j = 0; j < n; ++j) {
+    for (int pass = 0; pass < 2; ++pass)
+      for (int k = 0; k < j; ++k) Q.col(j) -= Q.col(k).dot(Q.col(j)) * Q.col(k);
+    Q.col(j).normalize();
+  }
+  Eigen::VectorXd lambda(n);
+  for (int i = 0; i < n; ++i) lambda[i] = std::pow(1e4, -double(i) / std::max(1, n - 1));
+  const Eigen::MatrixXd H = Q * lambda.asDiagonal() * Q.transpose();
+  qp.H = 0.5 * (H + H.transpose());
+  Eigen::VectorXd x(n);
+  for (int i = 0; i < n; ++i) x[i] = 2 * unit(rng) - 1;
+  Eigen::MatrixXd A(kEq, n), C(kIneq, n);
+  for (int i = 0; i < kEq; ++i)
+    for (int j = 0; j < n; ++j) A(i, j) = normal(rng);
+  for (int i = 0; i < kIneq; ++i)
+    for (int j = 0; j < n; ++j) C(i, j) = normal(rng);
+  Eigen::VectorXd ye(kEq), yi = Eigen::VectorXd::Zero(kIneq), yb = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < kEq; ++i) ye[i] = normal(rng);
+  // About a third of the rows and bounds active (at most n - kEq in all).
+  std::vector<int> order(static_cast<std::size_t>(kIneq + n));
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  const int n_active = std::min(n - kEq, (kIneq + n) / 3);
+  std::vector<char> active(order.size(), 0);
+  for (int k = 0; k < n_active; ++k) active[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = 1;
+  const Eigen::VectorXd cx = C * x;
+  auto sides = [&](int c, double v, double& lo, double& up, double& y) {
+    if (!active[static_cast<std::size_t>(c)]) {
+      lo = unit(rng) < 0.3 ? -kInf : v - 0.1 - unit(rng);
+      up = unit(rng) < 0.3 ? kInf : v + 0.1 + unit(rng);
+      return;
+    }
+    const double mag = 0.1 + unit(rng);
+    if (unit(rng) < 0.5) {
+      lo = v, up = v + 0.1 + unit(rng), y = -mag;
+    } else {
+      up = v, lo = v - 0.1 - unit(rng), y = mag;
+    }
+  };
+  for (int i = 0; i < kIneq; ++i) sides(i, cx[i], qp.cl[i], qp.cu[i], yi[i]);
+  for (int i = 0; i < n; ++i) sides(kIneq + i, x[i], qp.xl[i], qp.xu[i], yb[i]);
+  qp.A = A;
+  qp.C = C;
+  qp.b = A * x;
+  qp.g = -(H * x + A.transpose() * ye + C.transpose() * yi + yb);
+}
+
+template <int kVars, int kEq, int kIneq>
+void perturb(std::mt19937& rng, sailopt::QpProblem<kVars, kEq, kIneq>& qp) {
+  std::normal_distribution<double> normal(0.0, 1e-3);
+  for (int i = 0; i < kVars; ++i) qp.g[i] += normal(rng);
+  for (int i = 0; i < kEq; ++i) qp.b[i] += normal(rng);
+  for (int i = 0; i < kIneq; ++i) {
+    const double s = normal(rng);
+    qp.cl[i] += s;
+    qp.cu[i] += s;
+  }
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+template <int kVars, int kEq, int kIneq>
+void bench(int problems, int repeats) {
+  using Solver = sailopt::QpSolver<kVars, kEq, kIneq>;
+  static Solver solver;
+  static sailopt::QpProblem<kVars, kEq, kIneq> base, qp;
+  std::mt19937 rng(12345u + unsigned(kVars));
+  std::vector<double> t_cold, t_warm, it_cold, it_warm;
+  int failures = 0;
+  for (int p = 0; p < problems; ++p) {
+    make_problem(rng, base);
+    const auto& r0 = solver.solve(base);
+    if (r0.status != sailopt::QpStatus::kOptimal) ++failures;
+    const sailopt::QpWorkingSet<kVars, kIneq> ws = r0.working_set;
+    qp = base;
+    perturb(rng, qp);
+    std::vector<double> tc, tw;
+    for (int r = 0; r < repeats; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      const auto& rc = solver.solve(qp);
+      auto t1 = std::chrono::steady_clock::now();
+      tc.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      if (r == 0) {
+        it_cold.push_back(rc.iterations);
+        if (rc.status != sailopt::QpStatus::kOptimal) ++failures;
+      }
+      t0 = std::chrono::steady_clock::now();
+      const auto& rw = solver.solve(qp, {}, &ws);
+      t1 = std::chrono::steady_clock::now();
+      tw.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      if (r == 0) {
+        it_warm.push_back(rw.iterations);
+        if (rw.status != sailopt::QpStatus::kOptimal) ++failures;
+      }
+    }
+    t_cold.push_back(median(tc));
+    t_warm.push_back(median(tw));
+  }
+  auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); };
+  std::printf("| <%2d,%d,%2d> | %8.2f | %6.1f | %8.2f | %6.1f | %7zu | %d |\n", kVars, kEq, kIneq, median(t_cold),
+              mean(it_cold), median(t_warm), mean(it_warm), sizeof(Solver), failures);
+}
+
+}  // namespace
+
+int main() {
+  const int problems = 50, repeats = 200;
+  std::printf("QP benchmark: %d random problems per size, median over %d repeats each, then over problems\n",
+              problems, repeats);
+  std::printf("| size       | cold us  | iters  | warm us  | iters  | sizeof  | non-optimal |\n");
+  std::printf("|------------|----------|--------|----------|--------|---------|-------------|\n");
+  bench<8, 3, 0>(problems, repeats);
+  bench<20, 4, 7>(problems, repeats);
+  bench<26, 4, 10>(problems, repeats);
+  return 0;
+}
