@@ -63,10 +63,14 @@ struct SqpSettings {
   double armijo = 1e-4;                // sufficient decrease of the l1 merit function
   double backtrack = 0.5;              // step length reduction per rejected trial
   double min_step = 1e-10;             // smaller step lengths end in kLineSearchFailure
-  double regularisation_start = 1e-8;  // first multiple of I added to a non-convex QP Hessian, relative to 1 + |H|max
+  // Convexification of a QP Hessian that is not positive definite (sqp.hpp,
+  // solve_qp): the first rho of rho |a'd - b|^2 and delta of delta I, relative
+  // to (1 + |H|max) / (1 + max |a|^2) and to 1 + |H|max; the growth per
+  // failed attempt; and the relative size beyond which it is kQpFailure.
+  double regularisation_start = 1e-8;
   double regularisation_growth = 10.0;
-  double regularisation_max = 1e4;     // beyond this (relative) the QP is given up: kQpFailure
-  double elastic_weight = 10.0;        // elastic QP: weight on xi, times the penalty and the l1 violation
+  double regularisation_max = 1e4;
+  double elastic_weight = 10.0;        // elastic QP: weight on xi, times the weighted plus the plain l1 violation
   double infeasible_xi = 1.0 - 1e-7;   // elastic relaxation this close to 1: no linearised progress
   bool second_order_correction = true;
   QpSettings qp{};

@@ -2,13 +2,14 @@
 //
 // Each iteration solves a convex QP subproblem built by a Subproblem type
 // (DenseSubproblem for any dense NLP, CondensedSubproblem for the shooting
-// OCPs), then takes a backtracking line search on the l1 exact penalty
-// merit function f + rho (|c_E|_1 + inequality violation), with a
+// OCPs), then takes a backtracking line search on the l1 merit function
+// f + sum_i w_i |violation_i| with Powell's per-constraint weights, with a
 // second-order correction when a full step is rejected (Maratos effect).
 // An infeasible linearisation falls back to the elastic QP (every linearised
 // constraint relaxed by 1 - xi, xi penalised); when even that cannot reduce
-// the violation the point is reported locally infeasible.
-// Bounds are kept satisfied by every iterate.
+// the violation the point is reported locally infeasible. Bounds hold at
+// every iterate. Termination: the KKT residuals of SqpSettings, in the
+// infinity norm, unscaled (the paper's problems are O(1..10) in every unit).
 #pragma once
 
 #include <Eigen/Core>
