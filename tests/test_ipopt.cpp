@@ -124,11 +124,17 @@ TEST_CASE("ipopt: close-hauled from appendix A reaches the paper's (37)-(39)") {
   std::cout << "ipopt close-hauled: " << out.iterations << " iterations, vmg " << ocp.vmg(out.x)
             << " m/s, v = (" << vx << ", " << vy << ") m/s, alpha " << alpha << " deg, gamma "
             << gamma << " deg\n";
+  // The NLP is symmetric under reflection about the wind axis (y -> -y,
+  // gamma -> -gamma, alpha -> -alpha: (2), (11)-(19) and (14) are odd), so
+  // the mirror image of (37)-(39) is an optimum with the same vmg; which of
+  // the two Ipopt reaches depends on rounding along its path. The paper
+  // reports the branch with v_y > 0: compare in that orientation.
+  const double side = vy > 0 ? 1.0 : -1.0;
   // The paper prints 4 decimals: each within half a unit of the last (erratum E1).
-  CHECK(std::abs(vx - 4.6432) <= 5e-5);     // (37)
-  CHECK(std::abs(vy - 3.8115) <= 5e-5);
-  CHECK(std::abs(alpha - 9.6073) <= 5e-5);  // (38), degrees
-  CHECK(std::abs(gamma + 0.3922) <= 5e-5);  // (39), degrees
+  CHECK(std::abs(vx - 4.6432) <= 5e-5);             // (37)
+  CHECK(std::abs(side * vy - 3.8115) <= 5e-5);
+  CHECK(std::abs(side * alpha - 9.6073) <= 5e-5);   // (38), degrees
+  CHECK(std::abs(side * gamma + 0.3922) <= 5e-5);   // (39), degrees
   CHECK(ocp.vmg(out.x) == vx);
 }
 

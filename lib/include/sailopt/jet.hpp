@@ -4,27 +4,38 @@
 // to kDim seeded inputs; Jet<kDim, false> only the value and gradient. Every
 // operation applies the chain rule exactly, so the derivatives of the RK4
 // step map are exact up to rounding (no finite differences). No heap: the
-// derivative parts are fixed-size Eigen matrices.
+// derivative parts are fixed-size arrays.
+//
+// The Hessian is symmetric, so only its upper triangle is stored, packed row
+// by row: (0,0) (0,1) .. (0,kDim-1) (1,1) .. (kDim-1,kDim-1), kDim(kDim+1)/2
+// entries (15 instead of 25 for kDim = 5). The operations are plain loops over
+// that storage: no expression temporaries, and the packed order is walked
+// with one running index.
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
+#include <type_traits>
 
 namespace sailopt {
 
 template <int kDim, bool kSecondOrder>
 struct Jet {
   static_assert(kDim > 0, "a jet needs at least one seeded input");
-  static constexpr int kHess = kSecondOrder ? kDim : 0;
+  static constexpr int kPacked = kSecondOrder ? kDim * (kDim + 1) / 2 : 0;
   using Gradient = Eigen::Matrix<double, kDim, 1>;
-  using Hessian = Eigen::Matrix<double, kHess, kHess>;
 
-  double v = 0.0;
-  Gradient g = Gradient::Zero();
-  Hessian h = Hessian::Zero();
+  double v;
+  Gradient g;
+  [[no_unique_address]] std::array<double, kPacked> hp;  // packed upper triangle of the Hessian
 
-  Jet() = default;
-  Jet(double value) : v(value) {}  // NOLINT: constants promote implicitly
+  Jet() : Jet(0.0) {}
+  Jet(double value) : v(value), g(Gradient::Zero()), hp{} {}  // NOLINT: constants promote implicitly
+  // For the operations below, which write every derivative entry: leaves
+  // them unset rather than zeroing them first.
+  struct Unset {};
+  Jet(double value, Unset) : v(value) {}
 
   // The i-th seeded input with value `value`.
   static Jet variable(double value, int i) {
@@ -32,46 +43,91 @@ struct Jet {
     x.g[i] = 1.0;
     return x;
   }
+
+  // Hessian entry (a, b), either triangle.
+  double h(int a, int b) const
+    requires kSecondOrder
+  {
+    if (a > b) return h(b, a);
+    return hp[a * kDim - a * (a - 1) / 2 + (b - a)];
+  }
 };
 
-// f(a) for a scalar function f with first and second derivatives d1, d2 at a.v.
+// f(a) for a scalar function f with first and second derivatives d1, d2 at a.v:
+// grad = d1 grad a, Hess = d1 Hess a + d2 grad a grad a'.
 template <int kDim, bool kSo>
 Jet<kDim, kSo> chain(const Jet<kDim, kSo>& a, double f, double d1, double d2) {
-  Jet<kDim, kSo> r(f);
-  r.g = d1 * a.g;
-  if constexpr (kSo) r.h = d1 * a.h + d2 * a.g * a.g.transpose();
+  double ag[kDim];
+  for (int i = 0; i < kDim; ++i) ag[i] = a.g[i];
+  Jet<kDim, kSo> r(f, typename Jet<kDim, kSo>::Unset{});
+  if constexpr (kSo) {
+    int k = 0;
+    for (int i = 0; i < kDim; ++i) {
+      const double d2gi = d2 * ag[i];
+      for (int j = i; j < kDim; ++j, ++k) r.hp[k] = d1 * a.hp[k] + d2gi * ag[j];
+    }
+  }
+  for (int i = 0; i < kDim; ++i) r.g[i] = d1 * ag[i];
   return r;
 }
 
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator+(const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
-  Jet<kDim, kSo> r(a.v + b.v);
-  r.g = a.g + b.g;
-  if constexpr (kSo) r.h = a.h + b.h;
+  Jet<kDim, kSo> r(a.v + b.v, typename Jet<kDim, kSo>::Unset{});
+  for (int i = 0; i < kDim; ++i) r.g[i] = a.g[i] + b.g[i];
+  for (int k = 0; k < r.kPacked; ++k) r.hp[k] = a.hp[k] + b.hp[k];
   return r;
 }
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator-(const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
-  Jet<kDim, kSo> r(a.v - b.v);
-  r.g = a.g - b.g;
-  if constexpr (kSo) r.h = a.h - b.h;
+  Jet<kDim, kSo> r(a.v - b.v, typename Jet<kDim, kSo>::Unset{});
+  for (int i = 0; i < kDim; ++i) r.g[i] = a.g[i] - b.g[i];
+  for (int k = 0; k < r.kPacked; ++k) r.hp[k] = a.hp[k] - b.hp[k];
   return r;
 }
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator-(const Jet<kDim, kSo>& a) {
-  Jet<kDim, kSo> r(-a.v);
-  r.g = -a.g;
-  if constexpr (kSo) r.h = -a.h;
+  Jet<kDim, kSo> r(-a.v, typename Jet<kDim, kSo>::Unset{});
+  for (int i = 0; i < kDim; ++i) r.g[i] = -a.g[i];
+  for (int k = 0; k < r.kPacked; ++k) r.hp[k] = -a.hp[k];
   return r;
 }
+// Product rule: grad = a grad b + b grad a, Hess = a Hess b + b Hess a + ga gb' + gb ga'.
+// The inputs are read into locals first: the result may not alias them, but
+// the compiler cannot know, and would reload them after every store.
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator*(const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
-  Jet<kDim, kSo> r(a.v * b.v);
-  r.g = a.v * b.g + b.v * a.g;
-  if constexpr (kSo) {
-    const auto outer = (a.g * b.g.transpose()).eval();
-    r.h = a.v * b.h + b.v * a.h + outer + outer.transpose();
+  const double av = a.v, bv = b.v;
+  double ag[kDim], bg[kDim];
+  for (int i = 0; i < kDim; ++i) {
+    ag[i] = a.g[i];
+    bg[i] = b.g[i];
   }
+  Jet<kDim, kSo> r(av * bv, typename Jet<kDim, kSo>::Unset{});
+  if constexpr (kSo) {
+    int k = 0;
+    for (int i = 0; i < kDim; ++i) {
+      for (int j = i; j < kDim; ++j, ++k) r.hp[k] = av * b.hp[k] + bv * a.hp[k] + (ag[i] * bg[j] + ag[j] * bg[i]);
+    }
+  }
+  for (int i = 0; i < kDim; ++i) r.g[i] = av * bg[i] + bv * ag[i];
+  return r;
+}
+// a^2, cheaper than a * a: grad = 2 a grad a, Hess = 2 a Hess a + 2 ga ga'.
+template <int kDim, bool kSo>
+Jet<kDim, kSo> square(const Jet<kDim, kSo>& a) {
+  const double av = a.v, twice = 2.0 * av;
+  double ag[kDim];
+  for (int i = 0; i < kDim; ++i) ag[i] = a.g[i];
+  Jet<kDim, kSo> r(av * av, typename Jet<kDim, kSo>::Unset{});
+  if constexpr (kSo) {
+    int k = 0;
+    for (int i = 0; i < kDim; ++i) {
+      const double gi = 2.0 * ag[i];
+      for (int j = i; j < kDim; ++j, ++k) r.hp[k] = twice * a.hp[k] + gi * ag[j];
+    }
+  }
+  for (int i = 0; i < kDim; ++i) r.g[i] = twice * ag[i];
   return r;
 }
 template <int kDim, bool kSo>
@@ -80,12 +136,42 @@ Jet<kDim, kSo> operator/(const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
   return a * chain(b, inv, -inv * inv, 2.0 * inv * inv * inv);
 }
 
+// In place, without a temporary jet.
+template <int kDim, bool kSo>
+Jet<kDim, kSo>& operator+=(Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
+  a.v += b.v;
+  for (int i = 0; i < kDim; ++i) a.g[i] += b.g[i];
+  for (int k = 0; k < a.kPacked; ++k) a.hp[k] += b.hp[k];
+  return a;
+}
+template <int kDim, bool kSo>
+Jet<kDim, kSo>& operator-=(Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
+  a.v -= b.v;
+  for (int i = 0; i < kDim; ++i) a.g[i] -= b.g[i];
+  for (int k = 0; k < a.kPacked; ++k) a.hp[k] -= b.hp[k];
+  return a;
+}
+// y += s x.
+template <int kDim, bool kSo>
+void add_scaled(Jet<kDim, kSo>& y, double s, const Jet<kDim, kSo>& x) {
+  y.v += s * x.v;
+  for (int i = 0; i < kDim; ++i) y.g[i] += s * x.g[i];
+  for (int k = 0; k < y.kPacked; ++k) y.hp[k] += s * x.hp[k];
+}
+template <int kDim, bool kSo>
+Jet<kDim, kSo>& operator*=(Jet<kDim, kSo>& a, double s) {
+  a.v *= s;
+  for (int i = 0; i < kDim; ++i) a.g[i] *= s;
+  for (int k = 0; k < a.kPacked; ++k) a.hp[k] *= s;
+  return a;
+}
+
 // Mixed jet-constant arithmetic, cheaper than promoting the constant.
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator*(double s, const Jet<kDim, kSo>& a) {
-  Jet<kDim, kSo> r(s * a.v);
-  r.g = s * a.g;
-  if constexpr (kSo) r.h = s * a.h;
+  Jet<kDim, kSo> r(s * a.v, typename Jet<kDim, kSo>::Unset{});
+  for (int i = 0; i < kDim; ++i) r.g[i] = s * a.g[i];
+  for (int k = 0; k < r.kPacked; ++k) r.hp[k] = s * a.hp[k];
   return r;
 }
 template <int kDim, bool kSo>
@@ -101,17 +187,33 @@ Jet<kDim, kSo> operator+(double s, const Jet<kDim, kSo>& a) { return a + s; }
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator-(const Jet<kDim, kSo>& a, double s) { return a + (-s); }
 template <int kDim, bool kSo>
-Jet<kDim, kSo> operator-(double s, const Jet<kDim, kSo>& a) { return (-a) + s; }
+Jet<kDim, kSo> operator-(double s, const Jet<kDim, kSo>& a) {
+  Jet<kDim, kSo> r(s - a.v, typename Jet<kDim, kSo>::Unset{});
+  for (int i = 0; i < kDim; ++i) r.g[i] = -a.g[i];
+  for (int k = 0; k < r.kPacked; ++k) r.hp[k] = -a.hp[k];
+  return r;
+}
 
 template <int kDim, bool kSo>
 Jet<kDim, kSo> sqrt(const Jet<kDim, kSo>& a) {
   const double r = std::sqrt(a.v);
   return chain(a, r, 0.5 / r, -0.25 / (r * a.v));
 }
+
+// Whether T is a jet: model code uses it to apply the chain rule once to a
+// whole scalar function of one argument instead of operation by operation.
+template <typename T>
+inline constexpr bool kIsJet = false;
 template <int kDim, bool kSo>
-Jet<kDim, kSo> exp(const Jet<kDim, kSo>& a) {
-  const double e = std::exp(a.v);
-  return chain(a, e, e, e);
+inline constexpr bool kIsJet<Jet<kDim, kSo>> = true;
+
+// The same for plain scalars, so that model code can call them for any T.
+inline double square(double x) { return x * x; }
+inline float square(float x) { return x * x; }
+template <typename T>
+  requires std::is_floating_point_v<T>
+void add_scaled(T& y, double s, T x) {
+  y += s * x;
 }
 
 // The value of a plain scalar or of a jet, for tests on the value alone.

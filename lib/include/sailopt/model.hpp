@@ -47,18 +47,35 @@ T lift_coefficient_linear(const T& phi) {
 }
 
 // (14): (13) with the stall terms; the exponent is in degrees (SPEC.md, units).
+// For a jet the chain rule is applied once to the whole function,
+//   C' = 2 pi 10/12 - k (e+ + e-),  C'' = k^2 (e- - e+),
+// with k = 360/(2 pi), e+ = exp(k (phi - phi_t)), e- = exp(k (-phi - phi_t)),
+// and the value computed exactly as for a plain scalar.
 template <typename T>
 T lift_coefficient(const T& phi, const ModelParams& p) {
   using std::exp;
   constexpr double kPerDegree = 360.0 / (2.0 * std::numbers::pi);
-  return lift_coefficient_linear(phi) - exp((phi - p.lift_threshold) * kPerDegree) +
-         exp((-phi - p.lift_threshold) * kPerDegree);
+  if constexpr (kIsJet<T>) {
+    const double up = exp((phi.v - p.lift_threshold) * kPerDegree);
+    const double down = exp((-phi.v - p.lift_threshold) * kPerDegree);
+    return chain(phi, lift_coefficient_linear(phi.v) - up + down,
+                 lift_coefficient_linear(1.0) - kPerDegree * (up + down),
+                 kPerDegree * kPerDegree * (down - up));
+  } else {
+    return lift_coefficient_linear(phi) - exp((phi - p.lift_threshold) * kPerDegree) +
+           exp((-phi - p.lift_threshold) * kPerDegree);
+  }
 }
 
-// (20): drag coefficient from the lift coefficient.
+// (20): drag coefficient from the lift coefficient (for a jet, one chain rule).
 template <typename T>
 T drag_coefficient(const T& lift) {
-  return 0.01 + lift * lift * (1.0 / (10.0 * std::numbers::pi));
+  constexpr double kFactor = 1.0 / (10.0 * std::numbers::pi);
+  if constexpr (kIsJet<T>) {
+    return chain(lift, 0.01 + lift.v * lift.v * kFactor, 2.0 * kFactor * lift.v, 2.0 * kFactor);
+  } else {
+    return 0.01 + lift * lift * kFactor;
+  }
 }
 
 template <typename T>
@@ -80,76 +97,135 @@ inline bool finite(double x) { return std::isfinite(x); }
 inline bool finite(float x) { return std::isfinite(x); }
 template <int kDim, bool kSo>
 bool finite(const Jet<kDim, kSo>& x) { return std::isfinite(x.v); }
+
+// 1/2 rho |s|^2 C A e with e = (rotated) s/|s| is (1/2 rho A C |s|) (rotated s),
+// likewise for v: the four bracketed scalars, and s = w - v (2).
+template <typename T>
+struct ForceFactors {
+  T sx, sy;
+  T sail_lift, sail_drag, keel_lift, keel_drag;
+};
+
+template <typename T>
+[[nodiscard]] ModelStatus force_factors(const State<T>& x, const Control<T>& u,
+                                        const ModelParams& p, ForceFactors<T>& f) {
+  using std::sqrt;
+  const T& gamma = x[kGamma];
+  const T& alpha = u[kAlpha];
+  const T& vx = x[kVx];
+  const T& vy = x[kVy];
+  for (const T* t : {&gamma, &alpha, &vx, &vy}) {
+    if (!finite(*t)) return ModelStatus::kNonFinite;
+  }
+  f.sx = p.wind_x - vx;
+  f.sy = p.wind_y - vy;
+  // The scopes end each jet's life early, so that its stack slot is reused.
+  T air, water;
+  {
+    T v_sq = square(vx);
+    v_sq += square(vy);
+    T s_sq = square(f.sx);
+    s_sq += square(f.sy);
+    if (!(value_of(v_sq) >= p.min_boat_speed * p.min_boat_speed)) return ModelStatus::kZeroBoatSpeed;
+    if (!(value_of(s_sq) >= p.min_apparent_wind * p.min_apparent_wind)) {
+      return ModelStatus::kZeroApparentWind;
+    }
+    air = (0.5 * p.rho_air * p.sail_area) * sqrt(s_sq);
+    water = (0.5 * p.rho_water * p.lateral_area) * sqrt(v_sq);
+  }
+  {
+    const T cl = lift_coefficient(alpha, p);
+    f.sail_lift = air * cl;
+    f.sail_drag = air * drag_coefficient(cl);
+  }
+  {
+    const T cl = lift_coefficient(gamma, p);
+    f.keel_lift = water * cl;
+    f.keel_drag = water * drag_coefficient(cl);
+  }
+  return ModelStatus::kOk;
+}
 }  // namespace detail
 
 template <typename T>
 [[nodiscard]] ModelStatus forces(const State<T>& x, const Control<T>& u, const ModelParams& p,
                                  Forces<T>& f) {
-  using std::sqrt;
-  const T& gamma = x[kGamma];
-  const T& alpha = u[kAlpha];
-  const T vx = x[kVx], vy = x[kVy];
-  const T sx = p.wind_x - vx, sy = p.wind_y - vy;  // (2): s = w - v
-  const T v_sq = vx * vx + vy * vy;
-  const T s_sq = sx * sx + sy * sy;
-  for (const T* t : {&gamma, &alpha, &vx, &vy}) {
-    if (!detail::finite(*t)) return ModelStatus::kNonFinite;
-  }
-  if (!(value_of(v_sq) >= p.min_boat_speed * p.min_boat_speed)) return ModelStatus::kZeroBoatSpeed;
-  if (!(value_of(s_sq) >= p.min_apparent_wind * p.min_apparent_wind)) {
-    return ModelStatus::kZeroApparentWind;
-  }
-  // 1/2 rho |s|^2 C A e with e = (rotated) s/|s| is 1/2 rho A C |s| (rotated s).
-  const T speed = sqrt(v_sq), wind = sqrt(s_sq);
-  const T cl_sail = lift_coefficient(alpha, p), cl_keel = lift_coefficient(gamma, p);
-  const T air = (0.5 * p.rho_air * p.sail_area) * wind;
-  const T water = (0.5 * p.rho_water * p.lateral_area) * speed;
-  const T sail_lift = air * cl_sail, sail_drag = air * drag_coefficient(cl_sail);
-  const T keel_lift = water * cl_keel, keel_drag = water * drag_coefficient(cl_keel);
-  f.sail_lift = {sail_lift * sy, -(sail_lift * sx)};  // (11): [0 1; -1 0] s
-  f.sail_drag = {sail_drag * sx, sail_drag * sy};     // (18), E1: +s
-  f.water_lift = {-(keel_lift * vy), keel_lift * vx}; // (12): [0 -1; 1 0] v
-  f.water_drag = {-(keel_drag * vx), -(keel_drag * vy)};  // (19): -v
+  detail::ForceFactors<T> a;
+  if (const ModelStatus s = detail::force_factors(x, u, p, a); s != ModelStatus::kOk) return s;
+  const T& vx = x[kVx];
+  const T& vy = x[kVy];
+  f.sail_lift = {a.sail_lift * a.sy, -(a.sail_lift * a.sx)};  // (11): [0 1; -1 0] s
+  f.sail_drag = {a.sail_drag * a.sx, a.sail_drag * a.sy};     // (18), E1: +s
+  f.water_lift = {-(a.keel_lift * vy), a.keel_lift * vx};     // (12): [0 -1; 1 0] v
+  f.water_drag = {-(a.keel_drag * vx), -(a.keel_drag * vy)};  // (19): -v
   return ModelStatus::kOk;
 }
 
-// (4)-(7): time derivative of the state.
+// (4)-(7): time derivative of the state (xdot must not alias x).
 template <typename T>
 [[nodiscard]] ModelStatus dynamics(const State<T>& x, const Control<T>& u, const ModelParams& p,
                                    State<T>& xdot) {
-  Forces<T> f;
-  if (const ModelStatus s = forces(x, u, p, f); s != ModelStatus::kOk) return s;
+  {
+    detail::ForceFactors<T> a;
+    if (const ModelStatus s = detail::force_factors(x, u, p, a); s != ModelStatus::kOk) return s;
+    // (7), (8): the forces of forces() summed in the same order, without
+    // forming the eight components.
+    const T& vx = x[kVx];
+    const T& vy = x[kVy];
+    // Accumulated in place: one temporary product at a time.
+    const double inv_mass = 1.0 / p.mass;
+    T& ax = xdot[kVx];
+    ax = a.sail_lift * a.sy;
+    ax += a.sail_drag * a.sx;
+    ax -= a.keel_lift * vy;
+    ax -= a.keel_drag * vx;
+    ax *= inv_mass;
+    T& ay = xdot[kVy];
+    ay = a.sail_drag * a.sy;
+    ay -= a.sail_lift * a.sx;
+    ay += a.keel_lift * vx;
+    ay -= a.keel_drag * vy;
+    ay *= inv_mass;
+  }
   if (!detail::finite(u[kOmega])) return ModelStatus::kNonFinite;
-  const double inv_mass = 1.0 / p.mass;
   xdot[kGamma] = u[kOmega];  // (5)
   xdot[kPx] = x[kVx];        // (4)
   xdot[kPy] = x[kVy];
-  xdot[kVx] = (f.sail_lift.x + f.sail_drag.x + f.water_lift.x + f.water_drag.x) * inv_mass;  // (7), (8)
-  xdot[kVy] = (f.sail_lift.y + f.sail_drag.y + f.water_lift.y + f.water_drag.y) * inv_mass;
   for (const T& d : xdot) {
     if (!detail::finite(d)) return ModelStatus::kNonFinite;
   }
   return ModelStatus::kOk;
 }
 
-// One classical RK4 step of length dt with the control held constant.
+// One classical RK4 step of length dt with the control held constant,
+// x_next = x + dt/6 (k1 + 2 k2 + 2 k3 + k4). The weighted sum of the stage
+// derivatives is accumulated in x_next as they come, so only one stage and
+// one derivative are live, and updated in place (no temporary jets); x_next
+// must not alias x.
 template <typename T>
 [[nodiscard]] ModelStatus rk4_step(const State<T>& x, const Control<T>& u, double dt,
                                    const ModelParams& p, State<T>& x_next) {
-  State<T> k1, k2, k3, k4, stage;
-  const auto axpy = [&](const State<T>& k, double h) {
-    for (int i = 0; i < kStateDim; ++i) stage[i] = x[i] + h * k[i];
+  State<T> stage, k;
+  const auto next_stage = [&](double h, const State<T>& slope) {  // stage = x + h slope
+    for (int i = 0; i < kStateDim; ++i) {
+      stage[i] = x[i];
+      add_scaled(stage[i], h, slope[i]);
+    }
   };
-  ModelStatus s = dynamics(x, u, p, k1);
+  ModelStatus s = dynamics(x, u, p, x_next);  // k1
   if (s != ModelStatus::kOk) return s;
-  axpy(k1, 0.5 * dt);
-  if (s = dynamics(stage, u, p, k2); s != ModelStatus::kOk) return s;
-  axpy(k2, 0.5 * dt);
-  if (s = dynamics(stage, u, p, k3); s != ModelStatus::kOk) return s;
-  axpy(k3, dt);
-  if (s = dynamics(stage, u, p, k4); s != ModelStatus::kOk) return s;
+  next_stage(0.5 * dt, x_next);
+  if (s = dynamics(stage, u, p, k); s != ModelStatus::kOk) return s;  // k2
+  for (int i = 0; i < kStateDim; ++i) add_scaled(x_next[i], 2.0, k[i]);
+  next_stage(0.5 * dt, k);
+  if (s = dynamics(stage, u, p, k); s != ModelStatus::kOk) return s;  // k3
+  for (int i = 0; i < kStateDim; ++i) add_scaled(x_next[i], 2.0, k[i]);
+  next_stage(dt, k);
+  if (s = dynamics(stage, u, p, k); s != ModelStatus::kOk) return s;  // k4
   for (int i = 0; i < kStateDim; ++i) {
-    x_next[i] = x[i] + (dt / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    x_next[i] += k[i];
+    x_next[i] *= dt / 6.0;
+    x_next[i] += x[i];
   }
   return ModelStatus::kOk;
 }

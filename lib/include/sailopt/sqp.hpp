@@ -298,7 +298,9 @@ class Sqp {
     if (delta != 0.0) qp_.H.diagonal().array() += delta;
     if (rho == 0.0) return;
     if constexpr (kQpEq > 0) {
-      qp_.H.noalias() += rho * (qp_.A.transpose() * qp_.A);
+      // lazyProduct: coefficient-wise, never Eigen's blocked GEMM, whose
+      // generic path references the heap (and fails the firmware's link).
+      qp_.H.noalias() += rho * qp_.A.transpose().lazyProduct(qp_.A);
       qp_.g.noalias() -= rho * (qp_.A.transpose() * qp_.b);
     }
     if constexpr (kQpIneq > 0) {
@@ -306,7 +308,7 @@ class Sqp {
         if (working_set_.rows[i] == 0) continue;
         const double target = working_set_.rows[i] < 0 ? qp_.cl[i] : qp_.cu[i];
         if (!std::isfinite(target)) continue;
-        qp_.H.noalias() += rho * (qp_.C.row(i).transpose() * qp_.C.row(i));
+        qp_.H.noalias() += rho * qp_.C.row(i).transpose().lazyProduct(qp_.C.row(i));
         qp_.g.noalias() -= (rho * target) * qp_.C.row(i).transpose();
       }
     }

@@ -58,9 +58,16 @@ template <bool kHessian>
     for (int a = 0; a < 5; ++a) out.jacobian(k, detail::kSeeded[a]) += next[k].g[a];
     if constexpr (kHessian) {
       for (int a = 0; a < 5; ++a) {
-        for (int b = 0; b < 5; ++b) {
+        for (int b = a; b < 5; ++b) {
           out.hessian(detail::kSeeded[a], detail::kSeeded[b]) += weights[k] * next[k].h(a, b);
         }
+      }
+    }
+  }
+  if constexpr (kHessian) {  // the lower triangle by symmetry
+    for (int a = 0; a < 5; ++a) {
+      for (int b = a + 1; b < 5; ++b) {
+        out.hessian(detail::kSeeded[b], detail::kSeeded[a]) = out.hessian(detail::kSeeded[a], detail::kSeeded[b]);
       }
     }
   }
