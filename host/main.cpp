@@ -145,7 +145,7 @@ int command_crosscheck(const std::string& only) {
     const double objective_gap = std::abs(sqp.report.objective - ipopt.report.objective);
     const char* verdict = gap <= kSameSolution ? "the same local optimum"
                           : objective_gap <= 1e-8 * (1.0 + std::abs(sqp.report.objective))
-                              ? "the same objective at different points: a non-isolated minimum"
+                              ? "the same objective at a different point: another optimum of equal value"
                               : "different local optima (both checked as KKT points)";
     std::printf("  |x_sqp - x_ipopt|inf = %.2e, |f_sqp - f_ipopt| = %.2e: %s\n", gap, objective_gap, verdict);
     std::printf("  ipopt started at sqp's solution moves %.2e; sqp started at ipopt's moves %.2e\n",

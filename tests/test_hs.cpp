@@ -10,7 +10,7 @@
 
 using namespace sailopt;
 
-TEMPLATE_TEST_CASE("sqp: solves the HS problems to their published optima", "", hs::Hs006, hs::Hs007,
+TEMPLATE_TEST_CASE("sqp: solves the HS problems to their published optima, as Ipopt does", "", hs::Hs006, hs::Hs007,
                    hs::Hs039, hs::Hs040, hs::Hs043, hs::Hs046, hs::Hs071, hs::Hs076, hs::Hs100) {
   using P = TestType;
   P p;
@@ -28,20 +28,9 @@ TEMPLATE_TEST_CASE("sqp: solves the HS problems to their published optima", "", 
   CHECK(k.stationarity <= 1e-8);
   CHECK(k.feasibility <= 1e-9);
   CHECK(k.complementarity <= 1e-9);
-}
-
-TEMPLATE_TEST_CASE("crosscheck: SQP and Ipopt reach the same HS optimum", "", hs::Hs006, hs::Hs007,
-                   hs::Hs039, hs::Hs040, hs::Hs043, hs::Hs046, hs::Hs071, hs::Hs076, hs::Hs100) {
-  using P = TestType;
-  P p;
-  typename P::Vector x0;
-  REQUIRE(p.initial_guess(x0));
-  Sqp<P, DenseSubproblem<P>> sqp;
-  const auto& r = sqp.solve(p, x0);
+  // Ipopt on the same object: both at KKT tolerances 1e-8..1e-10 of the same
+  // local optimum, so the objective values agree far inside 1e-8 relative.
   const auto ipopt = solve_with_ipopt(p, x0);
-  REQUIRE(r.solved());
   REQUIRE(ipopt.success);
-  // Both at KKT tolerances 1e-8..1e-10 of the same local optimum: objective
-  // values agree far inside 1e-8 relative.
   CHECK(std::abs(r.objective - ipopt.objective) <= 1e-8 * std::max(1.0, std::abs(r.objective)));
 }
