@@ -186,9 +186,8 @@ class CondensedSubproblem {
   }
 
   // Expand the QP solution to the full-space step and multipliers.
-  void recover(const Vector& x, const ConVector& c, const QpOut& r, Vector& d, ConVector& y,
+  void recover(const ConVector& c, const QpOut& r, Vector& d, ConVector& y,
                Vector& y_bound, double& xi) const {
-    (void)x;
     xi = r.x[kXi];
     d.setZero();
     y_bound.setZero();

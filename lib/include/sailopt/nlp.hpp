@@ -89,7 +89,7 @@ class DenseSubproblem {
     qp.xu[kVars] = elastic_weight > 0 ? 1.0 : 0.0;
   }
 
-  void recover(const Vector&, const ConVector&, const QpOut& r, Vector& d, ConVector& y,
+  void recover(const ConVector&, const QpOut& r, Vector& d, ConVector& y,
                Vector& y_bound, double& xi) const {
     d = r.x.template head<kVars>();
     xi = r.x[kVars];

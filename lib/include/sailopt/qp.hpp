@@ -418,7 +418,7 @@ class QpSolver {
   void drop_active(int k) {
     state_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(k)])] = kFree;
     for (int j = k; j < q_ - 1; ++j) {
-      // new column j <- old column j+1 (rows 0..j+1) with earlier rotations.
+      // column j takes old column j+1 (rows 0..j+1) with earlier rotations.
       for (int i = 0; i <= j + 1; ++i) col_[i] = rr(i, j + 1);
       for (int m = k; m < j; ++m) {
         const double a = col_[m], b = col_[m + 1];

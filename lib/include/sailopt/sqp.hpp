@@ -287,7 +287,7 @@ class Sqp {
         return out.status;
       }
       working_set_ = out.working_set;
-      sub_.recover(x, c, out, d, y, y_bound, xi);
+      sub_.recover(c, out, d, y, y_bound, xi);
       return QpStatus::kOptimal;
     }
   }
