@@ -58,7 +58,8 @@ bool run(const Scenario& s) {
       .number("complementarity", out.kkt.complementarity)
       .end()
       .integer("instructions", static_cast<std::int64_t>(instructions))
-      .integer("stack_peak_bytes", static_cast<std::int64_t>(stack_peak));
+      .integer("stack_peak_bytes", static_cast<std::int64_t>(stack_peak))
+      .integer("solver_bytes", static_cast<std::int64_t>(sizeof(OcpSqp<Ocp>)));
   line.finish();
 
   const bool stack_ok = stack_peak < board::stack_size_bytes();

@@ -80,7 +80,10 @@ struct SmallNlp {
   bool evaluable_only_at_start = false;
   Vector start{2.0, 3.0};
 
-  void bounds(Vector& l, Vector& u) const { l.setZero(), u.setConstant(upper); }
+  void bounds(Vector& l, Vector& u) const {
+    l.setZero();
+    u.setConstant(upper);
+  }
   void inequality_bounds(IneqVector&, IneqVector&) const {}
   bool evaluate(const Vector& x, double& f, ConVector& c) const {
     if (evaluable_only_at_start && x != start) return false;
