@@ -5,7 +5,7 @@
 
 #include "board.hpp"
 #include "json_line.hpp"
-#include "sailopt/scenarios.hpp"
+#include "sailopt/models/sailboat/scenarios.hpp"
 
 namespace {
 

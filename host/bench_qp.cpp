@@ -18,7 +18,7 @@
 
 #include <Eigen/Dense>
 
-#include "sailopt/qp.hpp"
+#include "sailopt/core/qp.hpp"
 
 namespace {
 

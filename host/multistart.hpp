@@ -14,7 +14,7 @@
 #include <random>
 #include <vector>
 
-#include "sailopt/model.hpp"
+#include "sailopt/models/sailboat/model.hpp"
 
 namespace sailopt {
 

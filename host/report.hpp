@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "ipopt_solver.hpp"
-#include "sailopt/scenarios.hpp"
+#include "sailopt/models/sailboat/scenarios.hpp"
 
 namespace sailopt {
 

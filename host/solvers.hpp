@@ -11,7 +11,7 @@
 
 #include "ipopt_solver.hpp"
 #include "report.hpp"
-#include "sailopt/scenarios.hpp"
+#include "sailopt/models/sailboat/scenarios.hpp"
 
 namespace sailopt {
 

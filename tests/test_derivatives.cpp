@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "sailopt/step_derivatives.hpp"
+#include "sailopt/models/sailboat/step_derivatives.hpp"
 
 using namespace sailopt;
 

@@ -6,7 +6,7 @@
 
 #include "hs_problems.hpp"
 #include "ipopt_solver.hpp"
-#include "sailopt/sqp.hpp"
+#include "sailopt/core/sqp.hpp"
 
 using namespace sailopt;
 

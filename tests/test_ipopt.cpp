@@ -11,7 +11,7 @@
 #include "hs_problems.hpp"
 #include "ipopt_solver.hpp"
 #include "multistart.hpp"
-#include "sailopt/ocp.hpp"
+#include "sailopt/models/sailboat/ocp.hpp"
 
 using namespace sailopt;
 

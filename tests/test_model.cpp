@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sailopt/model.hpp"
+#include "sailopt/models/sailboat/model.hpp"
 
 using namespace sailopt;
 using Catch::Matchers::WithinAbs;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sailopt/ocp.hpp"
+#include "sailopt/models/sailboat/ocp.hpp"
 
 using namespace sailopt;
 

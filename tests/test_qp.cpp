@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "sailopt/qp.hpp"
+#include "sailopt/core/qp.hpp"
 
 namespace {
 

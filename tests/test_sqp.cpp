@@ -5,7 +5,7 @@
 #include <limits>
 #include <memory>
 
-#include "sailopt/scenarios.hpp"
+#include "sailopt/models/sailboat/scenarios.hpp"
 
 using namespace sailopt;
 

@@ -1,6 +1,6 @@
 // Instantiates the library's templates for the paper's problems, so that
 // every line of lib/ is compiled with warnings as errors.
-#include "sailopt/scenarios.hpp"
+#include "sailopt/models/sailboat/scenarios.hpp"
 
 namespace sailopt {
 template class ShootingOcp<1, Manoeuvre::kCloseHauled>;

@@ -19,9 +19,9 @@
 #include <cmath>
 #include <limits>
 
-#include "sailopt/bfgs.hpp"
-#include "sailopt/qp.hpp"
-#include "sailopt/settings.hpp"
+#include "sailopt/core/bfgs.hpp"
+#include "sailopt/core/qp.hpp"
+#include "sailopt/core/settings.hpp"
 
 namespace sailopt {
 

@@ -17,9 +17,9 @@
 #include <cmath>
 #include <limits>
 
-#include "sailopt/nlp.hpp"
-#include "sailopt/qp.hpp"
-#include "sailopt/settings.hpp"
+#include "sailopt/core/dense_subproblem.hpp"
+#include "sailopt/core/qp.hpp"
+#include "sailopt/core/settings.hpp"
 
 namespace sailopt {
 

@@ -8,8 +8,8 @@
 #include <array>
 #include <cmath>
 
-#include "sailopt/jet.hpp"
-#include "sailopt/params.hpp"
+#include "sailopt/core/jet.hpp"
+#include "sailopt/models/sailboat/params.hpp"
 
 namespace sailopt {
 

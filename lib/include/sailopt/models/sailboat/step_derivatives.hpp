@@ -9,8 +9,8 @@
 
 #include <Eigen/Core>
 
-#include "sailopt/jet.hpp"
-#include "sailopt/model.hpp"
+#include "sailopt/core/jet.hpp"
+#include "sailopt/models/sailboat/model.hpp"
 
 namespace sailopt {
 

@@ -49,7 +49,7 @@
 
 #include <Eigen/Core>
 
-#include "sailopt/settings.hpp"
+#include "sailopt/core/settings.hpp"
 
 namespace sailopt {
 

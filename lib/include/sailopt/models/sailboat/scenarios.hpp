@@ -2,9 +2,9 @@
 // V-D), and the solver sailopt uses for them.
 #pragma once
 
-#include "sailopt/condensed.hpp"
-#include "sailopt/ocp.hpp"
-#include "sailopt/sqp.hpp"
+#include "sailopt/models/sailboat/condensed.hpp"
+#include "sailopt/models/sailboat/ocp.hpp"
+#include "sailopt/core/sqp.hpp"
 
 namespace sailopt {
 

@@ -16,8 +16,8 @@
 #include <array>
 #include <cmath>
 
-#include "sailopt/model.hpp"
-#include "sailopt/step_derivatives.hpp"
+#include "sailopt/models/sailboat/model.hpp"
+#include "sailopt/models/sailboat/step_derivatives.hpp"
 
 namespace sailopt {
 

@@ -17,10 +17,10 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "sailopt/bfgs.hpp"
-#include "sailopt/ocp.hpp"
-#include "sailopt/qp.hpp"
-#include "sailopt/settings.hpp"
+#include "sailopt/core/bfgs.hpp"
+#include "sailopt/models/sailboat/ocp.hpp"
+#include "sailopt/core/qp.hpp"
+#include "sailopt/core/settings.hpp"
 
 namespace sailopt {
 
