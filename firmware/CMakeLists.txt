@@ -10,8 +10,8 @@ endif()
 
 # The RAM budget of the target and the part of it reserved for the stack. The
 # link fails if stack + .data + .bss exceed the budget (mps2-an500.ld).
-set(SAILOPT_FW_STACK_BYTES 49152 CACHE STRING "Stack reserved for the firmware, bytes")
-set(SAILOPT_FW_RAM_BUDGET_BYTES 65536 CACHE STRING "RAM the firmware may use: stack + .data + .bss, bytes")
+set(SAILOPT_FW_STACK_BYTES 65536 CACHE STRING "Stack reserved for the firmware, bytes")
+set(SAILOPT_FW_RAM_BUDGET_BYTES 81920 CACHE STRING "RAM the firmware may use: stack + .data + .bss, bytes")
 
 set(linker_script ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an500.ld)
 

@@ -5,7 +5,7 @@
 
 #include "board.hpp"
 #include "json_line.hpp"
-#include "sailopt/models/sailboat/scenarios.hpp"
+#include "sailopt/models/sailboat/paper_problems.hpp"
 
 namespace {
 
@@ -27,11 +27,11 @@ template <class Ocp>
   Ocp ocp(s.dt);
   typename Ocp::Vector x0;
   if (!ocp.initial_guess(x0)) {
-    return {SqpStatus::kEvaluationFailure, ocp.last_model_status(), 0, 0.0, 0.0, {}};
+    return {SqpStatus::kEvaluationFailure, ocp.last_eval_status(), 0, 0.0, 0.0, {}};
   }
   OcpSqp<Ocp> sqp;
   const auto& r = sqp.solve(ocp, x0);
-  return {r.status, ocp.last_model_status(), r.iterations, r.objective, ocp.vmg(r.x), r.kkt};
+  return {r.status, ocp.last_eval_status(), r.iterations, r.objective, vmg(ocp, r.x), r.kkt};
 }
 
 template <class Ocp>

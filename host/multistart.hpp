@@ -56,7 +56,7 @@ template <class Ocp>
     Control<double> q;
     for (int k = 0; k < kStateDim; ++k) z[k] = x[Ocp::state_index(i, k)];
     for (int k = 0; k < kControlDim; ++k) q[k] = x[Ocp::control_index(i, k)];
-    if (const ModelStatus s = rk4_step(z, q, ocp.dt(), ocp.params(), next); s != ModelStatus::kOk) {
+    if (const ModelStatus s = rk4_step(z, q, ocp.dt(), ocp.problem().params, next); s != ModelStatus::kOk) {
       return s;
     }
     for (int k = 0; k < kStateDim; ++k) x[Ocp::state_index(i + 1, k)] = next[k];
@@ -77,9 +77,9 @@ double halving_defect(const Ocp& ocp, const typename Ocp::Vector& x) {
     for (int k = 0; k < kStateDim; ++k) z[k] = x[Ocp::state_index(i, k)];
     for (int k = 0; k < kControlDim; ++k) q[k] = x[Ocp::control_index(i, k)];
     const double dt = ocp.dt();
-    if (rk4_step(z, q, dt, ocp.params(), full) != ModelStatus::kOk ||
-        rk4_step(z, q, 0.5 * dt, ocp.params(), mid) != ModelStatus::kOk ||
-        rk4_step(mid, q, 0.5 * dt, ocp.params(), half) != ModelStatus::kOk) {
+    if (rk4_step(z, q, dt, ocp.problem().params, full) != ModelStatus::kOk ||
+        rk4_step(z, q, 0.5 * dt, ocp.problem().params, mid) != ModelStatus::kOk ||
+        rk4_step(mid, q, 0.5 * dt, ocp.problem().params, half) != ModelStatus::kOk) {
       return std::numeric_limits<double>::infinity();
     }
     for (int k = 0; k < kStateDim; ++k) defect = std::max(defect, std::abs(full[k] - half[k]));
@@ -119,7 +119,7 @@ MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOption
     if (trial.simulated) {
       trial.solved = solve(ocp, static_cast<const Vector&>(trial.x0), trial.x);
       if (trial.solved) {
-        trial.vmg = ocp.vmg(trial.x);
+        trial.vmg = vmg(ocp, trial.x);
         trial.halving_defect = halving_defect(ocp, trial.x);
         trial.spurious = !(trial.halving_defect <= options.max_halving_defect);
       }

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "ipopt_solver.hpp"
-#include "sailopt/models/sailboat/scenarios.hpp"
+#include "sailopt/models/sailboat/paper_problems.hpp"
 
 namespace sailopt {
 
@@ -30,8 +30,8 @@ template <class Ocp>
 void fill_trajectory(const Ocp& ocp, const typename Ocp::Vector& x, SolveReport& r) {
   r.intervals = Ocp::kN;
   r.dt = ocp.dt();
-  r.vmg = ocp.vmg(x);
-  r.params = ocp.params();
+  r.vmg = vmg(ocp, x);
+  r.params = ocp.problem().params;
   r.states.assign(Ocp::kN + 1, State<double>{});
   r.controls.assign(Ocp::kN, Control<double>{});
   for (int i = 0; i <= Ocp::kN; ++i) {

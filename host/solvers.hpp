@@ -11,7 +11,7 @@
 
 #include "ipopt_solver.hpp"
 #include "report.hpp"
-#include "sailopt/models/sailboat/scenarios.hpp"
+#include "sailopt/models/sailboat/paper_problems.hpp"
 
 namespace sailopt {
 
@@ -48,7 +48,7 @@ ScenarioRun<Ocp> run_sqp(const Scenario& s, const PrimalDual<Ocp>& start, int re
   Ocp ocp(s.dt);
   auto sqp = std::make_unique<OcpSqp<Ocp>>(settings);  // large workspace: not on the stack
   std::vector<double> times;
-  const SqpResult<Ocp::kVars, Ocp::kCons>* r = nullptr;
+  const typename OcpSqp<Ocp>::Result* r = nullptr;
   for (int k = 0; k < std::max(repeats, 1); ++k) {
     const auto t0 = std::chrono::steady_clock::now();
     r = &sqp->solve(ocp, start.x, start.y, start.y_bound);
@@ -61,7 +61,7 @@ ScenarioRun<Ocp> run_sqp(const Scenario& s, const PrimalDual<Ocp>& start, int re
   rep.solver = "sqp";
   rep.solved = r->solved();
   rep.status = to_string(r->status);
-  if (r->status == SqpStatus::kEvaluationFailure) rep.status += std::string(":") + to_string(ocp.last_model_status());
+  if (r->status == SqpStatus::kEvaluationFailure) rep.status += std::string(":") + to_string(ocp.last_eval_status());
   rep.iterations = r->iterations;
   rep.objective = r->objective;
   rep.solve_time_us = median(times);

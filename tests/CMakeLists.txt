@@ -10,6 +10,7 @@ add_executable(sailopt_tests
   test_model.cpp
   test_derivatives.cpp
   test_ocp.cpp
+  test_ocp_layer.cpp
   test_qp.cpp
   test_sqp.cpp
   test_hs.cpp
@@ -17,6 +18,7 @@ add_executable(sailopt_tests
   test_ipopt.cpp
 )
 target_compile_definitions(sailopt_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_include_directories(sailopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sailopt_tests PRIVATE -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2)
 target_link_libraries(sailopt_tests PRIVATE sailopt::ipopt)
@@ -30,3 +32,23 @@ if(SAILOPT_FIRMWARE_ELF)
     SAILOPT_FIRMWARE_ELF="${SAILOPT_FIRMWARE_ELF}"
     SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
 endif()
+
+# The README's example of a user model: it builds and solves.
+add_executable(example_double_integrator examples/double_integrator.cpp)
+target_link_libraries(example_double_integrator PRIVATE sailopt::sailopt)
+target_compile_options(example_double_integrator PRIVATE -Wall -Wextra -Wpedantic -Werror)
+add_test(NAME example_double_integrator_solves COMMAND example_double_integrator)
+set_tests_properties(example_double_integrator_solves PROPERTIES PASS_REGULAR_EXPRESSION "^solved after")
+# ... and it is the text the README shows.
+add_test(NAME readme_shows_the_example
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+          -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/examples/double_integrator.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
+
+# A wrong user type gives a readable error naming the concept it misses.
+add_library(problem_without_status OBJECT EXCLUDE_FROM_ALL compile_fail/problem_without_status.cpp)
+target_link_libraries(problem_without_status PRIVATE sailopt::sailopt)
+add_test(NAME ocp_concept_rejects_a_bad_problem
+  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target problem_without_status)
+set_tests_properties(ocp_concept_rejects_a_bad_problem PROPERTIES
+  ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "constraints not satisfied.*OcpProblem|OcpProblem.*not satisfied")

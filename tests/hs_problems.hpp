@@ -1,5 +1,5 @@
 // Hock-Schittkowski test problems with known solutions, written to the
-// dense-NLP interface of lib/include/sailopt/nlp.hpp, with exact first and
+// dense-NLP interface of lib/include/sailopt/core/nlp.hpp, with exact first and
 // second derivatives by hand.
 //
 // Source: W. Hock and K. Schittkowski, "Test Examples for Nonlinear
@@ -14,6 +14,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sailopt/core/nlp.hpp"
+
 namespace hs {
 
 // Sizes and types of the interface; by default unbounded variables and
@@ -27,6 +29,8 @@ struct Dims {
   using Jacobian = Eigen::Matrix<double, kCons, kN>;
   using Hessian = Eigen::Matrix<double, kN, kN>;
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+  using EvalStatus = sailopt::EvalOk;
+  EvalStatus last_eval_status() const { return EvalStatus::kOk; }
 
   void bounds(Vector& lower, Vector& upper) const {
     lower.setConstant(-kInf);

@@ -11,7 +11,7 @@
 #include "hs_problems.hpp"
 #include "ipopt_solver.hpp"
 #include "multistart.hpp"
-#include "sailopt/models/sailboat/ocp.hpp"
+#include "sailopt/models/sailboat/paper_problems.hpp"
 
 using namespace sailopt;
 
@@ -121,7 +121,7 @@ TEST_CASE("ipopt: close-hauled from appendix A reaches the paper's (37)-(39)") {
   const double vy = out.x[CloseHauled::state_index(0, kVy)];
   const double alpha = out.x[CloseHauled::control_index(0, kAlpha)] * kRadToDeg;
   const double gamma = out.x[CloseHauled::state_index(0, kGamma)] * kRadToDeg;
-  std::cout << "ipopt close-hauled: " << out.iterations << " iterations, vmg " << ocp.vmg(out.x)
+  std::cout << "ipopt close-hauled: " << out.iterations << " iterations, vmg " << vmg(ocp, out.x)
             << " m/s, v = (" << vx << ", " << vy << ") m/s, alpha " << alpha << " deg, gamma "
             << gamma << " deg\n";
   // The NLP is symmetric under reflection about the wind axis (y -> -y,
@@ -135,7 +135,7 @@ TEST_CASE("ipopt: close-hauled from appendix A reaches the paper's (37)-(39)") {
   CHECK(std::abs(side * vy - 3.8115) <= 5e-5);
   CHECK(std::abs(side * alpha - 9.6073) <= 5e-5);   // (38), degrees
   CHECK(std::abs(side * gamma + 0.3922) <= 5e-5);   // (39), degrees
-  CHECK(ocp.vmg(out.x) == vx);
+  CHECK(vmg(ocp, out.x) == vx);
 }
 
 TEMPLATE_TEST_CASE("ipopt: tacks from appendix B reach a KKT point", "", Tack7, Tack10) {
@@ -149,7 +149,7 @@ TEMPLATE_TEST_CASE("ipopt: tacks from appendix B reach a KKT point", "", Tack7, 
   // The paper's 4.2553 (N = 7) and 4.4115 (N = 10) are not asserted: these
   // problems have many local optima (SPEC.md).
   std::cout << "ipopt tack N=" << TestType::kN << ": " << out.iterations
-            << " iterations, objective " << out.objective << ", vmg " << ocp.vmg(out.x)
+            << " iterations, objective " << out.objective << ", vmg " << vmg(ocp, out.x)
             << " m/s\n";
 }
 
@@ -157,7 +157,7 @@ TEMPLATE_TEST_CASE("ipopt: a warm start at a KKT point stays there", "", CloseHa
                    hs::Hs071, hs::Hs100) {
   TestType p = [] {
     if constexpr (requires { TestType::kN; }) {
-      return TestType(TestType::kKind == Manoeuvre::kCloseHauled ? 0.1 : 0.3);
+      return TestType(TestType::Problem::kKind == Manoeuvre::kCloseHauled ? 0.1 : 0.3);
     } else {
       return TestType();
     }
@@ -193,7 +193,7 @@ TEST_CASE("ipopt: failures are reported, not hidden") {
     const auto out = solve_with_ipopt(ocp, x0);
     CHECK_FALSE(out.success);
     CHECK(out.status == "Invalid_Number_Detected");
-    CHECK(ocp.last_model_status() == ModelStatus::kZeroBoatSpeed);
+    CHECK(ocp.last_eval_status() == ModelStatus::kZeroBoatSpeed);
   }
 }
 

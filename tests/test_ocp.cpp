@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sailopt/models/sailboat/ocp.hpp"
+#include "sailopt/models/sailboat/paper_problems.hpp"
 
 using namespace sailopt;
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <memory>
 
-#include "sailopt/models/sailboat/scenarios.hpp"
+#include "sailopt/models/sailboat/paper_problems.hpp"
 
 using namespace sailopt;
 
@@ -24,7 +24,7 @@ std::unique_ptr<OcpSqp<Ocp>> make_sqp(const SqpSettings& s = {}) {
 // KKT conditions checked from the dense derivatives of ocp.hpp, independently
 // of the condensed subproblem the SQP used: returns the residuals.
 template <class Ocp>
-KktResiduals dense_kkt(Ocp& ocp, const SqpResult<Ocp::kVars, Ocp::kCons>& r) {
+KktResiduals dense_kkt(Ocp& ocp, const typename OcpSqp<Ocp>::Result& r) {
   typename Ocp::Vector grad, xl, xu;
   typename Ocp::Jacobian jac;
   typename Ocp::ConVector c;
@@ -53,7 +53,7 @@ void check_verified_kkt_point(const Scenario& s) {
   auto sqp = make_sqp<Ocp>();
   const auto& r = sqp->solve(ocp, x0);
   INFO(s.name << ": " << to_string(r.status) << " after " << r.iterations << " iterations, vmg "
-               << ocp.vmg(r.x) << " (paper " << s.paper_vmg << ")");
+               << vmg(ocp, r.x) << " (paper " << s.paper_vmg << ")");
   REQUIRE(r.status == SqpStatus::kSolved);
   // The termination tolerances of the issue: 1e-8, 1e-9, 1e-9 (unscaled).
   const KktResiduals k = dense_kkt(ocp, r);
@@ -74,6 +74,8 @@ struct SmallNlp {
   using IneqVector = Eigen::Matrix<double, 0, 1>;
   using Jacobian = Eigen::Matrix<double, 1, 2>;
   using Hessian = Eigen::Matrix2d;
+  using EvalStatus = EvalOk;
+  EvalStatus last_eval_status() const { return EvalStatus::kOk; }
   double rhs = 1.0;               // equality right-hand side
   double upper = 10.0;            // bound on both variables
   bool nan_jacobian = false;      // derivatives poisoned
@@ -172,7 +174,7 @@ TEST_CASE("sqp: every failure status is reached on a problem built for it") {
     CloseHauled::Vector x0 = CloseHauled::Vector::Zero();
     auto sqp = make_sqp<CloseHauled>();
     CHECK(sqp->solve(ocp, x0).status == SqpStatus::kEvaluationFailure);
-    CHECK(ocp.last_model_status() == ModelStatus::kZeroBoatSpeed);
+    CHECK(ocp.last_eval_status() == ModelStatus::kZeroBoatSpeed);
   }
   SECTION("locally infeasible: x0 + x1 = 30 with x <= 10") {
     SmallNlp nlp;

@@ -1,18 +1,5 @@
-// The dense-NLP interface the SQP (and the host's Ipopt adapter) solve, and
-// the dense QP subproblem built from it.
-//
-//   minimize f(x)  subject to  c_E(x) = 0,  cl <= c_I(x) <= cu,  xl <= x <= xu
-//
-// A problem type provides, with compile-time sizes kVars, kEq, kIneq
-// (kCons = kEq + kIneq, c = (c_E, c_I)):
-//   void bounds(Vector& xl, Vector& xu) const;
-//   void inequality_bounds(IneqVector& cl, IneqVector& cu) const;
-//   bool evaluate(const Vector& x, double& f, ConVector& c);
-//   bool gradients(const Vector& x, Vector& grad_f, Jacobian& dc_dx);
-//   bool lagrangian_hessian(const Vector& x, double obj_factor, const ConVector& y, Hessian& h);
-//   bool initial_guess(Vector& x);
-// Each bool is false when the functions cannot be evaluated at x. Multipliers
-// follow L = f + y'c + y_bound'x: y_i <= 0 at a lower bound, >= 0 at an upper.
+// The QP subproblem of a dense NLP (core/nlp.hpp): the full-space step d
+// with the NLP's dense Jacobian and Hessian, and Powell's elastic variable.
 #pragma once
 
 #include <Eigen/Core>
@@ -20,22 +7,15 @@
 #include <limits>
 
 #include "sailopt/core/bfgs.hpp"
+#include "sailopt/core/nlp.hpp"
 #include "sailopt/core/qp.hpp"
 #include "sailopt/core/settings.hpp"
 
 namespace sailopt {
 
-// Relaxation of an inequality row that the current point violates: the
-// elastic QP (Powell) scales every linearised violation by (1 - xi).
-inline double violation_shift(double c, double lower, double upper) {
-  if (c < lower) return lower - c;
-  if (c > upper) return upper - c;
-  return 0.0;
-}
-
 // The QP subproblem of a dense NLP: variables (d, xi), xi the elastic
 // relaxation (fixed at 0 unless the linearisation is infeasible).
-template <class Nlp>
+template <DenseNlp Nlp>
 class DenseSubproblem {
  public:
   static constexpr int kVars = Nlp::kVars, kEq = Nlp::kEq, kIneq = Nlp::kIneq;

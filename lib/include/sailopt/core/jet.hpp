@@ -200,6 +200,22 @@ Jet<kDim, kSo> sqrt(const Jet<kDim, kSo>& a) {
   return chain(a, r, 0.5 / r, -0.25 / (r * a.v));
 }
 
+template <int kDim, bool kSo>
+Jet<kDim, kSo> sin(const Jet<kDim, kSo>& a) {
+  const double s = std::sin(a.v), c = std::cos(a.v);
+  return chain(a, s, c, -s);
+}
+template <int kDim, bool kSo>
+Jet<kDim, kSo> cos(const Jet<kDim, kSo>& a) {
+  const double s = std::sin(a.v), c = std::cos(a.v);
+  return chain(a, c, -s, -c);
+}
+template <int kDim, bool kSo>
+Jet<kDim, kSo> exp(const Jet<kDim, kSo>& a) {
+  const double e = std::exp(a.v);
+  return chain(a, e, e, e);
+}
+
 // Whether T is a jet: model code uses it to apply the chain rule once to a
 // whole scalar function of one argument instead of operation by operation.
 template <typename T>

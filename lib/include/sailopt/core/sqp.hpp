@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "sailopt/core/dense_subproblem.hpp"
+#include "sailopt/core/nlp.hpp"
 #include "sailopt/core/qp.hpp"
 #include "sailopt/core/settings.hpp"
 
@@ -52,9 +53,32 @@ struct KktResiduals {
   double complementarity = std::numeric_limits<double>::infinity();
 };
 
-template <int kVars, int kCons>
+// What the SQP needs of a QP subproblem type (DenseSubproblem,
+// CondensedSubproblem): linearise at x, assemble the QP, map its solution back.
+template <class S, class Nlp>
+concept QpSubproblemFor =
+    requires { typename S::Qp; typename S::QpData; typename S::QpOut; S::kQpVars; S::kQpIneq; } &&
+    requires(S& s, const S& cs, Nlp& nlp, const Eigen::Matrix<double, Nlp::kVars, 1>& x,
+             Eigen::Matrix<double, Nlp::kVars, 1>& v, const Eigen::Matrix<double, Nlp::kEq + Nlp::kIneq, 1>& c,
+             Eigen::Matrix<double, Nlp::kEq + Nlp::kIneq, 1>& cv, typename S::QpData& qp,
+             const typename S::QpOut& out, double& xi) {
+      { s.linearise(nlp, x, c, HessianMode::kExact) } -> std::same_as<bool>;
+      s.reset_quasi_newton();
+      s.bfgs_update(x, x);
+      cs.lagrangian_gradient(c, v);
+      { cs.objective_slope(x) } -> std::convertible_to<double>;
+      cs.jacobian_times(x, cv);
+      cs.assemble(nlp, x, c, x, x, 1.0, qp);
+      cs.recover(c, out, v, cv, v, xi);
+    };
+
+// The status of a solve keeps its cause: the QP's status of a kQpFailure and
+// the problem's own status of a kEvaluationFailure.
+template <int kVars, int kCons, class EvalStatus>
 struct [[nodiscard]] SqpResult {
   SqpStatus status = SqpStatus::kInvalidInput;
+  QpStatus qp_status = QpStatus::kOptimal;     // the failing QP's status (kQpFailure)
+  EvalStatus eval_status = EvalStatus::kOk;    // the model's status (kEvaluationFailure)
   int iterations = 0;
   int qp_iterations = 0;
   double objective = std::numeric_limits<double>::quiet_NaN();
@@ -65,14 +89,14 @@ struct [[nodiscard]] SqpResult {
   bool solved() const { return status == SqpStatus::kSolved; }
 };
 
-template <class Nlp, class Subproblem>
+template <DenseNlp Nlp, QpSubproblemFor<Nlp> Subproblem>
 class Sqp {
  public:
   static constexpr int kVars = Nlp::kVars, kEq = Nlp::kEq, kIneq = Nlp::kIneq;
   static constexpr int kCons = kEq + kIneq;
   using Vector = Eigen::Matrix<double, kVars, 1>;
   using ConVector = Eigen::Matrix<double, kCons, 1>;
-  using Result = SqpResult<kVars, kCons>;
+  using Result = SqpResult<kVars, kCons, typename Nlp::EvalStatus>;
   static constexpr int kQpEq = decltype(Subproblem::QpData::A)::RowsAtCompileTime;
   static constexpr int kQpIneq = Subproblem::kQpIneq;
 
@@ -89,12 +113,17 @@ class Sqp {
                                     const Vector& y_bound0) {
     Result& r = result_;
     r.status = SqpStatus::kInvalidInput;
+    r.qp_status = QpStatus::kOptimal;
+    r.eval_status = Nlp::EvalStatus::kOk;
     r.iterations = r.qp_iterations = 0;
     r.objective = std::numeric_limits<double>::quiet_NaN();
     r.kkt = KktResiduals{};
     r.x = x0;
     r.y = y0;
     r.y_bound = y_bound0;
+    if constexpr (requires { nlp.check(); }) {
+      if (nlp.check() != decltype(nlp.check())::kOk) return r;
+    }
     nlp.bounds(xl_, xu_);
     nlp.inequality_bounds(cl_, cu_);
     if (!x0.allFinite() || !y0.allFinite() || !y_bound0.allFinite() || (xl_.array() > xu_.array()).any() || (cl_.array() > cu_.array()).any()) {
@@ -105,9 +134,9 @@ class Sqp {
     x = x.cwiseMax(xl_).cwiseMin(xu_);
     double f;
     ConVector c;
-    if (!evaluate(nlp, x, f, c)) return fail(SqpStatus::kEvaluationFailure);
+    if (!evaluate(nlp, x, f, c)) return fail_evaluation(nlp);
     sub_.reset_quasi_newton();
-    if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail(SqpStatus::kEvaluationFailure);
+    if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
     working_set_.clear();
     convexify_rho_ = convexify_delta_ = 0.0;
     weights_.setZero();
@@ -138,7 +167,10 @@ class Sqp {
           return fail(SqpStatus::kLocallyInfeasible);
         }
       }
-      if (qs != QpStatus::kOptimal) return fail(SqpStatus::kQpFailure);
+      if (qs != QpStatus::kOptimal) {
+        result_.qp_status = qs;
+        return fail(SqpStatus::kQpFailure);
+      }
 
       // l1 merit with one weight per constraint, Powell's rule
       // w_i = max(|y_i|, (w_i + |y_i|) / 2): never below the multiplier, so
@@ -191,7 +223,7 @@ class Sqp {
       c = c_trial;
       r.y = y;
       r.y_bound = y_bound;
-      if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail(SqpStatus::kEvaluationFailure);
+      if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
       if (settings_.hessian == HessianMode::kBfgs) {
         Vector grad_new;
         sub_.lagrangian_gradient(y, grad_new);
@@ -208,6 +240,11 @@ class Sqp {
 
   bool evaluate(Nlp& nlp, const Vector& x, double& f, ConVector& c) {
     return nlp.evaluate(x, f, c) && std::isfinite(f) && c.allFinite();
+  }
+  // An evaluation failure, with the problem's own status of it.
+  const Result& fail_evaluation(const Nlp& nlp) {
+    result_.eval_status = nlp.last_eval_status();
+    return fail(SqpStatus::kEvaluationFailure);
   }
 
   // Violation of each constraint: |c_E|, and the inequality rows' distance to [cl, cu].

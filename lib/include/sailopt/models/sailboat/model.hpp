@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "sailopt/core/jet.hpp"
+#include "sailopt/ocp/integrator.hpp"
 #include "sailopt/models/sailboat/params.hpp"
 
 namespace sailopt {
@@ -83,6 +84,12 @@ struct Vec2 {
   T x, y;
 };
 
+// The true wind w (26), m/s.
+struct Wind {
+  double x, y;
+};
+inline Wind paper_wind(const ModelParams& p) { return {p.wind_x, p.wind_y}; }
+
 // The four forces of (8), in N.
 template <typename T>
 struct Forces {
@@ -107,8 +114,8 @@ struct ForceFactors {
 };
 
 template <typename T>
-[[nodiscard]] ModelStatus force_factors(const State<T>& x, const Control<T>& u,
-                                        const ModelParams& p, ForceFactors<T>& f) {
+[[nodiscard]] ModelStatus force_factors(const State<T>& x, const Control<T>& u, const ModelParams& p,
+                                        const Wind& wind, ForceFactors<T>& f) {
   using std::sqrt;
   const T& gamma = x[kGamma];
   const T& alpha = u[kAlpha];
@@ -117,8 +124,9 @@ template <typename T>
   for (const T* t : {&gamma, &alpha, &vx, &vy}) {
     if (!finite(*t)) return ModelStatus::kNonFinite;
   }
-  f.sx = p.wind_x - vx;
-  f.sy = p.wind_y - vy;
+  if (!std::isfinite(wind.x) || !std::isfinite(wind.y)) return ModelStatus::kNonFinite;
+  f.sx = wind.x - vx;
+  f.sy = wind.y - vy;
   // The scopes end each jet's life early, so that its stack slot is reused.
   T air, water;
   {
@@ -151,7 +159,7 @@ template <typename T>
 [[nodiscard]] ModelStatus forces(const State<T>& x, const Control<T>& u, const ModelParams& p,
                                  Forces<T>& f) {
   detail::ForceFactors<T> a;
-  if (const ModelStatus s = detail::force_factors(x, u, p, a); s != ModelStatus::kOk) return s;
+  if (const ModelStatus s = detail::force_factors(x, u, p, paper_wind(p), a); s != ModelStatus::kOk) return s;
   const T& vx = x[kVx];
   const T& vy = x[kVy];
   f.sail_lift = {a.sail_lift * a.sy, -(a.sail_lift * a.sx)};  // (11): [0 1; -1 0] s
@@ -161,13 +169,14 @@ template <typename T>
   return ModelStatus::kOk;
 }
 
-// (4)-(7): time derivative of the state (xdot must not alias x).
+// (4)-(7): time derivative of the state in the true wind `wind` (xdot must
+// not alias x).
 template <typename T>
 [[nodiscard]] ModelStatus dynamics(const State<T>& x, const Control<T>& u, const ModelParams& p,
-                                   State<T>& xdot) {
+                                   const Wind& wind, State<T>& xdot) {
   {
     detail::ForceFactors<T> a;
-    if (const ModelStatus s = detail::force_factors(x, u, p, a); s != ModelStatus::kOk) return s;
+    if (const ModelStatus s = detail::force_factors(x, u, p, wind, a); s != ModelStatus::kOk) return s;
     // (7), (8): the forces of forces() summed in the same order, without
     // forming the eight components.
     const T& vx = x[kVx];
@@ -197,37 +206,18 @@ template <typename T>
   return ModelStatus::kOk;
 }
 
-// One classical RK4 step of length dt with the control held constant,
-// x_next = x + dt/6 (k1 + 2 k2 + 2 k3 + k4). The weighted sum of the stage
-// derivatives is accumulated in x_next as they come, so only one stage and
-// one derivative are live, and updated in place (no temporary jets); x_next
-// must not alias x.
+// The same in the wind of p, (26) by default.
+template <typename T>
+[[nodiscard]] ModelStatus dynamics(const State<T>& x, const Control<T>& u, const ModelParams& p,
+                                   State<T>& xdot) {
+  return dynamics(x, u, p, paper_wind(p), xdot);
+}
+
+// One RK4 step of length dt with the control held (section III-A), in the wind of p.
 template <typename T>
 [[nodiscard]] ModelStatus rk4_step(const State<T>& x, const Control<T>& u, double dt,
                                    const ModelParams& p, State<T>& x_next) {
-  State<T> stage, k;
-  const auto next_stage = [&](double h, const State<T>& slope) {  // stage = x + h slope
-    for (int i = 0; i < kStateDim; ++i) {
-      stage[i] = x[i];
-      add_scaled(stage[i], h, slope[i]);
-    }
-  };
-  ModelStatus s = dynamics(x, u, p, x_next);  // k1
-  if (s != ModelStatus::kOk) return s;
-  next_stage(0.5 * dt, x_next);
-  if (s = dynamics(stage, u, p, k); s != ModelStatus::kOk) return s;  // k2
-  for (int i = 0; i < kStateDim; ++i) add_scaled(x_next[i], 2.0, k[i]);
-  next_stage(0.5 * dt, k);
-  if (s = dynamics(stage, u, p, k); s != ModelStatus::kOk) return s;  // k3
-  for (int i = 0; i < kStateDim; ++i) add_scaled(x_next[i], 2.0, k[i]);
-  next_stage(dt, k);
-  if (s = dynamics(stage, u, p, k); s != ModelStatus::kOk) return s;  // k4
-  for (int i = 0; i < kStateDim; ++i) {
-    x_next[i] += k[i];
-    x_next[i] *= dt / 6.0;
-    x_next[i] += x[i];
-  }
-  return ModelStatus::kOk;
+  return rk4<1>([&](const State<T>& xs, State<T>& xdot) { return dynamics(xs, u, p, xdot); }, x, dt, x_next);
 }
 
 }  // namespace sailopt

@@ -1,0 +1,168 @@
+// The paper's three problems (sections IV, V and the appendix; SPEC.md, "The
+// problems") as OcpProblems, with the figures the paper reports.
+//
+//   close-hauled  N = 1,  dt = 0.1 s, minimise -v_{z,x,N} (32), constraints (29)-(31), (33)
+//   tack7/tack10  N = 7/10, dt = 0.3 s, minimise -p_{z,x,N} (45) (erratum E2),
+//                 constraints (40)-(44), (47) (erratum E3: |gamma_i| <= phi_l)
+// State (gamma, px, py, vx, vy), controls (omega, alpha), parameters the true
+// wind (wind_x, wind_y). Every path constraint is a bound; the boundary
+// conditions are coupling rows between x_0 and x_N.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "sailopt/core/sqp.hpp"
+#include "sailopt/models/sailboat/model.hpp"
+#include "sailopt/ocp/condensing.hpp"
+#include "sailopt/ocp/problem.hpp"
+#include "sailopt/ocp/shooting_nlp.hpp"
+
+namespace sailopt {
+
+enum class Manoeuvre : unsigned char { kCloseHauled, kTack };
+
+namespace detail {
+template <Manoeuvre kManoeuvre>
+constexpr auto paper_coupling() {
+  if constexpr (kManoeuvre == Manoeuvre::kCloseHauled) {
+    return std::array<CouplingTerm, 8>{{
+        {0, false, kPx, 1.0},                          // (29) p_{z,0} = 0
+        {1, false, kPy, 1.0},
+        {2, false, kVx, 1.0}, {2, true, kVx, -1.0},    // (30) v_{z,0} - v_{z,N} = 0
+        {3, false, kVy, 1.0}, {3, true, kVy, -1.0},
+        {4, false, kGamma, 1.0}, {4, true, kGamma, -1.0},  // (31)
+    }};
+  } else {
+    return std::array<CouplingTerm, 10>{{
+        {0, false, kPx, 1.0},                          // (40) p_{z,0} = 0
+        {1, false, kPy, 1.0},
+        {2, false, kPy, 1.0}, {2, true, kPy, -1.0},    // (41)
+        {3, false, kVx, 1.0}, {3, true, kVx, -1.0},    // (42)
+        {4, false, kVy, 1.0}, {4, true, kVy, 1.0},     // (43)
+        {5, false, kGamma, 1.0}, {5, true, kGamma, 1.0},  // (44)
+    }};
+  }
+}
+}  // namespace detail
+
+template <int kIntervals, Manoeuvre kManoeuvre>
+struct PaperProblem {
+  static constexpr int kNx = kStateDim, kNu = kControlDim, kNp = 2, kN = kIntervals;
+  static constexpr int kNg = 0, kSubsteps = 1;
+  static constexpr Manoeuvre kKind = kManoeuvre;
+  static constexpr InitialState kInitialState = InitialState::kFree;
+  static constexpr Integrator kIntegrator = Integrator::kRk4;
+  // Positions enter only through (4), p' = v: affinely, with constant coefficients.
+  static constexpr std::array<bool, kNx + kNu> kSeeded = {true, false, false, true, true, true, true};
+  static constexpr std::array<bool, kNx> kBoundedStates = {true, false, false, false, false};  // gamma
+  static constexpr auto kCoupling = detail::paper_coupling<kManoeuvre>();
+  static constexpr int kNc = kManoeuvre == Manoeuvre::kCloseHauled ? 5 : 6;
+  using Status = ModelStatus;
+
+  double dt;  // s
+  ModelParams params;
+
+  // The paper's step (36), (50) and parameters (21)-(28) by default.
+  PaperProblem(double step = kManoeuvre == Manoeuvre::kCloseHauled ? 0.1 : 0.3,  // NOLINT: Tack10 ocp(0.3)
+               const ModelParams& p = kPaperParams)
+      : dt(step), params(p) {}
+
+  template <class T>
+  Status dynamics(const State<T>& x, const Control<T>& u, const Values<double, kNp>& wind,
+                  State<T>& xdot) const {
+    return sailopt::dynamics(x, u, params, Wind{wind[0], wind[1]}, xdot);
+  }
+  template <class T>
+  T stage_cost(int, const State<T>&, const Control<T>&, const Values<double, kNp>&) const {
+    return T(0.0);
+  }
+  // -v_{z,x,N} (32), or -p_{z,x,N} (45) with erratum E2.
+  template <class T>
+  T terminal_cost(const State<T>& x, const Values<double, kNp>&) const {
+    return -x[kManoeuvre == Manoeuvre::kCloseHauled ? kVx : kPx];
+  }
+  template <class T>
+  void path_constraints(int, const State<T>&, const Control<T>&, const Values<double, kNp>&,
+                        Values<T, kNg>&) const {}
+
+  // dt, the wind (26), and the bounds (33)/(47): |omega| <= omega_l,
+  // |alpha| <= phi_l, |gamma_i| <= phi_l at every node (erratum E3).
+  template <class Data>
+  void defaults(Data& d) const {
+    d.dt = dt;
+    d.parameters = {params.wind_x, params.wind_y};
+    for (int i = 0; i <= kN; ++i) {
+      d.x_lower[i][kGamma] = -params.angle_limit;
+      d.x_upper[i][kGamma] = params.angle_limit;
+      if (i == kN) break;
+      d.u_lower[i] << -params.turn_rate_limit, -params.angle_limit;
+      d.u_upper[i] << params.turn_rate_limit, params.angle_limit;
+    }
+  }
+
+  // Appendix A (53)-(57) and B (59)-(63): x_0 and the controls as printed
+  // (the NLP simulates the later states, (58) and (64)). Appendix B starts
+  // from the close-hauled optimum; the paper's printed (37)-(39) are used,
+  // so that the tack guesses do not depend on another solve.
+  template <class StateVec, class Controls>
+  void initial_guess(StateVec& x0, Controls& u) const {
+    x0.setZero();
+    if constexpr (kManoeuvre == Manoeuvre::kCloseHauled) {
+      x0[kGamma] = deg_to_rad(-0.75);  // (53)
+      x0[kVx] = 2.0;                   // (55)
+      x0[kVy] = 2.0;
+      for (auto& ui : u) ui << 0.0, deg_to_rad(5.0);  // (56), (57)
+    } else {
+      x0[kGamma] = deg_to_rad(-0.3922);  // (59) with (39)
+      x0[kVx] = 4.6432;                  // (61) with (37)
+      x0[kVy] = 3.8115;
+      for (int i = 0; i < kN; ++i) {
+        const double phase = (i + 1) * std::numbers::pi / kN;
+        u[i] << -deg_to_rad(0.6) * std::cos(phase),  // (62)
+            deg_to_rad(9.6073) * std::sin(phase);    // (63) with (38)
+      }
+    }
+  }
+};
+
+template <int kIntervals, Manoeuvre kManoeuvre>
+using PaperNlp = ShootingNlp<PaperProblem<kIntervals, kManoeuvre>>;
+using CloseHauled = PaperNlp<1, Manoeuvre::kCloseHauled>;
+using Tack7 = PaperNlp<7, Manoeuvre::kTack>;
+using Tack10 = PaperNlp<10, Manoeuvre::kTack>;
+
+// The paper's reported figure: v_{z,x,N}, or p_{z,x,N} / (N dt) for a tack (51)-(52).
+template <class Nlp>
+double vmg(const Nlp& nlp, const typename Nlp::Vector& x) {
+  constexpr int n = Nlp::kN;
+  if constexpr (Nlp::Problem::kKind == Manoeuvre::kCloseHauled) return x[Nlp::state_index(n, kVx)];
+  return x[Nlp::state_index(n, kPx)] / (n * nlp.dt());
+}
+
+struct Scenario {
+  const char* name;
+  int intervals;
+  double dt;             // s, (36) and (50)
+  double paper_vmg;      // m/s: (37) v_x; (51), (52) p_x,N / (N dt)
+  int paper_iterations;  // fmincon SQP iterations the paper reports
+};
+
+inline constexpr Scenario kCloseHauledScenario{"close-hauled", 1, 0.1, 4.6432, 18};
+inline constexpr Scenario kTack7Scenario{"tack7", 7, 0.3, 4.2553, 49};
+inline constexpr Scenario kTack10Scenario{"tack10", 10, 0.3, 4.4115, 64};
+
+// The SQP on the condensed QP, for one of the shooting NLPs.
+template <class Nlp>
+using OcpSqp = Sqp<Nlp, CondensedSubproblem<Nlp>>;
+
+// Calls visit.template operator()<Nlp>(scenario) for each problem, in order.
+template <class Visitor>
+void for_each_scenario(Visitor&& visit) {
+  visit.template operator()<CloseHauled>(kCloseHauledScenario);
+  visit.template operator()<Tack7>(kTack7Scenario);
+  visit.template operator()<Tack10>(kTack10Scenario);
+}
+
+}  // namespace sailopt

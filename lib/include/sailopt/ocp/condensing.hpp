@@ -1,0 +1,302 @@
+// The SQP's QP subproblem of a ShootingNlp, condensed (HPIPM's "cond" step,
+// with compile-time sizes): it knows the problem only through its sizes,
+// masks and stage derivatives.
+//
+// The linearised continuity constraints dx_{i+1} = A_i dx_i + B_i du_i + c_i
+// eliminate the state steps: the QP is posed in w = (dx_0 if x_0 is free,
+// du_0 .. du_{N-1}, xi). xi is Powell's elastic relaxation: every linearised
+// constraint is scaled by (1 - xi), so w = 0, xi = 1 is always feasible.
+// With dx_i = Z_i w + e_i (forward: Z_0 = [I 0] or 0, e_0 = 0,
+//   Z_{i+1} = [A_i B_i] W_i - c_i e_xi',  e_{i+1} = A_i e_i + c_i,
+// W_i = [Z_i; U_i], U_i the unit rows of du_i) the QP is
+//   H = sum_i W_i' H_i W_i + Z_N' H_N Z_N,  g = sum_i W_i' (H_i E_i + l_i') + ...
+// with E_i = (e_i, 0); rows: the coupling rows (equalities), then the masked
+// state bounds at nodes 1..N and the path constraints (inequalities).
+// Why condensing: N kNu + kNx QP variables instead of (kNx + kNu) N + kNx,
+// and the dense QP (core/qp.hpp) never sees the OCP structure.
+// The continuity multipliers are recovered by the backward recursion of the
+// full-space stationarity conditions in x_{i+1}.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+
+#include "sailopt/core/bfgs.hpp"
+#include "sailopt/core/nlp.hpp"
+#include "sailopt/core/qp.hpp"
+#include "sailopt/core/settings.hpp"
+#include "sailopt/ocp/shooting_nlp.hpp"
+
+namespace sailopt {
+
+template <class Nlp>
+class CondensedSubproblem {
+  using P = typename Nlp::Problem;
+
+ public:
+  static constexpr int kN = Nlp::kN, kNx = Nlp::kNx, kNu = Nlp::kNu, kNg = Nlp::kNg, kNc = Nlp::kNc;
+  static constexpr int kStride = Nlp::kStride, kVars = Nlp::kVars, kCons = Nlp::kCons, kEq = Nlp::kEq;
+  static constexpr bool kFreeStart = P::kInitialState == InitialState::kFree;
+  static constexpr int kZ0 = kFreeStart ? kNx : 0;  // QP columns of dx_0
+  static constexpr int kXi = kZ0 + kNu * kN;        // QP column of xi
+  static constexpr int kQpVars = kXi + 1;
+  static constexpr int kBoundedPerNode = [] {
+    int n = 0;
+    for (bool b : P::kBoundedStates) n += b ? 1 : 0;
+    return n;
+  }();
+  static constexpr int kStateRows = kBoundedPerNode * kN;  // nodes 1..N
+  static constexpr int kQpIneq = kStateRows + kNg * kN;
+  using Vector = Eigen::Matrix<double, kVars, 1>;
+  using ConVector = Eigen::Matrix<double, kCons, 1>;
+  using Qp = QpSolver<kQpVars, kNc, kQpIneq>;
+  using QpData = QpProblem<kQpVars, kNc, kQpIneq>;
+  using QpOut = QpResult<kQpVars, kNc, kQpIneq>;
+  using StateVec = Eigen::Matrix<double, kNx, 1>;
+  using StageVec = Eigen::Matrix<double, kStride, 1>;
+  using Sensitivity = Eigen::Matrix<double, kNx, kQpVars>;        // d dx_i / dw
+  using StageSensitivity = Eigen::Matrix<double, kStride, kQpVars>;  // d (dx_i, du_i) / dw
+
+  [[nodiscard]] bool linearise(Nlp& nlp, const Vector& x, const ConVector& y, HessianMode mode) {
+    const bool exact = mode == HessianMode::kExact;
+    for (int i = 0; i < kN; ++i) {
+      const StateVec w = y.template segment<kNx>(kNx * i);
+      const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(kEq + kNg * i);
+      if (exact) {
+        if (!nlp.template stage_derivatives_at<true>(i, x, w, mu, stage_[i])) return false;
+        continue;
+      }
+      const Eigen::Matrix<double, kStride, kStride> kept = stage_[i].hessian;
+      if (!nlp.template stage_derivatives_at<false>(i, x, w, mu, stage_[i])) return false;
+      stage_[i].hessian = kept;
+    }
+    const Eigen::Matrix<double, kNx, kNx> kept = terminal_.hessian;
+    if (!(exact ? nlp.template terminal_derivatives_at<true>(x, terminal_)
+                : nlp.template terminal_derivatives_at<false>(x, terminal_)))
+      return false;
+    if (!exact) terminal_.hessian = kept;
+    return true;
+  }
+  void reset_quasi_newton() {
+    for (StageDerivatives<P>& s : stage_) s.hessian.setIdentity();
+    terminal_.hessian.setIdentity();
+  }
+  // The Lagrangian is separable over the stages: one curvature pair per block.
+  void bfgs_update(const Vector& s, const Vector& dy) {
+    for (int i = 0; i < kN; ++i) {
+      damped_bfgs_update<kStride>(stage_[i].hessian, Nlp::stage_input(s, i), Nlp::stage_input(dy, i));
+    }
+    damped_bfgs_update<kNx>(terminal_.hessian, Nlp::state(s, kN), Nlp::state(dy, kN));
+  }
+
+  // grad f + J'y at the linearisation point.
+  void lagrangian_gradient(const ConVector& y, Vector& out) const {
+    out.setZero();
+    for (int i = 0; i < kN; ++i) {
+      const StageDerivatives<P>& s = stage_[i];
+      const StateVec lambda = y.template segment<kNx>(kNx * i);
+      Nlp::stage_input(out, i) += s.cost_gradient + s.jacobian.transpose() * lambda +
+                                  s.g_jacobian.transpose() * y.template segment<kNg>(kEq + kNg * i);
+      Nlp::state(out, i + 1) -= lambda;
+    }
+    Nlp::state(out, kN) += terminal_.gradient;
+    for (const CouplingTerm& t : P::kCoupling) {
+      out[Nlp::state_index(t.at_end ? kN : 0, t.component)] += t.coefficient * y[Nlp::kContinuity + t.row];
+    }
+  }
+  double objective_slope(const Vector& d) const {
+    double s = terminal_.gradient.dot(Nlp::state(d, kN));
+    for (int i = 0; i < kN; ++i) s += stage_[i].cost_gradient.dot(Nlp::stage_input(d, i));
+    return s;
+  }
+  void jacobian_times(const Vector& d, ConVector& out) const {
+    for (int i = 0; i < kN; ++i) {
+      const StageVec dv = Nlp::stage_input(d, i);
+      out.template segment<kNx>(kNx * i) = stage_[i].jacobian * dv - Nlp::state(d, i + 1);
+      out.template segment<kNg>(kEq + kNg * i) = stage_[i].g_jacobian * dv;
+    }
+    out.template segment<kNc>(Nlp::kContinuity).setZero();
+    for (const CouplingTerm& t : P::kCoupling) {
+      out[Nlp::kContinuity + t.row] += t.coefficient * d[Nlp::state_index(t.at_end ? kN : 0, t.component)];
+    }
+  }
+
+  // The condensed QP at x with constraint values c (see the header comment).
+  void assemble(const Nlp& nlp, const Vector& x, const ConVector& c, const Vector& xl,
+                const Vector& xu, double elastic_weight, QpData& qp) const {
+    qp.H.setZero();
+    qp.g.setZero();
+    Sensitivity z = Sensitivity::Zero();
+    if constexpr (kFreeStart) z.template leftCols<kNx>().setIdentity();
+    StateVec e = StateVec::Zero();
+    for (int i = 0; i < kN; ++i) {
+      if (i > 0) set_state_rows(i, z, e, x, xl, xu, qp);
+      StageSensitivity wi = StageSensitivity::Zero();
+      wi.template topRows<kNx>() = z;
+      for (int k = 0; k < kNu; ++k) wi(kNx + k, kZ0 + kNu * i + k) = 1.0;
+      StageVec ei = StageVec::Zero();
+      ei.template head<kNx>() = e;
+      add_curvature(stage_[i].hessian, stage_[i].cost_gradient, wi, ei, qp);
+      set_path_rows(nlp, i, wi, ei, c, qp);
+      const StateVec ci = c.template segment<kNx>(kNx * i);
+      z.noalias() = stage_[i].jacobian.lazyProduct(wi);
+      z.col(kXi) -= ci;
+      e = stage_[i].jacobian * ei + ci;
+    }
+    set_state_rows(kN, z, e, x, xl, xu, qp);
+    add_curvature(terminal_.hessian, terminal_.gradient, z, e, qp);
+    set_coupling_rows(z, e, c, qp);
+    qp.g[kXi] += elastic_weight;
+    qp.H(kXi, kXi) += elastic_weight > 0 ? elastic_weight : 1.0;
+    set_bounds(x, xl, xu, elastic_weight, qp);
+  }
+
+  // The full-space step and multipliers from the QP's solution.
+  void recover(const ConVector& c, const QpOut& r, Vector& d, ConVector& y, Vector& y_bound,
+               double& xi) const {
+    xi = r.x[kXi];
+    d.setZero();
+    y.setZero();
+    y_bound.setZero();
+    if constexpr (kFreeStart) {
+      Nlp::state(d, 0) = r.x.template head<kNx>();
+      Nlp::state(y_bound, 0) = r.y_bound.template head<kNx>();
+    }
+    for (int i = 0; i < kN; ++i) {
+      Nlp::control(d, i) = r.x.template segment<kNu>(kZ0 + kNu * i);
+      Nlp::control(y_bound, i) = r.y_bound.template segment<kNu>(kZ0 + kNu * i);
+      Nlp::state(d, i + 1) = stage_[i].jacobian * Nlp::stage_input(d, i) +
+                             (1.0 - xi) * c.template segment<kNx>(kNx * i);
+      y.template segment<kNg>(kEq + kNg * i) = r.y_ineq.template segment<kNg>(kStateRows + kNg * i);
+      int m = 0;
+      for (int k = 0; k < kNx; ++k) {
+        if (!P::kBoundedStates[k]) continue;
+        y_bound[Nlp::state_index(i + 1, k)] = r.y_ineq[kBoundedPerNode * i + m++];
+      }
+    }
+    y.template segment<kNc>(Nlp::kContinuity) = r.y_eq;
+    recover_continuity_multipliers(d, y, y_bound);
+  }
+
+ private:
+  // qp += the curvature of one stage: W' H W and W' (H E + grad).
+  template <int kRows>
+  static void add_curvature(const Eigen::Matrix<double, kRows, kRows>& h,
+                            const Eigen::Matrix<double, kRows, 1>& grad,
+                            const Eigen::Matrix<double, kRows, kQpVars>& w,
+                            const Eigen::Matrix<double, kRows, 1>& e, QpData& qp) {
+    const Eigen::Matrix<double, kRows, kQpVars> hw = h.lazyProduct(w);
+    qp.H.noalias() += w.transpose().lazyProduct(hw);
+    const Eigen::Matrix<double, kRows, 1> he = h * e + grad;
+    qp.g.noalias() += w.transpose() * he;
+  }
+
+  // The masked state bounds at node i >= 1 as rows on dx_i = Z_i w + e_i.
+  void set_state_rows(int i, const Sensitivity& z, const StateVec& e, const Vector& x,
+                      const Vector& xl, const Vector& xu, QpData& qp) const {
+    int row = kBoundedPerNode * (i - 1);
+    for (int k = 0; k < kNx; ++k) {
+      if (!P::kBoundedStates[k]) continue;
+      const int full = Nlp::state_index(i, k);
+      qp.C.row(row) = z.row(k);
+      qp.cl[row] = xl[full] - x[full] - e[k];
+      qp.cu[row] = xu[full] - x[full] - e[k];
+      ++row;
+    }
+  }
+
+  // gl <= g_i + D_i (W_i w + E_i) + xi shift <= gu.
+  void set_path_rows(const Nlp& nlp, int i, const StageSensitivity& wi, const StageVec& ei,
+                     const ConVector& c, QpData& qp) const {
+    if constexpr (kNg > 0) {
+      const auto& s = stage_[i];
+      const Eigen::Matrix<double, kNg, 1> offset = s.g_jacobian * ei;
+      const auto& lo = nlp.data().g_lower[i];
+      const auto& up = nlp.data().g_upper[i];
+      for (int j = 0; j < kNg; ++j) {
+        const int row = kStateRows + kNg * i + j;
+        const double gj = c[kEq + kNg * i + j];
+        qp.C.row(row) = s.g_jacobian.row(j).lazyProduct(wi);
+        qp.C(row, kXi) += violation_shift(gj, lo[j], up[j]);
+        qp.cl[row] = lo[j] - gj - offset[j];
+        qp.cu[row] = up[j] - gj - offset[j];
+      }
+    }
+  }
+
+  // c_r + C0 dx_0 + CN dx_N = xi c_r. A row that fixes one component of dx_0
+  // alone leaves no freedom there, so curvature along it is arbitrary: make
+  // it 1, to keep H positive definite (the positions of the sailboat enter
+  // the dynamics linearly (4), so nothing else curves them).
+  void set_coupling_rows(const Sensitivity& zn, const StateVec& en, const ConVector& c, QpData& qp) const {
+    if constexpr (kNc > 0) {
+      qp.A.setZero();
+      Eigen::Matrix<double, kNc, 1> offset = Eigen::Matrix<double, kNc, 1>::Zero();
+      std::array<int, kNc> terms{}, start_component{};
+      for (const CouplingTerm& t : P::kCoupling) {
+        ++terms[t.row];
+        if (t.at_end) {
+          qp.A.row(t.row) += t.coefficient * zn.row(t.component);
+          offset[t.row] += t.coefficient * en[t.component];
+          start_component[t.row] = -1;
+        } else if constexpr (kFreeStart) {
+          qp.A(t.row, t.component) += t.coefficient;
+          if (start_component[t.row] == 0) start_component[t.row] = t.component + 1;
+        }
+      }
+      for (int r = 0; r < kNc; ++r) {
+        const double cr = c[Nlp::kContinuity + r];
+        qp.A(r, kXi) -= cr;
+        qp.b[r] = -cr - offset[r];
+        if (terms[r] == 1 && start_component[r] > 0) qp.H(start_component[r] - 1, start_component[r] - 1) += 1.0;
+      }
+    }
+  }
+
+  static void set_bounds(const Vector& x, const Vector& xl, const Vector& xu, double elastic_weight,
+                         QpData& qp) {
+    if constexpr (kFreeStart) {
+      qp.xl.template head<kNx>() = Nlp::state(xl, 0) - Nlp::state(x, 0);
+      qp.xu.template head<kNx>() = Nlp::state(xu, 0) - Nlp::state(x, 0);
+    }
+    for (int i = 0; i < kN; ++i) {
+      qp.xl.template segment<kNu>(kZ0 + kNu * i) = Nlp::control(xl, i) - Nlp::control(x, i);
+      qp.xu.template segment<kNu>(kZ0 + kNu * i) = Nlp::control(xu, i) - Nlp::control(x, i);
+    }
+    qp.xl[kXi] = 0.0;
+    qp.xu[kXi] = elastic_weight > 0 ? 1.0 : 0.0;
+  }
+
+  // Stationarity in x_{i+1} of the full-space QP gives, from i = N-1 down,
+  //   lambda_i = (H_{i+1} dv_{i+1} + grad_{i+1} + [A B]_{i+1}' lambda_{i+1}
+  //               + D_{i+1}' mu_{i+1})_x + y_bound_{i+1} + coupling terms,
+  // and, for a fixed x_0, the bound multiplier of x_0 from stationarity in x_0.
+  void recover_continuity_multipliers(const Vector& d, ConVector& y, Vector& y_bound) const {
+    Vector rest = y_bound;
+    for (const CouplingTerm& t : P::kCoupling) {
+      rest[Nlp::state_index(t.at_end ? kN : 0, t.component)] += t.coefficient * y[Nlp::kContinuity + t.row];
+    }
+    StateVec lambda = Nlp::state(rest, kN) + terminal_.hessian * Nlp::state(d, kN) + terminal_.gradient;
+    y.template segment<kNx>(kNx * (kN - 1)) = lambda;
+    for (int i = kN - 1; i >= 0; --i) {
+      const StateVec through = stage_gradient(i, d, y, lambda).template head<kNx>();
+      if (i == 0) {
+        if constexpr (!kFreeStart) Nlp::state(y_bound, 0) = -(through + Nlp::state(rest, 0));
+        break;
+      }
+      lambda = Nlp::state(rest, i) + through;
+      y.template segment<kNx>(kNx * (i - 1)) = lambda;
+    }
+  }
+  // H_i dv_i + grad_i + [A B]_i' lambda_i + D_i' mu_i.
+  StageVec stage_gradient(int i, const Vector& d, const ConVector& y, const StateVec& lambda) const {
+    const StageDerivatives<P>& s = stage_[i];
+    return s.hessian * Nlp::stage_input(d, i) + s.cost_gradient + s.jacobian.transpose() * lambda +
+           s.g_jacobian.transpose() * y.template segment<kNg>(kEq + kNg * i);
+  }
+
+  std::array<StageDerivatives<P>, kN> stage_{};
+  TerminalDerivatives<P> terminal_{};
+};
+
+}  // namespace sailopt

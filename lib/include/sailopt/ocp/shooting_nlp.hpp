@@ -1,0 +1,279 @@
+// Direct multiple shooting (paper section III-A) of an OcpProblem, as a
+// dense NLP (core/nlp.hpp) with stage-wise access for the condensing.
+//
+// Decision vector x = (x_0, u_0, x_1, u_1, ..., x_{N-1}, u_{N-1}, x_N),
+// (kNx + kNu) N + kNx entries.
+//   equalities    continuity F(x_i, u_i) - x_{i+1} = 0  (kNx N rows), then
+//                 the coupling rows C0 x_0 + CN x_N - r = 0  (kNc rows)
+//   inequalities  gl_i <= g_i(x_i, u_i) <= gu_i            (kNg N rows)
+//   bounds        the state and control bounds; a fixed x_0 is x0 <= x_0 <= x0
+//   objective     sum_i l_i(x_i, u_i) + l_N(x_N)
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+
+#include "sailopt/ocp/problem.hpp"
+#include "sailopt/ocp/stage.hpp"
+
+namespace sailopt {
+
+template <OcpProblem P>
+class ShootingNlp {
+ public:
+  using Problem = P;
+  using EvalStatus = typename P::Status;
+  static constexpr int kN = P::kN, kNx = P::kNx, kNu = P::kNu, kNg = P::kNg, kNc = P::kNc;
+  static constexpr int kStride = kNx + kNu;  // one (x_i, u_i) block
+  static constexpr int kVars = kStride * kN + kNx;
+  static constexpr int kContinuity = kNx * kN;
+  static constexpr int kEq = kContinuity + kNc;
+  static constexpr int kIneq = kNg * kN;
+  static constexpr int kCons = kEq + kIneq;
+
+  using Vector = Eigen::Matrix<double, kVars, 1>;
+  using ConVector = Eigen::Matrix<double, kCons, 1>;
+  using IneqVector = Eigen::Matrix<double, kIneq, 1>;
+  using Jacobian = Eigen::Matrix<double, kCons, kVars>;
+  using Hessian = Eigen::Matrix<double, kVars, kVars>;
+  using StateVec = Eigen::Matrix<double, kNx, 1>;
+  using StageInput = Eigen::Matrix<double, kStride, 1>;
+  using Data = OcpData<P>;
+
+  static constexpr int state_index(int i, int k) { return kStride * i + k; }
+  static constexpr int control_index(int i, int k) { return kStride * i + kNx + k; }
+  // The one unpacking of x into stages: x_i, u_i, and the stage input (x_i, u_i).
+  template <class V>
+  static auto state(V& x, int i) { return x.template segment<kNx>(kStride * i); }
+  template <class V>
+  static auto control(V& x, int i) { return x.template segment<kNu>(kStride * i + kNx); }
+  template <class V>
+  static auto stage_input(V& x, int i) { return x.template segment<kStride>(kStride * i); }
+
+  explicit ShootingNlp(const P& problem = P{}) : problem_(problem) { problem_.defaults(data_); }
+
+  const P& problem() const { return problem_; }
+  const Data& data() const { return data_; }
+  Data& data() { return data_; }  // the controller's measured x0 and parameters go here
+  double dt() const { return data_.dt; }
+  EvalStatus last_eval_status() const { return eval_status_; }
+
+  [[nodiscard]] OcpDataStatus check() const;
+
+  void bounds(Vector& lower, Vector& upper) const {
+    for (int i = 0; i <= kN; ++i) {
+      state(lower, i) = data_.x_lower[i];
+      state(upper, i) = data_.x_upper[i];
+      if (i < kN) {
+        control(lower, i) = data_.u_lower[i];
+        control(upper, i) = data_.u_upper[i];
+      }
+    }
+    if constexpr (P::kInitialState == InitialState::kFixed) {
+      state(lower, 0) = data_.x0;
+      state(upper, 0) = data_.x0;
+    }
+  }
+  void inequality_bounds(IneqVector& lower, IneqVector& upper) const {
+    for (int i = 0; i < kN; ++i) {
+      lower.template segment<kNg>(kNg * i) = data_.g_lower[i];
+      upper.template segment<kNg>(kNg * i) = data_.g_upper[i];
+    }
+  }
+
+  [[nodiscard]] bool evaluate(const Vector& x, double& objective, ConVector& c) {
+    objective = 0.0;
+    for (int i = 0; i < kN; ++i) {
+      StageValues<P, double> s;
+      if (!evaluate_stage_at(x, i, s)) return false;
+      objective += s.cost;
+      for (int k = 0; k < kNx; ++k) c[kNx * i + k] = s.next[k] - x[state_index(i + 1, k)];
+      for (int j = 0; j < kNg; ++j) c[kEq + kNg * i + j] = s.g[j];
+    }
+    Values<double, kNx> xn;
+    for (int k = 0; k < kNx; ++k) xn[k] = x[state_index(kN, k)];
+    const double terminal = problem_.terminal_cost(xn, data_.parameters);
+    if (!record(std::isfinite(terminal) ? EvalStatus::kOk : EvalStatus::kNonFinite)) return false;
+    objective += terminal;
+    coupling_residual(x, c);
+    return true;
+  }
+
+  // Stage i < N at x: F, l_i, g_i, their Jacobians, and with kHessian the
+  // Hessian of l_i + w'F + mu'g (the stage's part of the Lagrangian).
+  template <bool kHessian>
+  [[nodiscard]] bool stage_derivatives_at(int i, const Vector& x, const StateVec& w,
+                                          const Eigen::Matrix<double, kNg, 1>& mu,
+                                          StageDerivatives<P>& d) {
+    const StageInput v = stage_input(x, i);
+    return record(stage_derivatives<kHessian>(problem_, i, v, data_.parameters, data_.dt, 1.0, w, mu, d));
+  }
+  template <bool kHessian>
+  [[nodiscard]] bool terminal_derivatives_at(const Vector& x, TerminalDerivatives<P>& d) {
+    const StateVec xn = state(x, kN);
+    return record(terminal_derivatives<kHessian>(problem_, xn, data_.parameters, 1.0, d));
+  }
+
+  // Dense derivatives, for generic algorithms, Ipopt and tests.
+  [[nodiscard]] bool gradients(const Vector& x, Vector& grad, Jacobian& jac) {
+    grad.setZero();
+    jac.setZero();
+    StageDerivatives<P> d;
+    const StateVec none = StateVec::Zero();
+    for (int i = 0; i < kN; ++i) {
+      if (!stage_derivatives_at<false>(i, x, none, Eigen::Matrix<double, kNg, 1>::Zero(), d)) return false;
+      stage_input(grad, i) += d.cost_gradient;
+      jac.template block<kNx, kStride>(kNx * i, kStride * i) = d.jacobian;
+      jac.template block<kNx, kNx>(kNx * i, kStride * (i + 1)).diagonal().array() -= 1.0;
+      if constexpr (kNg > 0) jac.template block<kNg, kStride>(kEq + kNg * i, kStride * i) = d.g_jacobian;
+    }
+    TerminalDerivatives<P> t;
+    if (!terminal_derivatives_at<false>(x, t)) return false;
+    state(grad, kN) += t.gradient;
+    for (const CouplingTerm& term : P::kCoupling) {
+      jac(kContinuity + term.row, state_index(term.at_end ? kN : 0, term.component)) += term.coefficient;
+    }
+    return true;
+  }
+
+  // obj_factor Hess(f) + sum_j y_j Hess(c_j); the coupling rows are linear.
+  [[nodiscard]] bool lagrangian_hessian(const Vector& x, double obj_factor, const ConVector& y, Hessian& hess) {
+    hess.setZero();
+    StageDerivatives<P> d;
+    for (int i = 0; i < kN; ++i) {
+      const StateVec w = y.template segment<kNx>(kNx * i);
+      const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(kEq + kNg * i);
+      const StageInput v = stage_input(x, i);
+      if (!record(stage_derivatives<true>(problem_, i, v, data_.parameters, data_.dt, obj_factor, w, mu, d)))
+        return false;
+      hess.template block<kStride, kStride>(kStride * i, kStride * i) = d.hessian;
+    }
+    TerminalDerivatives<P> t;
+    const StateVec xn = state(x, kN);
+    if (!record(terminal_derivatives<true>(problem_, xn, data_.parameters, obj_factor, t))) return false;
+    hess.template block<kNx, kNx>(kStride * kN, kStride * kN) = t.hessian;
+    return true;
+  }
+
+  // The problem's guess of x_0 (data().x0 if fixed) and of the controls,
+  // the later states by forward simulation.
+  [[nodiscard]] bool initial_guess(Vector& x) {
+    x.setZero();
+    StateVec x0 = data_.x0;
+    std::array<Eigen::Matrix<double, kNu, 1>, kN> u{};
+    problem_.initial_guess(x0, u);
+    if constexpr (P::kInitialState == InitialState::kFixed) x0 = data_.x0;
+    state(x, 0) = x0;
+    for (int i = 0; i < kN; ++i) control(x, i) = u[i];
+    return simulate(x);
+  }
+  // x_{i+1} = F(x_i, u_i) from x_0 and the controls in x.
+  [[nodiscard]] bool simulate(Vector& x) {
+    for (int i = 0; i < kN; ++i) {
+      StageValues<P, double> s;
+      if (!evaluate_stage_at(x, i, s)) return false;
+      for (int k = 0; k < kNx; ++k) x[state_index(i + 1, k)] = s.next[k];
+    }
+    return true;
+  }
+
+  // Structural nonzeros for sparse solvers: the Jacobian's rows and columns
+  // (dense stage blocks, -I, coupling terms) and the lower triangle of the
+  // Lagrangian's Hessian (pairs of seeded inputs in each stage block).
+  static constexpr int kSeeds = StageLayout<P>::kSeeds;
+  static constexpr int kTerminalSeeds = StageLayout<P>::kTerminalSeeds;
+  static constexpr int kJacobianNonzeros =
+      kN * (kNx * kStride + kNx + kNg * kStride) + static_cast<int>(P::kCoupling.size());
+  static constexpr int kHessianNonzeros =
+      kN * kSeeds * (kSeeds + 1) / 2 + kTerminalSeeds * (kTerminalSeeds + 1) / 2;
+  static void jacobian_structure(int* rows, int* cols);
+  static void hessian_structure(int* rows, int* cols);
+
+ private:
+  bool evaluate_stage_at(const Vector& x, int i, StageValues<P, double>& s) {
+    Values<double, kNx> xi;
+    Values<double, kNu> ui;
+    for (int k = 0; k < kNx; ++k) xi[k] = x[state_index(i, k)];
+    for (int k = 0; k < kNu; ++k) ui[k] = x[control_index(i, k)];
+    return record(evaluate_stage(problem_, i, xi, ui, data_.parameters, data_.dt, s));
+  }
+  void coupling_residual(const Vector& x, ConVector& c) const {
+    c.template segment<kNc>(kContinuity) = -data_.coupling_rhs;
+    for (const CouplingTerm& t : P::kCoupling) {
+      c[kContinuity + t.row] += t.coefficient * x[state_index(t.at_end ? kN : 0, t.component)];
+    }
+  }
+  bool record(EvalStatus s) {
+    eval_status_ = s;
+    return s == EvalStatus::kOk;
+  }
+
+  P problem_;
+  Data data_;
+  EvalStatus eval_status_ = EvalStatus::kOk;
+};
+
+template <OcpProblem P>
+OcpDataStatus ShootingNlp<P>::check() const {
+  const Data& d = data_;
+  if (!(std::isfinite(d.dt) && d.dt > 0.0)) return OcpDataStatus::kBadStep;
+  for (double p : d.parameters)
+    if (!std::isfinite(p)) return OcpDataStatus::kBadParameter;
+  if (!d.x0.allFinite()) return OcpDataStatus::kBadParameter;
+  if (!d.coupling_rhs.allFinite()) return OcpDataStatus::kBadCoupling;
+  const auto bad = [](const auto& lo, const auto& up) {
+    for (int k = 0; k < lo.size(); ++k) {
+      const double l = lo[k], u = up[k];
+      if (std::isnan(l) || std::isnan(u) || l > u || l == Data::kInf || u == -Data::kInf) return true;
+    }
+    return false;
+  };
+  for (int i = 0; i <= kN; ++i) {
+    if (bad(d.x_lower[i], d.x_upper[i])) return OcpDataStatus::kBadBound;
+    if (i < kN && (bad(d.u_lower[i], d.u_upper[i]) || bad(d.g_lower[i], d.g_upper[i])))
+      return OcpDataStatus::kBadBound;
+    for (int k = 0; k < kNx && i > 0; ++k) {
+      const bool bounded = std::isfinite(d.x_lower[i][k]) || std::isfinite(d.x_upper[i][k]);
+      if (bounded && !P::kBoundedStates[k]) return OcpDataStatus::kUnmaskedBound;
+    }
+  }
+  return OcpDataStatus::kOk;
+}
+
+template <OcpProblem P>
+void ShootingNlp<P>::jacobian_structure(int* rows, int* cols) {
+  int n = 0;
+  const auto put = [&](int r, int c) {
+    rows[n] = r;
+    cols[n] = c;
+    ++n;
+  };
+  for (int i = 0; i < kN; ++i) {
+    for (int k = 0; k < kNx; ++k) {
+      for (int j = 0; j < kStride; ++j) put(kNx * i + k, kStride * i + j);
+      put(kNx * i + k, state_index(i + 1, k));
+    }
+    for (int g = 0; g < kNg; ++g)
+      for (int j = 0; j < kStride; ++j) put(kEq + kNg * i + g, kStride * i + j);
+  }
+  for (const CouplingTerm& t : P::kCoupling) put(kContinuity + t.row, state_index(t.at_end ? kN : 0, t.component));
+}
+
+template <OcpProblem P>
+void ShootingNlp<P>::hessian_structure(int* rows, int* cols) {
+  int n = 0;
+  const auto seeded = StageLayout<P>::seeded();
+  for (int i = 0; i <= kN; ++i) {
+    for (int a = 0; a < kSeeds; ++a) {
+      if (i == kN && seeded[a] >= kNx) break;
+      for (int b = 0; b <= a; ++b) {
+        rows[n] = kStride * i + seeded[a];
+        cols[n] = kStride * i + seeded[b];
+        ++n;
+      }
+    }
+  }
+}
+
+}  // namespace sailopt

@@ -1,0 +1,255 @@
+// One stage of an OcpProblem: the step map F (RK4 or the user's discrete
+// map), its cost and path constraints, in any scalar type, and their exact
+// first and second derivatives by forward AD (core/jet.hpp).
+//
+// Inputs of a stage are v = (x, u), kIn = kNx + kNu entries. The seeded
+// inputs (P::kSeeded) get second-order jets; the others enter every stage
+// function affinely with constant coefficients, so their Hessian rows are
+// zero and one first-order pass over them gives their Jacobian columns.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+
+#include "sailopt/core/jet.hpp"
+#include "sailopt/ocp/integrator.hpp"
+#include "sailopt/ocp/problem.hpp"
+
+namespace sailopt {
+
+template <OcpProblem P>
+struct StageLayout {
+  static constexpr int kIn = P::kNx + P::kNu;
+  static constexpr int count(bool seeded) {
+    int n = 0;
+    for (bool b : P::kSeeded) n += b == seeded ? 1 : 0;
+    return n;
+  }
+  static constexpr int kSeeds = count(true);
+  static constexpr int kLinear = kIn - kSeeds;
+  // Input indices of the seeded (linear) inputs, in order.
+  static constexpr std::array<int, kSeeds> seeded() { return indices<kSeeds>(true); }
+  static constexpr std::array<int, kLinear> linear() { return indices<kLinear>(false); }
+  // The same for the terminal stage, whose inputs are x only.
+  static constexpr int count_terminal(bool seeded) {
+    int n = 0;
+    for (int k = 0; k < P::kNx; ++k) n += P::kSeeded[k] == seeded ? 1 : 0;
+    return n;
+  }
+  static constexpr int kTerminalSeeds = count_terminal(true);
+  static constexpr int kTerminalLinear = P::kNx - kTerminalSeeds;
+
+ private:
+  template <int kCount>
+  static constexpr std::array<int, kCount> indices(bool seeded) {
+    std::array<int, kCount> r{};
+    int n = 0;
+    for (int k = 0; k < kIn; ++k)
+      if (P::kSeeded[k] == seeded) r[n++] = k;
+    return r;
+  }
+};
+
+namespace detail {
+template <class T>
+bool all_finite(const T* v, int n) {
+  for (int k = 0; k < n; ++k)
+    if (!std::isfinite(value_of(v[k]))) return false;
+  return true;
+}
+}  // namespace detail
+
+// x_next = F(x, u): RK4 on the problem's dynamics, or its discrete map.
+template <OcpProblem P, class T>
+[[nodiscard]] typename P::Status step(const P& problem, const Values<T, P::kNx>& x,
+                                      const Values<T, P::kNu>& u, const Values<double, P::kNp>& par,
+                                      double dt, Values<T, P::kNx>& x_next) {
+  using Status = typename P::Status;
+  Status s;
+  if constexpr (P::kIntegrator == Integrator::kDiscrete) {
+    s = problem.discrete_step(x, u, par, dt, x_next);
+  } else {
+    const auto f = [&](const Values<T, P::kNx>& xs, Values<T, P::kNx>& xdot) {
+      return problem.dynamics(xs, u, par, xdot);
+    };
+    s = rk4<P::kSubsteps>(f, x, dt, x_next);
+  }
+  if (s != Status::kOk) return s;
+  return detail::all_finite(x_next.data(), P::kNx) ? Status::kOk : Status::kNonFinite;
+}
+
+// Everything one stage i < N produces, in scalar type T.
+template <OcpProblem P, class T>
+struct StageValues {
+  Values<T, P::kNx> next;
+  T cost;
+  Values<T, P::kNg> g;
+};
+
+template <OcpProblem P, class T>
+[[nodiscard]] typename P::Status evaluate_stage(const P& problem, int i, const Values<T, P::kNx>& x,
+                                                const Values<T, P::kNu>& u,
+                                                const Values<double, P::kNp>& par, double dt,
+                                                StageValues<P, T>& out) {
+  using Status = typename P::Status;
+  if (!detail::all_finite(x.data(), P::kNx) || !detail::all_finite(u.data(), P::kNu)) return Status::kNonFinite;
+  if (const Status s = step(problem, x, u, par, dt, out.next); s != Status::kOk) return s;
+  out.cost = problem.stage_cost(i, x, u, par);
+  problem.path_constraints(i, x, u, par, out.g);
+  const bool finite = std::isfinite(value_of(out.cost)) && detail::all_finite(out.g.data(), P::kNg);
+  return finite ? Status::kOk : Status::kNonFinite;
+}
+
+// Values and exact derivatives of a stage i < N over its inputs v = (x, u).
+template <OcpProblem P>
+struct StageDerivatives {
+  static constexpr int kIn = StageLayout<P>::kIn;
+  Eigen::Matrix<double, P::kNx, 1> next;          // F(v)
+  Eigen::Matrix<double, P::kNx, kIn> jacobian;    // dF/dv = [A B]
+  double cost;                                    // l_i(v)
+  Eigen::Matrix<double, kIn, 1> cost_gradient;    // dl_i/dv
+  Eigen::Matrix<double, P::kNg, 1> g;             // g_i(v)
+  Eigen::Matrix<double, P::kNg, kIn> g_jacobian;  // dg_i/dv
+  // cost_weight l_i'' + sum_k w_k F_k'' + sum_j mu_j g_j'' (zero unless requested)
+  Eigen::Matrix<double, kIn, kIn> hessian;
+};
+
+// The terminal stage: l_N over x_N.
+template <OcpProblem P>
+struct TerminalDerivatives {
+  double cost;
+  Eigen::Matrix<double, P::kNx, 1> gradient;
+  Eigen::Matrix<double, P::kNx, P::kNx> hessian;  // cost_weight l_N''
+};
+
+namespace detail {
+// Jets over kDim of the inputs `which`, the other inputs held as constants.
+template <class J, std::size_t kIn, std::size_t kDim>
+void seed(const double* v, const std::array<int, kDim>& which, std::array<J, kIn>& out) {
+  for (std::size_t k = 0; k < kIn; ++k) out[k] = J(v[k]);
+  for (std::size_t a = 0; a < kDim; ++a) out[which[a]] = J::variable(v[which[a]], static_cast<int>(a));
+}
+template <class J, int kNx, int kNu>
+void split(const Values<J, kNx + kNu>& v, Values<J, kNx>& x, Values<J, kNu>& u) {
+  for (int k = 0; k < kNx; ++k) x[k] = v[k];
+  for (int k = 0; k < kNu; ++k) u[k] = v[kNx + k];
+}
+// m(which[a], which[b]) += w * jet Hessian (a, b), both triangles.
+template <class J, std::size_t kDim, class Matrix>
+void add_hessian(const J& jet, double w, const std::array<int, kDim>& which, Matrix& m) {
+  if (w == 0.0) return;
+  for (std::size_t a = 0; a < kDim; ++a)
+    for (std::size_t b = 0; b < kDim; ++b)
+      m(which[a], which[b]) += w * jet.h(static_cast<int>(a), static_cast<int>(b));
+}
+template <class J, std::size_t kDim, class Row>
+void put_gradient(const J& jet, const std::array<int, kDim>& which, Row&& row) {
+  for (std::size_t a = 0; a < kDim; ++a) row[which[a]] = jet.g[static_cast<int>(a)];
+}
+}  // namespace detail
+
+namespace detail {
+// One jet pass over the inputs `which`: the values of F, l_i and g_i, and
+// their derivative columns for those inputs; the jets stay in `s`.
+template <class J, std::size_t kDim, OcpProblem P>
+[[nodiscard]] typename P::Status jet_pass(const P& problem, int i, const double* v,
+                                          const std::array<int, kDim>& which,
+                                          const Values<double, P::kNp>& par, double dt,
+                                          StageValues<P, J>& s, StageDerivatives<P>& out) {
+  Values<J, StageLayout<P>::kIn> in;
+  seed(v, which, in);
+  Values<J, P::kNx> x;
+  Values<J, P::kNu> u;
+  split<J, P::kNx, P::kNu>(in, x, u);
+  if (const auto st = evaluate_stage(problem, i, x, u, par, dt, s); st != P::Status::kOk) return st;
+  out.cost = s.cost.v;
+  put_gradient(s.cost, which, out.cost_gradient);
+  for (int k = 0; k < P::kNx; ++k) {
+    out.next[k] = s.next[k].v;
+    put_gradient(s.next[k], which, out.jacobian.row(k));
+  }
+  if constexpr (P::kNg > 0) {
+    for (int j = 0; j < P::kNg; ++j) {
+      out.g[j] = s.g[j].v;
+      put_gradient(s.g[j], which, out.g_jacobian.row(j));
+    }
+  }
+  return P::Status::kOk;
+}
+}  // namespace detail
+
+// F, l_i, g_i and their Jacobians at v; with kHessian also the Hessian of
+// cost_weight l_i + w'F + mu'g (over the seeded inputs: zero elsewhere).
+template <bool kHessian, OcpProblem P>
+[[nodiscard]] typename P::Status stage_derivatives(const P& problem, int i,
+                                                   const Eigen::Matrix<double, StageLayout<P>::kIn, 1>& v,
+                                                   const Values<double, P::kNp>& par, double dt,
+                                                   double cost_weight,
+                                                   const Eigen::Matrix<double, P::kNx, 1>& w,
+                                                   const Eigen::Matrix<double, P::kNg, 1>& mu,
+                                                   StageDerivatives<P>& out) {
+  using L = StageLayout<P>;
+  using Status = typename P::Status;
+  out.hessian.setZero();
+  out.jacobian.setZero();
+  out.cost_gradient.setZero();
+  out.g_jacobian.setZero();
+  if constexpr (L::kSeeds > 0) {
+    StageValues<P, Jet<L::kSeeds, kHessian>> s;
+    const Status st = detail::jet_pass(problem, i, v.data(), L::seeded(), par, dt, s, out);
+    if (st != Status::kOk) return st;
+    if constexpr (kHessian) {
+      detail::add_hessian(s.cost, cost_weight, L::seeded(), out.hessian);
+      for (int k = 0; k < P::kNx; ++k) detail::add_hessian(s.next[k], w[k], L::seeded(), out.hessian);
+      for (int j = 0; j < P::kNg; ++j) detail::add_hessian(s.g[j], mu[j], L::seeded(), out.hessian);
+    }
+  }
+  if constexpr (L::kLinear > 0) {
+    StageValues<P, Jet<L::kLinear, false>> s;
+    const Status st = detail::jet_pass(problem, i, v.data(), L::linear(), par, dt, s, out);
+    if (st != Status::kOk) return st;
+  }
+  return Status::kOk;
+}
+
+// l_N, its gradient and (kHessian) cost_weight times its Hessian at x_N.
+template <bool kHessian, OcpProblem P>
+[[nodiscard]] typename P::Status terminal_derivatives(const P& problem,
+                                                      const Eigen::Matrix<double, P::kNx, 1>& x,
+                                                      const Values<double, P::kNp>& par,
+                                                      double cost_weight, TerminalDerivatives<P>& out) {
+  using L = StageLayout<P>;
+  using Status = typename P::Status;
+  out.gradient.setZero();
+  out.hessian.setZero();
+  const auto indices = [](bool seeded) {
+    std::array<int, P::kNx> r{};
+    int n = 0;
+    for (int k = 0; k < P::kNx; ++k)
+      if (P::kSeeded[k] == seeded) r[n++] = k;
+    return r;
+  };
+  const auto pass = [&]<int kDim, bool kSo>(const std::array<int, P::kNx>& all) {
+    std::array<int, kDim> which{};
+    for (int a = 0; a < kDim; ++a) which[a] = all[a];
+    using J = Jet<kDim, kSo>;
+    Values<J, P::kNx> xj;
+    detail::seed(x.data(), which, xj);
+    const J l = problem.terminal_cost(xj, par);
+    if (!std::isfinite(l.v)) return false;
+    out.cost = l.v;
+    detail::put_gradient(l, which, out.gradient);
+    if constexpr (kSo) detail::add_hessian(l, cost_weight, which, out.hessian);
+    return true;
+  };
+  if constexpr (L::kTerminalSeeds > 0) {
+    if (!pass.template operator()<L::kTerminalSeeds, kHessian>(indices(true))) return Status::kNonFinite;
+  }
+  if constexpr (L::kTerminalLinear > 0) {
+    if (!pass.template operator()<L::kTerminalLinear, false>(indices(false))) return Status::kNonFinite;
+  }
+  return Status::kOk;
+}
+
+}  // namespace sailopt

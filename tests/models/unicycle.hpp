@@ -1,0 +1,89 @@
+// A second model on the OCP layer, written outside lib/ as a user would: a
+// unicycle drives from a fixed start to a target, around a round obstacle,
+// within a lane.
+//
+// Kinematics (a point with heading theta and forward speed v, no slip):
+//   px' = v cos(theta),  py' = v sin(theta),  theta' = omega,  v' = a,
+// state x = (px, py, theta, v), controls u = (a, omega).
+// Cost: effort sum_i dt (a_i^2 + omega_i^2) / 2, and a terminal penalty
+// W/2 |p_N - target|^2 + W/2 v_N^2 that makes the car arrive and stop.
+// Path constraint: outside the obstacle, |p_i - c|^2 >= r^2 (i < N).
+// Bounds: the lane -1 <= py <= 1.5, the speed 0 <= v <= 1.5, and the
+// controls |a| <= 1 m/s^2, |omega| <= 1.5 rad/s. The start is fixed: x0 is a
+// runtime value, as a measured state in a controller.
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include "sailopt/ocp/problem.hpp"
+
+namespace unicycle {
+
+using sailopt::Values;
+
+enum class Status { kOk, kNonFinite };
+constexpr const char* to_string(Status s) { return s == Status::kOk ? "ok" : "non_finite"; }
+
+struct Problem {
+  static constexpr int kNx = 4, kNu = 2, kNp = 0, kN = 20, kNg = 1, kNc = 0, kSubsteps = 2;
+  static constexpr sailopt::InitialState kInitialState = sailopt::InitialState::kFixed;
+  static constexpr sailopt::Integrator kIntegrator = sailopt::Integrator::kRk4;
+  static constexpr std::array<bool, kNx + kNu> kSeeded = {true, true, true, true, true, true};
+  static constexpr std::array<bool, kNx> kBoundedStates = {false, true, false, true};  // py, v
+  static constexpr std::array<sailopt::CouplingTerm, 0> kCoupling{};
+  using Status = unicycle::Status;
+
+  static constexpr double kDt = 0.25;                 // s
+  static constexpr double kTargetX = 5.0, kTargetY = 0.0;  // m
+  static constexpr double kObstacleX = 2.5, kObstacleY = 0.15, kRadius = 0.8;  // m
+  static constexpr double kTerminalWeight = 100.0;
+
+  template <class T>
+  Status dynamics(const Values<T, kNx>& x, const Values<T, kNu>& u, const Values<double, kNp>&,
+                  Values<T, kNx>& xdot) const {
+    using std::cos;
+    using std::sin;
+    xdot[0] = x[3] * cos(x[2]);
+    xdot[1] = x[3] * sin(x[2]);
+    xdot[2] = u[1];
+    xdot[3] = u[0];
+    return Status::kOk;
+  }
+  template <class T>
+  T stage_cost(int, const Values<T, kNx>&, const Values<T, kNu>& u, const Values<double, kNp>&) const {
+    return (0.5 * kDt) * (u[0] * u[0] + u[1] * u[1]);
+  }
+  template <class T>
+  T terminal_cost(const Values<T, kNx>& x, const Values<double, kNp>&) const {
+    const T dx = x[0] - kTargetX, dy = x[1] - kTargetY;
+    return (0.5 * kTerminalWeight) * (dx * dx + dy * dy + x[3] * x[3]);
+  }
+  template <class T>
+  void path_constraints(int, const Values<T, kNx>& x, const Values<T, kNu>&, const Values<double, kNp>&,
+                        Values<T, kNg>& g) const {
+    const T dx = x[0] - kObstacleX, dy = x[1] - kObstacleY;
+    g[0] = dx * dx + dy * dy;  // >= r^2
+  }
+  template <class Data>
+  void defaults(Data& d) const {
+    d.dt = kDt;
+    d.x0 << 0.0, 0.0, 0.0, 0.0;
+    for (int i = 0; i <= kN; ++i) {
+      d.x_lower[i] << -Data::kInf, -1.0, -Data::kInf, 0.0;
+      d.x_upper[i] << Data::kInf, 1.5, Data::kInf, 1.5;
+      if (i == kN) break;
+      d.u_lower[i] << -1.0, -1.5;
+      d.u_upper[i] << 1.0, 1.5;
+      d.g_lower[i][0] = kRadius * kRadius;
+    }
+  }
+  // Accelerate, then brake, steering left first: a guess on the obstacle's
+  // left (py > c_y) side, the side both solvers are then expected to keep.
+  template <class StateVec, class Controls>
+  void initial_guess(StateVec&, Controls& u) const {
+    for (int i = 0; i < kN; ++i) u[i] << (i < kN / 2 ? 0.5 : -0.5), (i < 4 ? 0.4 : i < 8 ? -0.4 : 0.0);
+  }
+};
+
+}  // namespace unicycle
