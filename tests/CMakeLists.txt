@@ -19,7 +19,9 @@ add_executable(sailopt_tests
 )
 target_compile_definitions(sailopt_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_include_directories(sailopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(sailopt_tests PRIVATE -Wall -Wextra -Wpedantic -UNDEBUG)
+# -O1: the tests are dominated by compile time (Eigen fixed-size templates);
+# the timed figures come from the host programs, built -O3.
+target_compile_options(sailopt_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2)
 target_link_libraries(sailopt_tests PRIVATE sailopt::ipopt)
 catch_discover_tests(sailopt_tests)
