@@ -21,9 +21,12 @@ set(_sailopt_common "${_sailopt_cpu} -ffunction-sections -fdata-sections -ffp-co
 set(CMAKE_C_FLAGS_INIT "${_sailopt_common}")
 set(CMAKE_CXX_FLAGS_INIT "${_sailopt_common} -fno-exceptions -fno-rtti -fno-threadsafe-statics")
 set(CMAKE_ASM_FLAGS_INIT "${_sailopt_cpu}")
+# The optimisation level the firmware ships with, exactly: CMake would append
+# its own -O3 to a *_FLAGS_RELEASE_INIT, so the cache entries are set here.
+set(SAILOPT_FW_OPT "-O2" CACHE STRING "Optimisation level of the firmware build")
 foreach(_lang C CXX ASM)
-  set(CMAKE_${_lang}_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
-  set(CMAKE_${_lang}_FLAGS_RELWITHDEBINFO_INIT "-O2 -g -DNDEBUG")
+  set(CMAKE_${_lang}_FLAGS_RELEASE "${SAILOPT_FW_OPT} -DNDEBUG" CACHE STRING "")
+  set(CMAKE_${_lang}_FLAGS_RELWITHDEBINFO "${SAILOPT_FW_OPT} -g -DNDEBUG" CACHE STRING "")
 endforeach()
 # The compile flags also reach the link line, which picks the multilib
 # (thumb/v7e-m+dp/hard). Startup, linker script, --specs and the heap ban are

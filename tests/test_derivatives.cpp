@@ -86,8 +86,9 @@ void check_against_differences(const P& p, const Input<P>& v, const Values<doubl
     fd_hess.col(a) = (ad_gradient(plus) - ad_gradient(minus)) / (2 * h);
   }
   CHECK((ad_jac - fd_jac).cwiseAbs().maxCoeff() <= 1e-6 * (1.0 + ad_jac.cwiseAbs().maxCoeff()));
-  CHECK((d.hessian - fd_hess).cwiseAbs().maxCoeff() <= 1e-6 * (1.0 + d.hessian.cwiseAbs().maxCoeff()));
-  CHECK((d.hessian - d.hessian.transpose()).norm() <= 1e-12 * (1.0 + d.hessian.norm()));
+  const Eigen::Matrix<double, n, n> hess = dense_hessian(d);
+  CHECK((hess - fd_hess).cwiseAbs().maxCoeff() <= 1e-6 * (1.0 + hess.cwiseAbs().maxCoeff()));
+  CHECK((hess - hess.transpose()).norm() <= 1e-12 * (1.0 + hess.norm()));
 }
 
 // A random point in the region the problems visit: |gamma|, |alpha| <= 12 deg,
@@ -126,8 +127,9 @@ TEST_CASE("derivatives: sailboat stage with every input seeded agrees with the m
     // equal to rounding (1e-12 relative); the masked Hessian rows of the
     // positions are zero, and so are the full ones (4).
     CHECK((a.jacobian - b.jacobian).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + b.jacobian.cwiseAbs().maxCoeff()));
-    CHECK((a.hessian - b.hessian).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + b.hessian.cwiseAbs().maxCoeff()));
-    CHECK(b.hessian.row(kPx).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + b.hessian.cwiseAbs().maxCoeff()));
+    const Eigen::Matrix<double, 7, 7> ha = dense_hessian(a), hb = dense_hessian(b);
+    CHECK((ha - hb).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + hb.cwiseAbs().maxCoeff()));
+    CHECK(hb.row(kPx).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + hb.cwiseAbs().maxCoeff()));
   }
 }
 

@@ -56,6 +56,9 @@ class CondensedSubproblem {
   using StageVec = Eigen::Matrix<double, kStride, 1>;
   using Sensitivity = Eigen::Matrix<double, kNx, kQpVars>;        // d dx_i / dw
   using StageSensitivity = Eigen::Matrix<double, kStride, kQpVars>;  // d (dx_i, du_i) / dw
+  static constexpr int kSeeds = StageLayout<P>::kSeeds;
+  using SeededVec = Eigen::Matrix<double, kSeeds, 1>;
+  using SeededHessian = Eigen::Matrix<double, kSeeds, kSeeds>;
 
   [[nodiscard]] bool linearise(Nlp& nlp, const Vector& x, const ConVector& y, HessianMode mode) {
     const bool exact = mode == HessianMode::kExact;
@@ -66,7 +69,7 @@ class CondensedSubproblem {
         if (!nlp.template stage_derivatives_at<true>(i, x, w, mu, stage_[i])) return false;
         continue;
       }
-      const Eigen::Matrix<double, kStride, kStride> kept = stage_[i].hessian;
+      const SeededHessian kept = stage_[i].hessian;
       if (!nlp.template stage_derivatives_at<false>(i, x, w, mu, stage_[i])) return false;
       stage_[i].hessian = kept;
     }
@@ -81,10 +84,12 @@ class CondensedSubproblem {
     for (StageDerivatives<P>& s : stage_) s.hessian.setIdentity();
     terminal_.hessian.setIdentity();
   }
-  // The Lagrangian is separable over the stages: one curvature pair per block.
+  // The Lagrangian is separable over the stages: one curvature pair per
+  // block, over its seeded inputs (it is affine in the others).
   void bfgs_update(const Vector& s, const Vector& dy) {
     for (int i = 0; i < kN; ++i) {
-      damped_bfgs_update<kStride>(stage_[i].hessian, Nlp::stage_input(s, i), Nlp::stage_input(dy, i));
+      damped_bfgs_update<kSeeds>(stage_[i].hessian, seeded_part(Nlp::stage_input(s, i)),
+                                 seeded_part(Nlp::stage_input(dy, i)));
     }
     damped_bfgs_update<kNx>(terminal_.hessian, Nlp::state(s, kN), Nlp::state(dy, kN));
   }
@@ -136,7 +141,9 @@ class CondensedSubproblem {
       for (int k = 0; k < kNu; ++k) wi(kNx + k, kZ0 + kNu * i + k) = 1.0;
       StageVec ei = StageVec::Zero();
       ei.template head<kNx>() = e;
-      add_curvature(stage_[i].hessian, stage_[i].cost_gradient, wi, ei, qp);
+      // W_i is zero beyond the columns of dx_0, du_0..du_i, and xi.
+      add_curvature(stage_[i].hessian, seeded_rows(wi), seeded_part(ei), kZ0 + kNu * (i + 1), qp);
+      qp.g.noalias() += wi.transpose() * stage_[i].cost_gradient;
       set_path_rows(nlp, i, wi, ei, c, qp);
       const StateVec ci = c.template segment<kNx>(kNx * i);
       z.noalias() = stage_[i].jacobian.lazyProduct(wi);
@@ -144,7 +151,11 @@ class CondensedSubproblem {
       e = stage_[i].jacobian * ei + ci;
     }
     set_state_rows(kN, z, e, x, xl, xu, qp);
-    add_curvature(terminal_.hessian, terminal_.gradient, z, e, qp);
+    add_curvature(terminal_.hessian, z, e, kXi, qp);
+    qp.g.noalias() += z.transpose() * terminal_.gradient;
+    for (int k = 1; k < kQpVars; ++k) {  // the upper triangle by symmetry
+      for (int j = 0; j < k; ++j) qp.H(j, k) = qp.H(k, j);
+    }
     set_coupling_rows(z, e, c, qp);
     qp.g[kXi] += elastic_weight;
     qp.H(kXi, kXi) += elastic_weight > 0 ? elastic_weight : 1.0;
@@ -179,17 +190,31 @@ class CondensedSubproblem {
   }
 
  private:
-  // qp += the curvature of one stage: W' H W and W' (H E + grad).
+  // The lower triangle of qp.H += W' H W, and qp.g += W' H E, where W is
+  // zero outside its first `active` columns and the xi column.
   template <int kRows>
   static void add_curvature(const Eigen::Matrix<double, kRows, kRows>& h,
-                            const Eigen::Matrix<double, kRows, 1>& grad,
                             const Eigen::Matrix<double, kRows, kQpVars>& w,
-                            const Eigen::Matrix<double, kRows, 1>& e, QpData& qp) {
-    const Eigen::Matrix<double, kRows, kQpVars> hw = h.lazyProduct(w);
-    qp.H.noalias() += w.transpose().lazyProduct(hw);
-    const Eigen::Matrix<double, kRows, 1> he = h * e + grad;
-    qp.g.noalias() += w.transpose() * he;
+                            const Eigen::Matrix<double, kRows, 1>& e, int active, QpData& qp) {
+    const auto column = [active](int m) { return m < active ? m : kXi; };
+    Eigen::Matrix<double, kRows, kQpVars> hw;
+    for (int m = 0; m <= active; ++m) hw.col(column(m)).noalias() = h * w.col(column(m));
+    for (int mb = 0; mb <= active; ++mb) {
+      const int b = column(mb);
+      for (int ma = mb; ma <= active; ++ma) qp.H(column(ma), b) += w.col(column(ma)).dot(hw.col(b));
+    }
+    const Eigen::Matrix<double, kRows, 1> he = h * e;
+    for (int m = 0; m <= active; ++m) qp.g[column(m)] += w.col(column(m)).dot(he);
   }
+  // The seeded inputs' rows of a stage-input vector or matrix.
+  template <class M>
+  static Eigen::Matrix<double, kSeeds, M::ColsAtCompileTime> seeded_rows(const M& m) {
+    Eigen::Matrix<double, kSeeds, M::ColsAtCompileTime> r;
+    const auto seeded = StageLayout<P>::seeded();
+    for (int a = 0; a < kSeeds; ++a) r.row(a) = m.row(seeded[a]);
+    return r;
+  }
+  static SeededVec seeded_part(const StageVec& v) { return seeded_rows(v); }
 
   // The masked state bounds at node i >= 1 as rows on dx_i = Z_i w + e_i.
   void set_state_rows(int i, const Sensitivity& z, const StateVec& e, const Vector& x,
@@ -291,8 +316,12 @@ class CondensedSubproblem {
   // H_i dv_i + grad_i + [A B]_i' lambda_i + D_i' mu_i.
   StageVec stage_gradient(int i, const Vector& d, const ConVector& y, const StateVec& lambda) const {
     const StageDerivatives<P>& s = stage_[i];
-    return s.hessian * Nlp::stage_input(d, i) + s.cost_gradient + s.jacobian.transpose() * lambda +
-           s.g_jacobian.transpose() * y.template segment<kNg>(kEq + kNg * i);
+    StageVec r = s.cost_gradient + s.jacobian.transpose() * lambda +
+                 s.g_jacobian.transpose() * y.template segment<kNg>(kEq + kNg * i);
+    const SeededVec hd = s.hessian * seeded_part(Nlp::stage_input(d, i));
+    const auto seeded = StageLayout<P>::seeded();
+    for (int a = 0; a < kSeeds; ++a) r[seeded[a]] += hd[a];
+    return r;
   }
 
   std::array<StageDerivatives<P>, kN> stage_{};

@@ -147,7 +147,7 @@ class ShootingNlp {
       const StageInput v = stage_input(x, i);
       if (!record(stage_derivatives<true>(problem_, i, v, data_.parameters, data_.dt, obj_factor, w, mu, d)))
         return false;
-      hess.template block<kStride, kStride>(kStride * i, kStride * i) = d.hessian;
+      hess.template block<kStride, kStride>(kStride * i, kStride * i) = dense_hessian(d);
     }
     TerminalDerivatives<P> t;
     const StateVec xn = state(x, kN);

@@ -111,9 +111,22 @@ struct StageDerivatives {
   Eigen::Matrix<double, kIn, 1> cost_gradient;    // dl_i/dv
   Eigen::Matrix<double, P::kNg, 1> g;             // g_i(v)
   Eigen::Matrix<double, P::kNg, kIn> g_jacobian;  // dg_i/dv
-  // cost_weight l_i'' + sum_k w_k F_k'' + sum_j mu_j g_j'' (zero unless requested)
-  Eigen::Matrix<double, kIn, kIn> hessian;
+  // cost_weight l_i'' + sum_k w_k F_k'' + sum_j mu_j g_j'' over the seeded
+  // inputs (StageLayout::seeded(); the other rows and columns are zero), zero
+  // unless requested
+  Eigen::Matrix<double, StageLayout<P>::kSeeds, StageLayout<P>::kSeeds> hessian;
 };
+
+// The Hessian of a stage over all its inputs (zero outside the seeded ones).
+template <OcpProblem P>
+Eigen::Matrix<double, StageLayout<P>::kIn, StageLayout<P>::kIn> dense_hessian(const StageDerivatives<P>& d) {
+  constexpr int kIn = StageLayout<P>::kIn;
+  Eigen::Matrix<double, kIn, kIn> h = Eigen::Matrix<double, kIn, kIn>::Zero();
+  const auto seeded = StageLayout<P>::seeded();
+  for (int a = 0; a < StageLayout<P>::kSeeds; ++a)
+    for (int b = 0; b < StageLayout<P>::kSeeds; ++b) h(seeded[a], seeded[b]) = d.hessian(a, b);
+  return h;
+}
 
 // The terminal stage: l_N over x_N.
 template <OcpProblem P>
@@ -135,13 +148,12 @@ void split(const Values<J, kNx + kNu>& v, Values<J, kNx>& x, Values<J, kNu>& u) 
   for (int k = 0; k < kNx; ++k) x[k] = v[k];
   for (int k = 0; k < kNu; ++k) u[k] = v[kNx + k];
 }
-// m(which[a], which[b]) += w * jet Hessian (a, b), both triangles.
-template <class J, std::size_t kDim, class Matrix>
-void add_hessian(const J& jet, double w, const std::array<int, kDim>& which, Matrix& m) {
+// m += w * the jet's Hessian, both triangles.
+template <class J, class Matrix>
+void add_hessian(const J& jet, double w, Matrix& m) {
   if (w == 0.0) return;
-  for (std::size_t a = 0; a < kDim; ++a)
-    for (std::size_t b = 0; b < kDim; ++b)
-      m(which[a], which[b]) += w * jet.h(static_cast<int>(a), static_cast<int>(b));
+  for (int a = 0; a < m.rows(); ++a)
+    for (int b = 0; b < m.cols(); ++b) m(a, b) += w * jet.h(a, b);
 }
 template <class J, std::size_t kDim, class Row>
 void put_gradient(const J& jet, const std::array<int, kDim>& which, Row&& row) {
@@ -200,9 +212,9 @@ template <bool kHessian, OcpProblem P>
     const Status st = detail::jet_pass(problem, i, v.data(), L::seeded(), par, dt, s, out);
     if (st != Status::kOk) return st;
     if constexpr (kHessian) {
-      detail::add_hessian(s.cost, cost_weight, L::seeded(), out.hessian);
-      for (int k = 0; k < P::kNx; ++k) detail::add_hessian(s.next[k], w[k], L::seeded(), out.hessian);
-      for (int j = 0; j < P::kNg; ++j) detail::add_hessian(s.g[j], mu[j], L::seeded(), out.hessian);
+      detail::add_hessian(s.cost, cost_weight, out.hessian);
+      for (int k = 0; k < P::kNx; ++k) detail::add_hessian(s.next[k], w[k], out.hessian);
+      for (int j = 0; j < P::kNg; ++j) detail::add_hessian(s.g[j], mu[j], out.hessian);
     }
   }
   if constexpr (L::kLinear > 0) {
@@ -240,7 +252,10 @@ template <bool kHessian, OcpProblem P>
     if (!std::isfinite(l.v)) return false;
     out.cost = l.v;
     detail::put_gradient(l, which, out.gradient);
-    if constexpr (kSo) detail::add_hessian(l, cost_weight, which, out.hessian);
+    if constexpr (kSo) {
+      for (int a = 0; a < kDim; ++a)
+        for (int b = 0; b < kDim; ++b) out.hessian(which[a], which[b]) += cost_weight * l.h(a, b);
+    }
     return true;
   };
   if constexpr (L::kTerminalSeeds > 0) {
