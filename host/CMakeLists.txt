@@ -1,25 +1,56 @@
-# Ipopt adapter (ipopt_solver.hpp) and multistart (multistart.hpp): host
-# only, so Ipopt never reaches lib/ or firmware/.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-add_library(sailopt_ipopt STATIC ipopt_solver.cpp)
-add_library(sailopt::ipopt ALIAS sailopt_ipopt)
-target_include_directories(sailopt_ipopt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sailopt_ipopt PUBLIC PkgConfig::IPOPT sailopt::sailopt)
-target_compile_options(sailopt_ipopt PRIVATE -Wall -Wextra -Wpedantic -Werror)
+# The host side: report and solver drivers (sailopt_host), the optional
+# peers Ipopt (sailopt_ipopt) and NLopt SLSQP (sailopt_nlopt), the CLI and
+# the benchmarks. Peers are host only, so they never reach lib/ or firmware/.
+option(SAILOPT_WITH_IPOPT "Use Ipopt (--solver ipopt, crosscheck, benchmark peer) if it is installed" ON)
+find_package(PkgConfig)
+if(PKG_CONFIG_FOUND AND SAILOPT_WITH_IPOPT)
+  pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+endif()
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(NLOPT IMPORTED_TARGET nlopt)
+endif()
 
-# The sailopt command-line program.
+set(host_warnings -Wall -Wextra -Wpedantic -Werror)
+add_library(sailopt_host INTERFACE)  # kkt.hpp, report.hpp, solvers.hpp, multistart.hpp
+add_library(sailopt::host ALIAS sailopt_host)
+target_include_directories(sailopt_host INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sailopt_host INTERFACE sailopt::sailopt)
+
+if(IPOPT_FOUND)
+  add_library(sailopt_ipopt STATIC ipopt_solver.cpp)
+  add_library(sailopt::ipopt ALIAS sailopt_ipopt)
+  target_include_directories(sailopt_ipopt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(sailopt_ipopt PUBLIC PkgConfig::IPOPT sailopt::sailopt)
+  target_compile_definitions(sailopt_ipopt PUBLIC SAILOPT_HAVE_IPOPT=1)
+  target_compile_options(sailopt_ipopt PRIVATE ${host_warnings})
+  target_link_libraries(sailopt_host INTERFACE sailopt_ipopt)
+endif()
+if(NLOPT_FOUND)
+  add_library(sailopt_nlopt STATIC nlopt_solver.cpp)
+  add_library(sailopt::nlopt ALIAS sailopt_nlopt)
+  target_include_directories(sailopt_nlopt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(sailopt_nlopt PUBLIC PkgConfig::NLOPT sailopt::sailopt)
+  target_compile_definitions(sailopt_nlopt PUBLIC SAILOPT_HAVE_NLOPT=1)
+  target_compile_options(sailopt_nlopt PRIVATE ${host_warnings})
+  target_link_libraries(sailopt_host INTERFACE sailopt_nlopt)
+endif()
+message(STATUS "sailopt host peers: Ipopt ${IPOPT_FOUND} (SAILOPT_WITH_IPOPT=${SAILOPT_WITH_IPOPT}), NLopt ${NLOPT_FOUND}")
+
+# The sailopt command-line program (sqp only without Ipopt).
 add_executable(sailopt_cli main.cpp)
 set_target_properties(sailopt_cli PROPERTIES OUTPUT_NAME sailopt)
-target_link_libraries(sailopt_cli PRIVATE sailopt::ipopt)
-target_compile_options(sailopt_cli PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(sailopt_cli PRIVATE sailopt::host)
+target_compile_options(sailopt_cli PRIVATE ${host_warnings})
 
-# Benchmark: sailopt's SQP against Ipopt per scenario (host/bench/run_benchmark.sh).
-add_executable(sailopt_bench bench/bench.cpp)
-target_link_libraries(sailopt_bench PRIVATE sailopt::ipopt)
-target_compile_options(sailopt_bench PRIVATE -Wall -Wextra -Wpedantic -Werror)
+# Benchmark: sailopt's SQP against Ipopt and NLopt SLSQP per scenario, and
+# the robustness table (host/bench/run_benchmark.sh). Needs both peers.
+if(IPOPT_FOUND AND NLOPT_FOUND)
+  add_executable(sailopt_bench bench/bench.cpp)
+  target_link_libraries(sailopt_bench PRIVATE sailopt::host)
+  target_compile_options(sailopt_bench PRIVATE ${host_warnings})
+endif()
 
 # Benchmark of the QP alone on the sizes the SQP uses.
 add_executable(bench_qp bench_qp.cpp)
 target_link_libraries(bench_qp PRIVATE sailopt::sailopt)
-target_compile_options(bench_qp PRIVATE -O3 -Wall -Wextra -Wpedantic -Werror)
+target_compile_options(bench_qp PRIVATE -O3 ${host_warnings})

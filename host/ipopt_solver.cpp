@@ -3,6 +3,7 @@
 #include "ipopt_solver.hpp"
 
 #include <chrono>
+#include <cmath>
 
 namespace sailopt::detail {
 namespace {
@@ -41,17 +42,14 @@ IpoptRun run_ipopt(const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp, const IpoptOptions&
   o.SetStringValue("sb", "yes");  // no banner
   o.SetIntegerValue("print_level", options.print ? 5 : 0);
   o.SetNumericValue("tol", options.tol);
-  o.SetIntegerValue("acceptable_iter", 0);  // no "solved to acceptable level" exit
+  if (!options.acceptable_exit) o.SetIntegerValue("acceptable_iter", 0);
   o.SetIntegerValue("max_iter", options.max_iterations);
   o.SetStringValue("hessian_approximation", "exact");
   o.SetNumericValue("nlp_lower_bound_inf", -kIpoptInfinity);
   o.SetNumericValue("nlp_upper_bound_inf", kIpoptInfinity);
-  // Ipopt relaxes every bound by 1e-8 relative by default and projects the
-  // result back onto the original bounds, which moves an active-bound
-  // solution off the KKT point it computed. Solve the NLP as given.
-  o.SetNumericValue("bound_relax_factor", 0.0);
+  if (options.exact_bounds) o.SetNumericValue("bound_relax_factor", 0.0);
   if (!warm_start) {
-    o.SetNumericValue("mu_init", options.mu_init);
+    if (!std::isnan(options.mu_init)) o.SetNumericValue("mu_init", options.mu_init);
   } else {
     const double mu = options.warm_start_mu;
     o.SetStringValue("warm_start_init_point", "yes");
@@ -70,7 +68,9 @@ IpoptRun run_ipopt(const Ipopt::SmartPtr<Ipopt::TNLP>& tnlp, const IpoptOptions&
     time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
                   .count();
   }
-  return {status == Ipopt::Solve_Succeeded, status_name(status), time_us};
+  const bool success = status == Ipopt::Solve_Succeeded ||
+                       (options.acceptable_exit && status == Ipopt::Solved_To_Acceptable_Level);
+  return {success, status_name(status), time_us};
 }
 
 }  // namespace sailopt::detail

@@ -1,6 +1,10 @@
-// Ipopt on any dense NLP of lib/include/sailopt/nlp.hpp: the same function
-// values and the same exact first and second derivatives the SQP uses, so a
+// Ipopt on any dense NLP of lib's nlp.hpp interface that also lists its
+// sparsity (kJacobianNonzeros, kHessianNonzeros, jacobian_structure(),
+// hessian_structure(): lower triangle, row >= col): the same function values
+// and the same exact first and second derivatives the SQP uses, so a
 // difference between the two solvers is a difference of algorithm only.
+// The values passed to Ipopt are the NLP's dense matrices read at the
+// structural positions; MUMPS factorises only those.
 //
 // Ipopt (3.11, TNLP interface) solves
 //   min f(x)  s.t.  g_l <= g(x) <= g_u,  x_l <= x <= x_u
@@ -16,46 +20,66 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
 
+#include "kkt.hpp"
+
 namespace sailopt {
 
+// Ipopt's options. Default-constructed: Ipopt's own defaults, as a user who
+// does not tune Ipopt runs it (tol 1e-8, mu_init 0.1, bound relaxation 1e-8,
+// the "acceptable" exit after 15 iterations at 1e-6). crosscheck(): the
+// tighter settings of the cross-check and the tests, which compare KKT
+// points digit by digit.
 struct IpoptOptions {
   // Ipopt's "tol": the scaled KKT error (Waechter & Biegler 2006, eq. 5) at
-  // termination. Ipopt's "acceptable" early exit is switched off, so a run
-  // reports Solve_Succeeded only at this tolerance.
-  double tol = 1e-10;
-  int max_iterations = 3000;
-  bool print = false;  // Ipopt's iteration log (print_level 5) on stdout
-  // Initial barrier parameter of a cold start (monotone strategy). Ipopt's
-  // default 0.1 pulls a good guess far into the interior: from appendix B it
-  // diverges on tack10 (Restoration_Failed). 1e-2 (also 2e-2, 5e-2) solves
-  // every problem here; the adaptive strategy solves the tacks but takes
-  // close-hauled to another KKT point (v_x = -0.21 m/s).
-  double mu_init = 1e-2;
+  // termination.
+  double tol = 1e-8;
+  // Initial barrier parameter of a cold start (monotone strategy); NaN:
+  // Ipopt's default 0.1. Set only for a problem where the default fails.
+  double mu_init = std::numeric_limits<double>::quiet_NaN();
+  // Ipopt relaxes every bound by bound_relax_factor (default 1e-8, relative)
+  // and projects its result back onto the original bounds, which moves an
+  // active-bound solution off the KKT point it computed by up to that much.
+  // exact_bounds: solve the NLP as given (bound_relax_factor 0).
+  bool exact_bounds = false;
+  // Ipopt's "acceptable" early exit (15 iterations at acceptable_tol 1e-6,
+  // status Solved_To_Acceptable_Level, counted as success); off: only
+  // Solve_Succeeded is a success.
+  bool acceptable_exit = true;
+  int max_iterations = 3000;  // Ipopt's default
+  bool print = false;         // Ipopt's iteration log (print_level 5) on stdout
   // Warm starts only (the overload with multipliers): the initial barrier
   // parameter and the pushes of x and the multipliers off their bounds. At a
   // KKT point the central path at mu is O(mu) away, so the start stays there.
   double warm_start_mu = 1e-9;
-};
 
-// KKT residuals of the NLP at a point, infinity norms, unscaled, with the
-// definitions of the SQP: stationarity |grad f + J'y + y_bound|, feasibility
-// the largest equality, inequality or bound violation, complementarity the
-// largest |multiplier| * slack of its (inequality or bound) side.
-struct NlpKkt {
-  double stationarity = std::numeric_limits<double>::infinity();
-  double feasibility = std::numeric_limits<double>::infinity();
-  double complementarity = std::numeric_limits<double>::infinity();
+  // The cross-check's settings: tol 1e-10, so that the unscaled residuals
+  // stay below 1e-8 (multipliers and gradients here are O(100)); mu_init
+  // 1e-2, with which every problem here solves from the paper's guesses
+  // (the default 0.1 pulls a good guess far into the interior: tack10 fails,
+  // Restoration_Failed); exact bounds; no acceptable exit.
+  static IpoptOptions crosscheck() {
+    IpoptOptions o;
+    o.tol = 1e-10;
+    o.mu_init = 1e-2;
+    o.exact_bounds = true;
+    o.acceptable_exit = false;
+    return o;
+  }
 };
 
 template <class Nlp>
 struct IpoptOutcome {
-  bool success = false;  // Ipopt's Solve_Succeeded
+  bool success = false;  // Solve_Succeeded, or Solved_To_Acceptable_Level if allowed
   std::string status;    // Ipopt's ApplicationReturnStatus name, e.g. "Solve_Succeeded"
   int iterations = 0;
+  int function_evaluations = 0;    // calls that evaluate f and c at a new point
+  int derivative_evaluations = 0;  // calls that evaluate grad f and the Jacobian at a new point
+  int hessian_evaluations = 0;
   double objective = std::numeric_limits<double>::quiet_NaN();
   typename Nlp::Vector x;        // Ipopt's last iterate (x0 if it never started)
   typename Nlp::ConVector y;     // = Ipopt's lambda
@@ -67,7 +91,7 @@ struct IpoptOutcome {
 namespace detail {
 
 // Runs Ipopt on tnlp with options (ipopt_solver.cpp). Returns the status
-// name; success is Solve_Succeeded.
+// name and whether it is a success under options.
 struct IpoptRun {
   bool success;
   std::string status;
@@ -82,29 +106,28 @@ inline double to_ipopt_bound(double b) {
   return std::clamp(b, -kIpoptInfinity, kIpoptInfinity);
 }
 
-// Dense Jacobian (row-major) and dense lower-triangular Hessian structure:
-// the structural zeros of a problem are its own business, and the values
-// passed are exactly the NLP's dense matrices.
 template <class Nlp>
 class IpoptAdapter final : public Ipopt::TNLP {
  public:
   static constexpr int kVars = Nlp::kVars, kEq = Nlp::kEq, kIneq = Nlp::kIneq;
   static constexpr int kCons = kEq + kIneq;
-  static constexpr int kJacobianEntries = kCons * kVars;
-  static constexpr int kHessianEntries = kVars * (kVars + 1) / 2;
+  static constexpr int kJacNnz = Nlp::kJacobianNonzeros, kHessNnz = Nlp::kHessianNonzeros;
   using Vector = typename Nlp::Vector;
   using ConVector = typename Nlp::ConVector;
 
   IpoptAdapter(Nlp& nlp, const Vector& x0, IpoptOutcome<Nlp>& out, const ConVector* y0,
                const Vector* y_bound0)
-      : nlp_(nlp), x0_(x0), out_(out), y0_(y0), y_bound0_(y_bound0) {}
+      : nlp_(nlp), x0_(x0), out_(out), y0_(y0), y_bound0_(y_bound0) {
+    Nlp::jacobian_structure(jac_rows_.data(), jac_cols_.data());
+    Nlp::hessian_structure(hess_rows_.data(), hess_cols_.data());
+  }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac,
                     Ipopt::Index& nnz_hess, IndexStyleEnum& style) override {
     n = kVars;
     m = kCons;
-    nnz_jac = kJacobianEntries;
-    nnz_hess = kHessianEntries;
+    nnz_jac = kJacNnz;
+    nnz_hess = kHessNnz;
     style = C_STYLE;
     return true;
   }
@@ -159,38 +182,27 @@ class IpoptAdapter final : public Ipopt::TNLP {
   bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
                   Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
     if (values == nullptr) {
-      for (int i = 0, k = 0; i < kCons; ++i) {
-        for (int j = 0; j < kVars; ++j, ++k) {
-          rows[k] = i;
-          cols[k] = j;
-        }
-      }
+      std::copy(jac_rows_.begin(), jac_rows_.end(), rows);
+      std::copy(jac_cols_.begin(), jac_cols_.end(), cols);
       return true;
     }
     if (!derivatives_at(x)) return false;
-    for (int i = 0, k = 0; i < kCons; ++i) {
-      for (int j = 0; j < kVars; ++j, ++k) values[k] = jac_(i, j);
-    }
+    for (int k = 0; k < kJacNnz; ++k) values[k] = jac_(jac_rows_[k], jac_cols_[k]);
     return true;
   }
   bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
               const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows,
               Ipopt::Index* cols, Ipopt::Number* values) override {
     if (values == nullptr) {
-      for (int i = 0, k = 0; i < kVars; ++i) {
-        for (int j = 0; j <= i; ++j, ++k) {
-          rows[k] = i;
-          cols[k] = j;
-        }
-      }
+      std::copy(hess_rows_.begin(), hess_rows_.end(), rows);
+      std::copy(hess_cols_.begin(), hess_cols_.end(), cols);
       return true;
     }
     const Vector xv = Eigen::Map<const Vector>(x);
     const ConVector y = Eigen::Map<const ConVector>(lambda);
+    ++out_.hessian_evaluations;
     if (!nlp_.lagrangian_hessian(xv, obj_factor, y, hess_) || !hess_.allFinite()) return false;
-    for (int i = 0, k = 0; i < kVars; ++i) {
-      for (int j = 0; j <= i; ++j, ++k) values[k] = hess_(i, j);
-    }
+    for (int k = 0; k < kHessNnz; ++k) values[k] = hess_(hess_rows_[k], hess_cols_[k]);
     return true;
   }
 
@@ -218,6 +230,7 @@ class IpoptAdapter final : public Ipopt::TNLP {
     const Eigen::Map<const Vector> xv(x);
     if (!values_valid_ || xv != values_x_) {
       values_x_ = xv;
+      ++out_.function_evaluations;
       values_ok_ = nlp_.evaluate(values_x_, f_, c_) && std::isfinite(f_) && c_.allFinite();
       values_valid_ = true;
     }
@@ -227,6 +240,7 @@ class IpoptAdapter final : public Ipopt::TNLP {
     const Eigen::Map<const Vector> xv(x);
     if (!derivatives_valid_ || xv != derivatives_x_) {
       derivatives_x_ = xv;
+      ++out_.derivative_evaluations;
       derivatives_ok_ =
           nlp_.gradients(derivatives_x_, grad_, jac_) && grad_.allFinite() && jac_.allFinite();
       derivatives_valid_ = true;
@@ -239,6 +253,8 @@ class IpoptAdapter final : public Ipopt::TNLP {
   IpoptOutcome<Nlp>& out_;
   const ConVector* y0_;
   const Vector* y_bound0_;
+  std::array<int, kJacNnz> jac_rows_{}, jac_cols_{};
+  std::array<int, kHessNnz> hess_rows_{}, hess_cols_{};
   bool values_valid_ = false, values_ok_ = false;
   bool derivatives_valid_ = false, derivatives_ok_ = false;
   Vector values_x_, derivatives_x_, grad_;
@@ -254,35 +270,6 @@ IpoptOutcome<Nlp> solve(Nlp& nlp, const typename Nlp::Vector& x0,
                         const IpoptOptions& options);
 
 }  // namespace detail
-
-template <class Nlp>
-NlpKkt kkt_residuals(Nlp& nlp, const typename Nlp::Vector& x, const typename Nlp::ConVector& y,
-                     const typename Nlp::Vector& y_bound) {
-  NlpKkt k;
-  double f;
-  typename Nlp::ConVector c;
-  typename Nlp::Vector grad;
-  typename Nlp::Jacobian jac;
-  if (!nlp.evaluate(x, f, c) || !nlp.gradients(x, grad, jac)) return k;
-  typename Nlp::Vector xl, xu;
-  nlp.bounds(xl, xu);
-  typename Nlp::IneqVector cl, cu;
-  nlp.inequality_bounds(cl, cu);
-  k.stationarity = (grad + jac.transpose() * y + y_bound).template lpNorm<Eigen::Infinity>();
-  k.feasibility = 0.0;
-  k.complementarity = 0.0;
-  for (int i = 0; i < Nlp::kEq; ++i) k.feasibility = std::max(k.feasibility, std::abs(c[i]));
-  // y_i <= 0 belongs to the lower side, y_i >= 0 to the upper (nlp.hpp).
-  const auto side = [&k](double value, double lower, double upper, double multiplier) {
-    k.feasibility = std::max({k.feasibility, lower - value, value - upper});
-    if (multiplier == 0.0) return;
-    const double slack = multiplier < 0 ? value - lower : upper - value;
-    k.complementarity = std::max(k.complementarity, std::abs(multiplier) * std::max(slack, 0.0));
-  };
-  for (int i = 0; i < Nlp::kIneq; ++i) side(c[Nlp::kEq + i], cl[i], cu[i], y[Nlp::kEq + i]);
-  for (int j = 0; j < Nlp::kVars; ++j) side(x[j], xl[j], xu[j], y_bound[j]);
-  return k;
-}
 
 // Ipopt from x0 (its own multiplier initialisation).
 template <class Nlp>

@@ -2,6 +2,7 @@
 //   sailopt solve SCENARIO [--solver sqp|ipopt] [--hessian exact|bfgs] [--json] [--csv FILE]
 //   sailopt paper
 //   sailopt crosscheck [SCENARIO]
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -19,9 +20,28 @@ constexpr const char* kUsage =
     "       sailopt crosscheck [SCENARIO]\n"
     "scenarios: close-hauled, tack7, tack10\n";
 
+// Every error is one line on stderr; the usage text only on --help or a
+// bare call.
 int usage_error(const std::string& message) {
-  std::fprintf(stderr, "sailopt: %s\n%s", message.c_str(), kUsage);
+  std::fprintf(stderr, "sailopt: %s (sailopt --help for usage)\n", message.c_str());
   return 2;
+}
+
+#if SAILOPT_HAVE_IPOPT
+constexpr bool kHaveIpopt = true;
+#else
+constexpr bool kHaveIpopt = false;
+#endif
+constexpr const char* kNoIpopt = "this sailopt was built without Ipopt (SAILOPT_WITH_IPOPT=OFF or not installed)";
+
+// Output already written to stdout may still sit in its buffer: flush it
+// and report a write error (e.g. a full disk) with the system's reason.
+int finish(int status) {
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "sailopt: cannot write standard output: %s\n", std::strerror(errno));
+    return status == 0 ? 1 : status;
+  }
+  return status;
 }
 
 bool known_scenario(const std::string& name) {
@@ -42,25 +62,44 @@ struct SolveArgs {
   std::string scenario, solver = "sqp", csv;
   bool json = false;
   HessianMode hessian = HessianMode::kExact;
+  bool hessian_given = false;
 };
 
-int command_solve(const SolveArgs& a) {
+SolveReport solve_scenario(const SolveArgs& a, bool& simulated) {
   SolveReport report;
-  bool ok = true;
+  simulated = true;
   for_each_scenario([&]<class Ocp>(const Scenario& s) {
     if (a.scenario != s.name) return;
     Ocp ocp(s.dt);
     const auto start = paper_initial_guess(ocp);
     if (!start) {
-      ok = false;
+      simulated = false;
       return;
     }
+#if SAILOPT_HAVE_IPOPT
+    if (a.solver == "ipopt") {
+      report = run_ipopt<Ocp>(s, *start, false).report;
+      return;
+    }
+#endif
     SqpSettings settings;
     settings.hessian = a.hessian;
-    report = a.solver == "ipopt" ? run_ipopt<Ocp>(s, *start, false).report
-                                 : run_sqp<Ocp>(s, *start, 1, settings).report;
+    report = run_sqp<Ocp>(s, *start, 1, settings).report;
   });
-  if (!ok) {
+  return report;
+}
+
+int command_solve(const SolveArgs& a) {
+  // Opened before the solve, so that an unwritable path costs no solve.
+  std::FILE* csv = nullptr;
+  if (!a.csv.empty() && (csv = std::fopen(a.csv.c_str(), "w")) == nullptr) {
+    std::fprintf(stderr, "sailopt: cannot open %s: %s\n", a.csv.c_str(), std::strerror(errno));
+    return 1;
+  }
+  bool simulated = true;
+  const SolveReport report = solve_scenario(a, simulated);
+  if (!simulated) {
+    if (csv) std::fclose(csv);
     std::fprintf(stderr, "sailopt: the initial guess of %s cannot be simulated\n", a.scenario.c_str());
     return 1;
   }
@@ -69,9 +108,13 @@ int command_solve(const SolveArgs& a) {
   } else {
     print_summary(report);
   }
-  if (!a.csv.empty() && !write_csv(a.csv.c_str(), report)) {
-    std::fprintf(stderr, "sailopt: cannot write %s\n", a.csv.c_str());
-    return 1;
+  if (csv) {
+    const bool written = write_csv(csv, report);
+    const int error = errno;
+    if (std::fclose(csv) != 0 || !written) {
+      std::fprintf(stderr, "sailopt: cannot write %s: %s\n", a.csv.c_str(), std::strerror(written ? errno : error));
+      return 1;
+    }
   }
   if (!report.solved) {
     std::fprintf(stderr, "sailopt: %s: %s did not solve: %s\n", report.scenario.c_str(),
@@ -116,6 +159,7 @@ void print_run(const char* label, const SolveReport& r) {
               r.kkt.complementarity, r.solve_time_us);
 }
 
+#if SAILOPT_HAVE_IPOPT
 int command_crosscheck(const std::string& only) {
   constexpr int kSqpRepeats = 51, kIpoptRepeats = 5;
   constexpr double kSameSolution = 1e-6;  // |x_a - x_b|inf for "the same point"
@@ -160,11 +204,48 @@ int command_crosscheck(const std::string& only) {
   if (!pass) std::fprintf(stderr, "sailopt: cross-check failed\n");
   return pass ? 0 : 1;
 }
+#else
+int command_crosscheck(const std::string&) {
+  std::fprintf(stderr, "sailopt: crosscheck needs Ipopt: %s\n", kNoIpopt);
+  return 2;
+}
+#endif
 
-}  // namespace
+// Parses solve's arguments after the scenario; "" on success, else the error.
+std::string parse_solve(int argc, char** argv, SolveArgs& a) {
+  for (int i = 3; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool takes_value = arg == "--solver" || arg == "--hessian" || arg == "--csv";
+    if (takes_value && i + 1 == argc) return arg + " needs a value";
+    if (arg == "--json") {
+      a.json = true;
+    } else if (arg == "--solver") {
+      a.solver = argv[++i];
+      if (a.solver != "sqp" && a.solver != "ipopt") return "unknown solver '" + a.solver + "'";
+    } else if (arg == "--hessian") {
+      const std::string h = argv[++i];
+      if (h != "exact" && h != "bfgs") return "unknown Hessian '" + h + "'";
+      a.hessian = h == "exact" ? HessianMode::kExact : HessianMode::kBfgs;
+      a.hessian_given = true;
+    } else if (arg == "--csv") {
+      a.csv = argv[++i];
+      if (a.csv.empty()) return "--csv needs a file name, not \"\"";
+    } else {
+      return "bad argument '" + arg + "'";
+    }
+  }
+  if (a.solver == "ipopt" && a.hessian_given) {
+    return "--hessian applies to the sqp solver only (Ipopt always uses the exact Hessian)";
+  }
+  if (a.solver == "ipopt" && !kHaveIpopt) return std::string("--solver ipopt: ") + kNoIpopt;
+  return "";
+}
 
-int main(int argc, char** argv) {
-  if (argc < 2) return usage_error("missing command");
+int run(int argc, char** argv) {
+  if (argc < 2) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
   const std::string command = argv[1];
   if (command == "--help" || command == "-h") {
     std::fputs(kUsage, stdout);
@@ -185,23 +266,10 @@ int main(int argc, char** argv) {
   SolveArgs a;
   a.scenario = argv[2];
   if (!known_scenario(a.scenario)) return usage_error("unknown scenario '" + a.scenario + "'");
-  for (int i = 3; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (arg == "--json") {
-      a.json = true;
-    } else if (arg == "--solver" && has_value) {
-      a.solver = argv[++i];
-      if (a.solver != "sqp" && a.solver != "ipopt") return usage_error("unknown solver '" + a.solver + "'");
-    } else if (arg == "--hessian" && has_value) {
-      const std::string h = argv[++i];
-      if (h != "exact" && h != "bfgs") return usage_error("unknown Hessian '" + h + "'");
-      a.hessian = h == "exact" ? HessianMode::kExact : HessianMode::kBfgs;
-    } else if (arg == "--csv" && has_value) {
-      a.csv = argv[++i];
-    } else {
-      return usage_error("bad argument '" + arg + "'");
-    }
-  }
+  if (const std::string error = parse_solve(argc, argv, a); !error.empty()) return usage_error(error);
   return command_solve(a);
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return finish(run(argc, argv)); }

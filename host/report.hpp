@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "ipopt_solver.hpp"
+#include "kkt.hpp"
 #include "sailopt/models/sailboat/scenarios.hpp"
 
 namespace sailopt {
@@ -18,6 +18,9 @@ struct SolveReport {
   double dt = 0.0;
   bool solved = false;
   int iterations = 0;
+  // Evaluations of f and c, and of their first derivatives, at distinct
+  // points (-1: the solver does not count them).
+  int function_evaluations = -1, derivative_evaluations = -1;
   double objective = 0.0, vmg = 0.0, solve_time_us = 0.0;
   NlpKkt kkt;
   std::vector<State<double>> states;      // N + 1 rows
@@ -88,9 +91,9 @@ inline void print_json(std::FILE* out, const SolveReport& r) {
 // CSV, one row per shooting node: time, state, the control applied from
 // that node (empty at the last node), the apparent wind s = w - v (2) and the
 // sail direction: the unit apparent wind turned by the angle of attack.
-inline bool write_csv(const char* path, const SolveReport& r) {
-  std::FILE* f = std::fopen(path, "w");
-  if (!f) return false;
+// Writes to f (opened by the caller, so that an unwritable path is reported
+// before the solve); false on a write error (errno says why).
+inline bool write_csv(std::FILE* f, const SolveReport& r) {
   std::fputs("t,gamma,px,py,vx,vy,omega,alpha,sx,sy,sail_x,sail_y\n", f);
   for (std::size_t i = 0; i < r.states.size(); ++i) {
     const State<double>& z = r.states[i];
@@ -105,7 +108,7 @@ inline bool write_csv(const char* path, const SolveReport& r) {
       std::fprintf(f, ",,%.17g,%.17g,,\n", sx, sy);
     }
   }
-  return std::fclose(f) == 0;
+  return std::fflush(f) == 0 && !std::ferror(f);
 }
 
 }  // namespace sailopt

@@ -1,6 +1,7 @@
-// sailopt's SQP and Ipopt on one scenario, with the same report, KKT
-// residuals measured the same way (kkt_residuals on the dense NLP), and the
-// median wall time over repeated identical solves.
+// sailopt's SQP and its peers (Ipopt, NLopt SLSQP, where the build has them)
+// on one scenario, with the same report, KKT residuals measured the same way
+// (kkt_residuals on the dense NLP), and the median wall time over repeated
+// identical solves.
 #pragma once
 
 #include <algorithm>
@@ -9,9 +10,15 @@
 #include <optional>
 #include <vector>
 
-#include "ipopt_solver.hpp"
+#include "kkt.hpp"
 #include "report.hpp"
 #include "sailopt/models/sailboat/scenarios.hpp"
+#if SAILOPT_HAVE_IPOPT
+#include "ipopt_solver.hpp"
+#endif
+#if SAILOPT_HAVE_NLOPT
+#include "nlopt_solver.hpp"
+#endif
 
 namespace sailopt {
 
@@ -41,6 +48,19 @@ std::optional<PrimalDual<Ocp>> paper_initial_guess(Ocp& ocp) {
   return p;
 }
 
+template <class Ocp>
+PrimalDual<Ocp> primal_start(const typename Ocp::Vector& x) {
+  return {x, Ocp::ConVector::Zero(), Ocp::Vector::Zero()};
+}
+
+template <class Ocp>
+void fill_outcome(const Scenario& s, const char* solver, Ocp& ocp, const typename Ocp::Vector& x,
+                  ScenarioRun<Ocp>& run) {
+  run.report.scenario = s.name;
+  run.report.solver = solver;
+  fill_trajectory(ocp, x, run.report);
+}
+
 // The SQP from `start` (its multipliers seed the exact Hessian), `repeats` times.
 template <class Ocp>
 ScenarioRun<Ocp> run_sqp(const Scenario& s, const PrimalDual<Ocp>& start, int repeats = 1,
@@ -57,8 +77,6 @@ ScenarioRun<Ocp> run_sqp(const Scenario& s, const PrimalDual<Ocp>& start, int re
   ScenarioRun<Ocp> run;
   run.solution = {r->x, r->y, r->y_bound};
   SolveReport& rep = run.report;
-  rep.scenario = s.name;
-  rep.solver = "sqp";
   rep.solved = r->solved();
   rep.status = to_string(r->status);
   if (r->status == SqpStatus::kEvaluationFailure) rep.status += std::string(":") + to_string(ocp.last_model_status());
@@ -66,33 +84,66 @@ ScenarioRun<Ocp> run_sqp(const Scenario& s, const PrimalDual<Ocp>& start, int re
   rep.objective = r->objective;
   rep.solve_time_us = median(times);
   rep.kkt = kkt_residuals(ocp, r->x, r->y, r->y_bound);
-  fill_trajectory(ocp, r->x, rep);
+  fill_outcome(s, "sqp", ocp, r->x, run);
   return run;
 }
 
-// Ipopt from `start`: cold (its own multipliers) unless `warm`.
+#if SAILOPT_HAVE_IPOPT
+// Ipopt from `start`: cold (its own multipliers) unless `warm`. The
+// default options are the cross-check's (IpoptOptions::crosscheck()).
 template <class Ocp>
-ScenarioRun<Ocp> run_ipopt(const Scenario& s, const PrimalDual<Ocp>& start, bool warm, int repeats = 1) {
+ScenarioRun<Ocp> run_ipopt(const Scenario& s, const PrimalDual<Ocp>& start, bool warm, int repeats = 1,
+                           const IpoptOptions& options = IpoptOptions::crosscheck()) {
   Ocp ocp(s.dt);
   std::vector<double> times;
   IpoptOutcome<Ocp> out;
   for (int k = 0; k < std::max(repeats, 1); ++k) {
-    out = warm ? solve_with_ipopt(ocp, start.x, start.y, start.y_bound) : solve_with_ipopt(ocp, start.x);
+    out = warm ? solve_with_ipopt(ocp, start.x, start.y, start.y_bound, options)
+               : solve_with_ipopt(ocp, start.x, options);
     times.push_back(out.solve_time_us);
   }
   ScenarioRun<Ocp> run;
   run.solution = {out.x, out.y, out.y_bound};
   SolveReport& rep = run.report;
-  rep.scenario = s.name;
-  rep.solver = "ipopt";
   rep.solved = out.success;
-  rep.status = out.success ? "solved" : out.status;
+  rep.status = out.status == "Solve_Succeeded" ? "solved" : out.status;
   rep.iterations = out.iterations;
+  rep.function_evaluations = out.function_evaluations;
+  rep.derivative_evaluations = out.derivative_evaluations;
   rep.objective = out.objective;
   rep.solve_time_us = median(times);
   rep.kkt = out.kkt;
-  fill_trajectory(ocp, out.x, rep);
+  fill_outcome(s, "ipopt", ocp, out.x, run);
   return run;
 }
+#endif
+
+#if SAILOPT_HAVE_NLOPT
+// NLopt SLSQP from start.x (it takes no multipliers), `repeats` times.
+template <class Ocp>
+ScenarioRun<Ocp> run_nlopt(const Scenario& s, const PrimalDual<Ocp>& start, int repeats = 1,
+                           const NloptOptions& options = {}) {
+  Ocp ocp(s.dt);
+  std::vector<double> times;
+  NloptOutcome<Ocp> out;
+  for (int k = 0; k < std::max(repeats, 1); ++k) {
+    out = solve_with_nlopt(ocp, start.x, options);
+    times.push_back(out.solve_time_us);
+  }
+  ScenarioRun<Ocp> run;
+  run.solution = {out.x, out.y, out.y_bound};
+  SolveReport& rep = run.report;
+  rep.solved = out.success;
+  rep.status = out.status;
+  rep.iterations = out.iterations;
+  rep.function_evaluations = out.function_evaluations;
+  rep.derivative_evaluations = out.derivative_evaluations;
+  rep.objective = out.objective;
+  rep.solve_time_us = median(times);
+  rep.kkt = out.kkt;
+  fill_outcome(s, "nlopt_slsqp", ocp, out.x, run);
+  return run;
+}
+#endif
 
 }  // namespace sailopt

@@ -28,6 +28,21 @@ struct Dims {
   using Hessian = Eigen::Matrix<double, kN, kN>;
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
+  // Sparsity for sparse solvers (host's Ipopt adapter): these problems are
+  // small and dense, so every Jacobian entry and the whole lower triangle.
+  static constexpr int kJacobianNonzeros = kCons * kN;
+  static constexpr int kHessianNonzeros = kN * (kN + 1) / 2;
+  static void jacobian_structure(int* rows, int* cols) {
+    for (int r = 0, k = 0; r < kCons; ++r) {
+      for (int c = 0; c < kN; ++c, ++k) rows[k] = r, cols[k] = c;
+    }
+  }
+  static void hessian_structure(int* rows, int* cols) {
+    for (int r = 0, k = 0; r < kN; ++r) {
+      for (int c = 0; c <= r; ++c, ++k) rows[k] = r, cols[k] = c;
+    }
+  }
+
   void bounds(Vector& lower, Vector& upper) const {
     lower.setConstant(-kInf);
     upper.setConstant(kInf);

@@ -151,6 +151,42 @@ class ShootingOcp {
     return true;
   }
 
+  // Structural nonzeros of gradients()' Jacobian and of the lower triangle
+  // of lagrangian_hessian() (row >= col), for sparse solvers (host's Ipopt
+  // adapter). Continuity block i: the dense 5x7 d x_RK4 / d(z_i, q_i) and
+  // -I on z_{i+1}; a boundary row: its one or two entries. Hessian: interval
+  // i's dense 7x7 block on (z_i, q_i) (f and the boundary rows are linear).
+  static constexpr int boundary_entries() {
+    int n = 0;
+    for (const LinearRow& r : boundary_rows()) n += r.b >= 0 ? 2 : 1;
+    return n;
+  }
+  static constexpr int kJacobianNonzeros = kN * kStateDim * (kStride + 1) + boundary_entries();
+  static constexpr int kHessianNonzeros = kN * kStride * (kStride + 1) / 2;
+  static void jacobian_structure(int* rows, int* cols) {
+    int k = 0;
+    const auto put = [&](int r, int c) { rows[k] = r, cols[k] = c, ++k; };
+    for (int i = 0; i < kN; ++i) {
+      for (int r = 0; r < kStateDim; ++r) {
+        for (int c = 0; c < kStride; ++c) put(kStateDim * i + r, kStride * i + c);
+        put(kStateDim * i + r, kStride * (i + 1) + r);
+      }
+    }
+    const auto b = boundary_rows();
+    for (int r = 0; r < kBoundary; ++r) {
+      put(kContinuity + r, b[r].a);
+      if (b[r].b >= 0) put(kContinuity + r, b[r].b);
+    }
+  }
+  static void hessian_structure(int* rows, int* cols) {
+    int k = 0;
+    for (int i = 0; i < kN; ++i) {
+      for (int r = 0; r < kStride; ++r) {
+        for (int c = 0; c <= r; ++c, ++k) rows[k] = kStride * i + r, cols[k] = kStride * i + c;
+      }
+    }
+  }
+
   // obj_factor * Hess(f) + sum_j y_j Hess(c_j); f and the boundary rows are linear.
   [[nodiscard]] bool lagrangian_hessian(const Vector& x, double /*obj_factor*/,
                                         const ConVector& y, Hessian& hess) {
