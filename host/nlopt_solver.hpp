@@ -26,14 +26,18 @@
 
 namespace sailopt {
 
-// Stopping tolerances of SLSQP, chosen so that it reaches the objective of
-// the SQP and Ipopt to their printed digits on the paper's problems
-// (benchmark: |f - f_sqp| <= 1e-9 relative from the paper's guesses):
-// NLopt's defaults are "none", so a user must set some. ftol_rel 1e-12 and
-// xtol_rel 1e-10: SLSQP stops when a step changes f or x by less than
-// these; looser (1e-8 / 1e-6) stops early on tack10 with stationarity near
-// 1e-4. constraint_tol: NLopt's per-row tolerance for "feasible" (it decides
-// which iterate is the best one returned).
+// Stopping tolerances of SLSQP (NLopt's defaults are "none": a user must
+// set some), measured on the paper's problems from their guesses:
+// - ftol_rel 1e-12, xtol_rel 1e-10: SLSQP stops when a step changes f or x
+//   by less than these. Close-hauled and tack10 then reach the SQP's and
+//   Ipopt's objective to 12 digits (-4.643212952535, -13.035677864751);
+//   tighter (1e-14 / 1e-12, or 0) changes no digit, only adds iterations.
+//   Tack7 goes to another local optimum (vmg 4.1346) at every setting tried.
+// - constraint_tol 1e-10: NLopt returns its best iterate that is feasible to
+//   this per row, so it decides the point returned. SLSQP's last iterates
+//   violate active constraints by ~1e-9 (tack10) to ~1e-7 (HS 100): with
+//   1e-6 the point returned has stationarity 4e-3 on tack10, with 1e-10
+//   6e-7 at feasibility 5e-12, as feasible as the other solvers' results.
 struct NloptOptions {
   double ftol_rel = 1e-12;
   double xtol_rel = 1e-10;
@@ -102,6 +106,7 @@ struct NloptContext {
     double sign;  // +1: c - bound <= 0, -1: bound - c <= 0
     double bound;
   };
+  explicit NloptContext(Nlp& problem) : nlp(problem) {}
   Nlp& nlp;
   std::vector<Side> sides;
   void* opt = nullptr;  // the nlopt_opt, for stop_slsqp
@@ -207,7 +212,7 @@ NloptProblem nlopt_problem(NloptContext<Nlp>& ctx, const typename Nlp::Vector& x
 template <class Nlp>
 NloptOutcome<Nlp> solve_with_nlopt(Nlp& nlp, const typename Nlp::Vector& x0,
                                    const NloptOptions& options = {}) {
-  detail::NloptContext<Nlp> ctx{nlp, {}};
+  detail::NloptContext<Nlp> ctx(nlp);
   detail::NloptProblem problem = detail::nlopt_problem(ctx, x0);
   const detail::NloptRun run = detail::run_slsqp(problem, options);
   NloptOutcome<Nlp> out;
@@ -263,7 +268,8 @@ bool least_squares_multipliers(Nlp& nlp, const typename Nlp::Vector& x, double a
       a.col(m) = k < Nlp::kCons ? Eigen::VectorXd(jac.row(k).transpose())
                                 : Eigen::VectorXd::Unit(Nlp::kVars, k - Nlp::kCons);
     }
-    const Eigen::VectorXd lambda = a.completeOrthogonalDecomposition().solve(-Eigen::VectorXd(grad));
+    const Eigen::VectorXd lambda = active.empty() ? Eigen::VectorXd()
+                                   : Eigen::VectorXd(a.completeOrthogonalDecomposition().solve(-Eigen::VectorXd(grad)));
     // The most wrongly signed multiplier, if any, leaves the active set.
     int worst = -1;
     double worst_value = 0.0;
@@ -272,7 +278,8 @@ bool least_squares_multipliers(Nlp& nlp, const typename Nlp::Vector& x, double a
       if (active[m].side != 0 && wrong > worst_value) worst = static_cast<int>(m), worst_value = wrong;
     }
     if (worst >= 0) {
-      active.erase(active.begin() + worst);
+      active[worst] = active.back();  // order does not matter
+      active.pop_back();
       continue;
     }
     y.setZero();

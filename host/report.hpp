@@ -21,7 +21,9 @@ struct SolveReport {
   // Evaluations of f and c, and of their first derivatives, at distinct
   // points (-1: the solver does not count them).
   int function_evaluations = -1, derivative_evaluations = -1;
-  double objective = 0.0, vmg = 0.0, solve_time_us = 0.0;
+  double objective = 0.0, vmg = 0.0;
+  double solve_time_us = 0.0;  // median wall time per solve
+  double solve_cpu_us = 0.0;   // median CPU time (of the solving thread) per solve
   NlpKkt kkt;
   std::vector<State<double>> states;      // N + 1 rows
   std::vector<Control<double>> controls;  // N rows

@@ -1,11 +1,14 @@
 // sailopt's SQP and its peers (Ipopt, NLopt SLSQP, where the build has them)
 // on one scenario, with the same report, KKT residuals measured the same way
 // (kkt_residuals on the dense NLP), and the median wall time over repeated
-// identical solves.
+// identical solves: wall and thread CPU time around the whole solver call
+// as a user makes it (for Ipopt that includes creating its application and
+// setting its options, for NLopt creating its optimiser).
 #pragma once
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -41,6 +44,28 @@ inline double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
+// Wall and CPU time of each of repeated solves.
+struct SolveTimes {
+  std::vector<double> wall_us, cpu_us;
+  template <class Solve>
+  void measure(Solve&& solve) {
+    const double cpu0 = thread_cpu_us();
+    const auto t0 = std::chrono::steady_clock::now();
+    solve();
+    wall_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    cpu_us.push_back(thread_cpu_us() - cpu0);
+  }
+  void report(SolveReport& r) const {
+    r.solve_time_us = median(wall_us);
+    r.solve_cpu_us = median(cpu_us);
+  }
+  static double thread_cpu_us() {
+    std::timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
+  }
+};
+
 template <class Ocp>
 std::optional<PrimalDual<Ocp>> paper_initial_guess(Ocp& ocp) {
   PrimalDual<Ocp> p{Ocp::Vector::Zero(), Ocp::ConVector::Zero(), Ocp::Vector::Zero()};
@@ -67,12 +92,10 @@ ScenarioRun<Ocp> run_sqp(const Scenario& s, const PrimalDual<Ocp>& start, int re
                          const SqpSettings& settings = {}) {
   Ocp ocp(s.dt);
   auto sqp = std::make_unique<OcpSqp<Ocp>>(settings);  // large workspace: not on the stack
-  std::vector<double> times;
+  SolveTimes times;
   const SqpResult<Ocp::kVars, Ocp::kCons>* r = nullptr;
   for (int k = 0; k < std::max(repeats, 1); ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    r = &sqp->solve(ocp, start.x, start.y, start.y_bound);
-    times.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    times.measure([&] { r = &sqp->solve(ocp, start.x, start.y, start.y_bound); });
   }
   ScenarioRun<Ocp> run;
   run.solution = {r->x, r->y, r->y_bound};
@@ -82,7 +105,7 @@ ScenarioRun<Ocp> run_sqp(const Scenario& s, const PrimalDual<Ocp>& start, int re
   if (r->status == SqpStatus::kEvaluationFailure) rep.status += std::string(":") + to_string(ocp.last_model_status());
   rep.iterations = r->iterations;
   rep.objective = r->objective;
-  rep.solve_time_us = median(times);
+  times.report(rep);
   rep.kkt = kkt_residuals(ocp, r->x, r->y, r->y_bound);
   fill_outcome(s, "sqp", ocp, r->x, run);
   return run;
@@ -95,12 +118,13 @@ template <class Ocp>
 ScenarioRun<Ocp> run_ipopt(const Scenario& s, const PrimalDual<Ocp>& start, bool warm, int repeats = 1,
                            const IpoptOptions& options = IpoptOptions::crosscheck()) {
   Ocp ocp(s.dt);
-  std::vector<double> times;
+  SolveTimes times;
   IpoptOutcome<Ocp> out;
   for (int k = 0; k < std::max(repeats, 1); ++k) {
-    out = warm ? solve_with_ipopt(ocp, start.x, start.y, start.y_bound, options)
-               : solve_with_ipopt(ocp, start.x, options);
-    times.push_back(out.solve_time_us);
+    times.measure([&] {
+      out = warm ? solve_with_ipopt(ocp, start.x, start.y, start.y_bound, options)
+                 : solve_with_ipopt(ocp, start.x, options);
+    });
   }
   ScenarioRun<Ocp> run;
   run.solution = {out.x, out.y, out.y_bound};
@@ -111,7 +135,7 @@ ScenarioRun<Ocp> run_ipopt(const Scenario& s, const PrimalDual<Ocp>& start, bool
   rep.function_evaluations = out.function_evaluations;
   rep.derivative_evaluations = out.derivative_evaluations;
   rep.objective = out.objective;
-  rep.solve_time_us = median(times);
+  times.report(rep);
   rep.kkt = out.kkt;
   fill_outcome(s, "ipopt", ocp, out.x, run);
   return run;
@@ -124,11 +148,10 @@ template <class Ocp>
 ScenarioRun<Ocp> run_nlopt(const Scenario& s, const PrimalDual<Ocp>& start, int repeats = 1,
                            const NloptOptions& options = {}) {
   Ocp ocp(s.dt);
-  std::vector<double> times;
+  SolveTimes times;
   NloptOutcome<Ocp> out;
   for (int k = 0; k < std::max(repeats, 1); ++k) {
-    out = solve_with_nlopt(ocp, start.x, options);
-    times.push_back(out.solve_time_us);
+    times.measure([&] { out = solve_with_nlopt(ocp, start.x, options); });
   }
   ScenarioRun<Ocp> run;
   run.solution = {out.x, out.y, out.y_bound};
@@ -139,7 +162,7 @@ ScenarioRun<Ocp> run_nlopt(const Scenario& s, const PrimalDual<Ocp>& start, int 
   rep.function_evaluations = out.function_evaluations;
   rep.derivative_evaluations = out.derivative_evaluations;
   rep.objective = out.objective;
-  rep.solve_time_us = median(times);
+  times.report(rep);
   rep.kkt = out.kkt;
   fill_outcome(s, "nlopt_slsqp", ocp, out.x, run);
   return run;

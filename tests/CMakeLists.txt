@@ -13,14 +13,50 @@ add_executable(sailopt_tests
   test_qp.cpp
   test_sqp.cpp
   test_hs.cpp
-  test_crosscheck.cpp
-  test_ipopt.cpp
 )
 target_compile_definitions(sailopt_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(sailopt_tests PRIVATE -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2)
-target_link_libraries(sailopt_tests PRIVATE sailopt::ipopt)
+target_link_libraries(sailopt_tests PRIVATE sailopt::host)
 catch_discover_tests(sailopt_tests)
+
+# The host's peers and their adapters: the sparsity the NLPs declare, Ipopt
+# and the SQP-Ipopt cross-check (if the build has Ipopt), NLopt SLSQP (if
+# it has NLopt). A build without them still builds and runs the rest.
+add_executable(sailopt_host_tests main.cpp test_structure.cpp)
+if(TARGET sailopt_ipopt)
+  target_sources(sailopt_host_tests PRIVATE test_ipopt.cpp test_crosscheck.cpp)
+endif()
+if(TARGET sailopt_nlopt)
+  target_sources(sailopt_host_tests PRIVATE test_nlopt.cpp)
+endif()
+target_compile_options(sailopt_host_tests PRIVATE -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_host_tests PRIVATE sailopt::host Catch2::Catch2)
+catch_discover_tests(sailopt_host_tests)
+
+# The CLI's error paths (SPEC.md: non-zero exit, one line on stderr).
+set(cli_expect sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
+set(cli $<TARGET_FILE:sailopt_cli>)
+add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 4 -- ${cli})
+add_test(NAME cli.unknown_scenario COMMAND ${cli_expect} 2 "^sailopt: unknown scenario 'tack8'" -- ${cli} solve tack8)
+add_test(NAME cli.bad_flag COMMAND ${cli_expect} 2 "^sailopt: bad argument '--fast'" -- ${cli} solve tack7 --fast)
+add_test(NAME cli.missing_value COMMAND ${cli_expect} 2 "^sailopt: --solver needs a value" -- ${cli} solve tack7 --solver)
+add_test(NAME cli.empty_csv_name COMMAND ${cli_expect} 2 "^sailopt: --csv needs a file name" -- ${cli} solve tack7 --csv "")
+add_test(NAME cli.unwritable_csv_before_solve
+  COMMAND ${cli_expect} 1 "^sailopt: cannot open /nonexistent-dir/x.csv: No such file or directory$"
+  --no-stdout -- ${cli} solve tack7 --csv /nonexistent-dir/x.csv)
+add_test(NAME cli.json_to_full_disk
+  COMMAND ${cli_expect} 1 "^sailopt: cannot write standard output: No space left on device$"
+  --stdout /dev/full -- ${cli} solve close-hauled --json)
+if(TARGET sailopt_ipopt)
+  add_test(NAME cli.bfgs_with_ipopt_rejected
+    COMMAND ${cli_expect} 2 "^sailopt: --hessian applies to the sqp solver only" -- ${cli} solve tack7 --hessian bfgs --solver ipopt)
+else()
+  add_test(NAME cli.no_ipopt_solver
+    COMMAND ${cli_expect} 2 "^sailopt: --solver ipopt: this sailopt was built without Ipopt" -- ${cli} solve tack7 --solver ipopt)
+  add_test(NAME cli.no_ipopt_crosscheck
+    COMMAND ${cli_expect} 2 "^sailopt: crosscheck needs Ipopt" -- ${cli} crosscheck)
+endif()
 
 # The firmware image against the host build (needs a firmware build tree).
 set(SAILOPT_FIRMWARE_ELF "" CACHE FILEPATH "Firmware image to check against the host build (optional)")

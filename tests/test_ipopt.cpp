@@ -17,6 +17,10 @@ using namespace sailopt;
 
 namespace {
 
+// The cross-check's settings (IpoptOptions::crosscheck()): these tests
+// compare KKT points digit by digit.
+const IpoptOptions kTight = IpoptOptions::crosscheck();
+
 // Ipopt stops when its scaled KKT error is below tol = 1e-10: the residuals
 // divided by s_d >= 1 (the mean multiplier size over 100; Waechter & Biegler
 // 2006, eq. 5) and by its gradient-based problem scaling. Multipliers and
@@ -93,7 +97,7 @@ TEMPLATE_TEST_CASE("ipopt: solves the HS problems to their published optima", ""
   P p;
   typename P::Vector x0;
   REQUIRE(p.initial_guess(x0));
-  const auto out = solve_with_ipopt(p, x0);
+  const auto out = solve_with_ipopt(p, x0, kTight);
   INFO(out.status << " after " << out.iterations << " iterations, f = " << out.objective);
   REQUIRE(out.success);
   // Relative 1e-6 (absolute where f* = 0): the published values carry 7-10
@@ -112,7 +116,7 @@ TEST_CASE("ipopt: close-hauled from appendix A reaches the paper's (37)-(39)") {
   CloseHauled ocp(0.1);
   CloseHauled::Vector x0;
   REQUIRE(ocp.initial_guess(x0));
-  const auto out = solve_with_ipopt(ocp, x0);
+  const auto out = solve_with_ipopt(ocp, x0, kTight);
   INFO(out.status << " after " << out.iterations << " iterations");
   REQUIRE(out.success);
   require_kkt(out.kkt);
@@ -142,7 +146,7 @@ TEMPLATE_TEST_CASE("ipopt: tacks from appendix B reach a KKT point", "", Tack7, 
   TestType ocp(0.3);
   typename TestType::Vector x0;
   REQUIRE(ocp.initial_guess(x0));
-  const auto out = solve_with_ipopt(ocp, x0);
+  const auto out = solve_with_ipopt(ocp, x0, kTight);
   INFO(out.status << " after " << out.iterations << " iterations");
   REQUIRE(out.success);
   require_kkt(out.kkt);
@@ -164,9 +168,9 @@ TEMPLATE_TEST_CASE("ipopt: a warm start at a KKT point stays there", "", CloseHa
   }();
   typename TestType::Vector x0;
   REQUIRE(p.initial_guess(x0));
-  const auto cold = solve_with_ipopt(p, x0);
+  const auto cold = solve_with_ipopt(p, x0, kTight);
   REQUIRE(cold.success);
-  const auto warm = solve_with_ipopt(p, cold.x, cold.y, cold.y_bound);
+  const auto warm = solve_with_ipopt(p, cold.x, cold.y, cold.y_bound, kTight);
   INFO(warm.status << " after " << warm.iterations << " iterations (cold: " << cold.iterations
                    << ")");
   REQUIRE(warm.success);
@@ -180,7 +184,7 @@ TEST_CASE("ipopt: failures are reported, not hidden") {
   CloseHauled::Vector x0;
   REQUIRE(ocp.initial_guess(x0));
   SECTION("iteration limit") {
-    IpoptOptions options;
+    IpoptOptions options = kTight;
     options.max_iterations = 1;
     const auto out = solve_with_ipopt(ocp, x0, options);
     CHECK_FALSE(out.success);
@@ -190,7 +194,7 @@ TEST_CASE("ipopt: failures are reported, not hidden") {
   SECTION("the model is singular at the start (|v| = 0)") {
     x0[CloseHauled::state_index(0, kVx)] = 0.0;
     x0[CloseHauled::state_index(0, kVy)] = 0.0;
-    const auto out = solve_with_ipopt(ocp, x0);
+    const auto out = solve_with_ipopt(ocp, x0, kTight);
     CHECK_FALSE(out.success);
     CHECK(out.status == "Invalid_Number_Detected");
     CHECK(ocp.last_model_status() == ModelStatus::kZeroBoatSpeed);
@@ -200,7 +204,7 @@ TEST_CASE("ipopt: failures are reported, not hidden") {
 TEST_CASE("ipopt: multistart keeps the best solved start of seeded perturbations") {
   Tack7 ocp(0.3);
   const auto solve = [](Tack7& o, const Tack7::Vector& x0, Tack7::Vector& x) {
-    const auto out = solve_with_ipopt(o, x0);
+    const auto out = solve_with_ipopt(o, x0, kTight);
     x = out.x;
     return out.success;
   };
@@ -236,7 +240,7 @@ TEST_CASE("ipopt: the step-halving defect separates optima from spurious RK4 fix
   CloseHauled ocp(0.1);
   CloseHauled::Vector x0;
   REQUIRE(ocp.initial_guess(x0));
-  const auto out = solve_with_ipopt(ocp, x0);
+  const auto out = solve_with_ipopt(ocp, x0, kTight);
   REQUIRE(out.success);
   // (37)-(39) is a steady state, on which RK4 is exact up to rounding.
   CHECK(halving_defect(ocp, out.x) <= 1e-12);

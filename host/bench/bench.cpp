@@ -1,37 +1,165 @@
-// sailopt_bench: per scenario, sailopt's SQP and Ipopt (cold start), both from
-// the paper's initial guess, each solved `repeats` times; prints one JSON line
-// per scenario with the median wall time per solve, iterations and status,
-// and the process CPU time per solve (mean over the repeats, including each
-// Ipopt solve's application setup): a check on the wall times of a busy host.
+// sailopt_bench: sailopt's SQP against its peers on the same NLP object
+// with the same exact derivatives: Ipopt as a user sets it (its defaults,
+// see ipopt_user_options) and with the cross-check's settings, and NLopt
+// SLSQP (nlopt_solver.hpp's tolerances).
 //
-//   sailopt_bench [--sqp-repeats N] [--ipopt-repeats N]
+//   sailopt_bench [--sqp-repeats N] [--peer-repeats N]   per scenario, from the paper's guess
+//   sailopt_bench --robustness STARTS [--seed S]         the seeded robustness table
 //
-// host/bench/run_benchmark.sh runs it beside the firmware and writes the table.
+// One JSON line per scenario, or per robustness set; host/bench/run_benchmark.sh
+// runs both and writes the report.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
+#include <map>
+#include <random>
 #include <string>
 
+#include "multistart.hpp"
 #include "solvers.hpp"
+
+using namespace sailopt;
 
 namespace {
 
-double cpu_us() {
-  std::timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
+// Ipopt as its users would set it: its defaults (IpoptOptions{}: tol 1e-8,
+// mu_init 0.1, bound relaxation, acceptable exit), except where a problem
+// needs otherwise. Measured from the paper's guesses with these options:
+// close-hauled and tack7 solve with the default mu_init; tack10 does not
+// (with mu_init 0.1 Ipopt pulls appendix B's guess deep into the interior
+// and ends in Restoration_Failed), and solves with mu_init 1e-2.
+IpoptOptions ipopt_user_options(const Scenario& s) {
+  IpoptOptions o;
+  if (std::string(s.name) == "tack10") o.mu_init = 1e-2;
+  return o;
 }
 
-// Runs solve() (which repeats `repeats` times) and prints its report.
-template <class Solve>
-sailopt::SolveReport measure(const char* key, int repeats, Solve&& solve) {
-  const double cpu0 = cpu_us();
-  const sailopt::SolveReport r = solve();
-  const double cpu_per_solve = (cpu_us() - cpu0) / repeats;
-  std::printf("\"%s\":{\"status\":\"%s\",\"iterations\":%d,\"objective\":%.17g,\"vmg\":%.17g,"
-              "\"repeats\":%d,\"median_us\":%.3f,\"cpu_us\":%.3f}",
-              key, r.status.c_str(), r.iterations, r.objective, r.vmg, repeats, r.solve_time_us, cpu_per_solve);
-  return r;
+void print_entry(const char* key, const SolveReport& r, int repeats) {
+  std::printf("\"%s\":{\"status\":\"%s\",\"solved\":%s,\"iterations\":%d,\"function_evaluations\":%d,"
+              "\"derivative_evaluations\":%d,\"objective\":%.17g,\"vmg\":%.17g,\"repeats\":%d,"
+              "\"median_wall_us\":%.3f,\"median_cpu_us\":%.3f,\"kkt\":{\"stationarity\":%.3e,"
+              "\"feasibility\":%.3e,\"complementarity\":%.3e}}",
+              key, r.status.c_str(), r.solved ? "true" : "false", r.iterations, r.function_evaluations,
+              r.derivative_evaluations, r.objective, r.vmg, repeats, r.solve_time_us, r.solve_cpu_us,
+              r.kkt.stationarity, r.kkt.feasibility, r.kkt.complementarity);
+}
+
+bool timing(int sqp_repeats, int peer_repeats) {
+  bool ok = true;
+  for_each_scenario([&]<class Ocp>(const Scenario& s) {
+    Ocp ocp(s.dt);
+    const auto start = paper_initial_guess(ocp);
+    if (!start) {
+      std::fprintf(stderr, "sailopt_bench: the initial guess of %s cannot be simulated\n", s.name);
+      ok = false;
+      return;
+    }
+    const SolveReport sqp = run_sqp<Ocp>(s, *start, sqp_repeats).report;
+    const SolveReport ipopt = run_ipopt<Ocp>(s, *start, false, peer_repeats, ipopt_user_options(s)).report;
+    const SolveReport tight = run_ipopt<Ocp>(s, *start, false, peer_repeats, IpoptOptions::crosscheck()).report;
+    const SolveReport nlopt = run_nlopt<Ocp>(s, *start, peer_repeats).report;
+    std::printf("{\"scenario\":\"%s\",\"N\":%d,\"dt\":%g,", s.name, Ocp::kN, s.dt);
+    print_entry("sqp", sqp, sqp_repeats);
+    std::putchar(',');
+    print_entry("ipopt", ipopt, peer_repeats);
+    std::putchar(',');
+    print_entry("ipopt_crosscheck", tight, peer_repeats);
+    std::putchar(',');
+    print_entry("nlopt_slsqp", nlopt, peer_repeats);
+    std::printf(",\"ipopt_mu_init\":%s}\n", std::isnan(ipopt_user_options(s).mu_init) ? "\"default\"" : "0.01");
+    std::fflush(stdout);
+    ok = ok && sqp.solved;
+  });
+  return ok;
+}
+
+// ---- robustness (issue 13's table) ----
+
+// Converged: the solver says so and an independent check of the constraint
+// violation on the dense NLP (kkt.hpp) is <= 1e-6. "Best": converged at the
+// best-known optimum, |vmg - best| <= 1e-5 m/s (the optima are printed to
+// 7 digits; SLSQP's objective is good to ~1e-9 relative, Ipopt's to tol).
+constexpr double kMaxViolation = 1e-6;
+constexpr double kBestTolerance = 1e-5;
+
+struct Tally {
+  int converged = 0, best = 0;
+  std::map<std::string, int> statuses;
+  void add(const SolveReport& r, double violation, double best_vmg) {
+    const bool ok = r.solved && violation <= kMaxViolation;
+    converged += ok;
+    best += ok && std::abs(r.vmg - best_vmg) <= kBestTolerance;
+    ++statuses[r.solved && !ok ? r.status + " (infeasible by the check)" : r.status];
+  }
+  void print(const char* key, int starts) const {
+    std::printf("\"%s\":{\"converged\":%d,\"converged_fraction\":%.4f,\"best\":%d,\"best_fraction\":%.4f,"
+                "\"status_counts\":{", key, converged, double(converged) / starts, best, double(best) / starts);
+    bool first = true;
+    for (const auto& [name, count] : statuses) {
+      std::printf("%s\"%s\":%d", first ? "" : ",", name.c_str(), count);
+      first = false;
+    }
+    std::printf("}}");
+  }
+};
+
+// The starts of one set: the paper's controls perturbed by up to +-50% of
+// each bound's half-width (multistart.hpp), states re-simulated from z0;
+// "infeasible": also z0's velocities scaled by 1 +- 30%, not re-simulated.
+template <class Ocp>
+bool make_start(Ocp& ocp, bool infeasible, std::mt19937_64& controls_rng, std::mt19937_64& velocity_rng,
+                typename Ocp::Vector& x) {
+  typename Ocp::Vector guess, lower, upper;
+  if (!ocp.initial_guess(guess)) return false;
+  ocp.bounds(lower, upper);
+  x = perturb_controls<Ocp>(guess, lower, upper, 0.5, controls_rng);
+  const double sx = 1.0 + 0.3 * uniform_pm1(velocity_rng), sy = 1.0 + 0.3 * uniform_pm1(velocity_rng);
+  if (simulate_forward(ocp, x) != ModelStatus::kOk) return false;
+  if (infeasible) {
+    x[Ocp::state_index(0, kVx)] *= sx;
+    x[Ocp::state_index(0, kVy)] *= sy;
+  }
+  return true;
+}
+
+template <class Ocp>
+void robustness_set(const Scenario& s, double best_vmg, bool infeasible, int starts, std::uint64_t seed) {
+  std::mt19937_64 controls_rng(seed), velocity_rng(seed + 1);  // the same controls in both sets
+  Tally sqp, ipopt, nlopt;
+  int simulated = 0;
+  for (int k = 0; k < starts; ++k) {
+    Ocp ocp(s.dt);
+    typename Ocp::Vector x0;
+    if (!make_start(ocp, infeasible, controls_rng, velocity_rng, x0)) continue;  // counts as failed
+    ++simulated;
+    const PrimalDual<Ocp> start = primal_start<Ocp>(x0);
+    const auto a = run_sqp<Ocp>(s, start);
+    sqp.add(a.report, constraint_violation(ocp, a.solution.x), best_vmg);
+    const auto b = run_ipopt<Ocp>(s, start, false, 1, ipopt_user_options(s));
+    ipopt.add(b.report, constraint_violation(ocp, b.solution.x), best_vmg);
+    const auto c = run_nlopt<Ocp>(s, start);
+    nlopt.add(c.report, constraint_violation(ocp, c.solution.x), best_vmg);
+  }
+  std::printf("{\"set\":\"%s %s\",\"scenario\":\"%s\",\"kind\":\"%s\",\"starts\":%d,\"simulated\":%d,"
+              "\"seed\":%llu,\"best_known_vmg\":%.6f,", s.name, infeasible ? "infeasible start" : "consistent",
+              s.name, infeasible ? "infeasible" : "consistent", starts, simulated,
+              static_cast<unsigned long long>(seed), best_vmg);
+  sqp.print("sqp", starts);
+  std::putchar(',');
+  ipopt.print("ipopt", starts);
+  std::putchar(',');
+  nlopt.print("nlopt_slsqp", starts);
+  std::printf("}\n");
+  std::fflush(stdout);
+}
+
+void robustness(int starts, std::uint64_t seed) {
+  // Best-known optima (issue 13: multistart of the SQP and Ipopt).
+  constexpr double kBestTack7 = 4.157858, kBestTack10 = 4.345226;
+  for (const bool infeasible : {false, true}) {
+    robustness_set<Tack7>(kTack7Scenario, kBestTack7, infeasible, starts, seed);
+    robustness_set<Tack10>(kTack10Scenario, kBestTack10, infeasible, starts, seed);
+  }
 }
 
 int parse_count(const char* text) {
@@ -43,32 +171,22 @@ int parse_count(const char* text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int sqp_repeats = 101, ipopt_repeats = 11;
+  int sqp_repeats = 101, peer_repeats = 11, starts = 0, seed = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    int* target = arg == "--sqp-repeats" ? &sqp_repeats : arg == "--ipopt-repeats" ? &ipopt_repeats : nullptr;
+    int* target = arg == "--sqp-repeats"    ? &sqp_repeats
+                  : arg == "--peer-repeats" ? &peer_repeats
+                  : arg == "--robustness"   ? &starts
+                  : arg == "--seed"         ? &seed
+                                            : nullptr;
     if (!target || i + 1 == argc || !(*target = parse_count(argv[++i]))) {
-      std::fprintf(stderr, "usage: sailopt_bench [--sqp-repeats N] [--ipopt-repeats N]\n");
+      std::fprintf(stderr, "usage: sailopt_bench [--sqp-repeats N] [--peer-repeats N] | --robustness STARTS [--seed S]\n");
       return 2;
     }
   }
-  bool ok = true;
-  sailopt::for_each_scenario([&]<class Ocp>(const sailopt::Scenario& s) {
-    Ocp ocp(s.dt);
-    const auto start = sailopt::paper_initial_guess(ocp);
-    if (!start) {
-      std::fprintf(stderr, "sailopt_bench: the initial guess of %s cannot be simulated\n", s.name);
-      ok = false;
-      return;
-    }
-    std::printf("{\"scenario\":\"%s\",\"N\":%d,\"dt\":%g,", s.name, Ocp::kN, s.dt);
-    const auto sqp = measure("sqp", sqp_repeats, [&] { return sailopt::run_sqp<Ocp>(s, *start, sqp_repeats).report; });
-    std::putchar(',');
-    const auto ipopt = measure("ipopt", ipopt_repeats,
-                               [&] { return sailopt::run_ipopt<Ocp>(s, *start, false, ipopt_repeats).report; });
-    ok = ok && sqp.solved && ipopt.solved;
-    std::printf(",\"time_ratio\":%.3f}\n", ipopt.solve_time_us / sqp.solve_time_us);
-    std::fflush(stdout);
-  });
-  return ok ? 0 : 1;
+  if (starts > 0) {
+    robustness(starts, static_cast<std::uint64_t>(seed));
+    return 0;
+  }
+  return timing(sqp_repeats, peer_repeats) ? 0 : 1;
 }
