@@ -13,5 +13,5 @@ echo "== firmware in QEMU (mps2-an500, Cortex-M7)"
 cross/qemu-run.sh build/firmware/firmware/sailopt_fw.elf
 echo "== the paper's figures 4-7, redrawn (host/plots/figures)"
 host/plots/plot_paper_figures.py build/host/host/sailopt host/plots/figures
-echo "== benchmark: SQP vs Ipopt on this machine, firmware figures from QEMU (build/report)"
+echo "== benchmark: SQP vs Ipopt and NLopt SLSQP, robustness table, firmware figures from QEMU (build/report)"
 host/bench/run_benchmark.sh build/host build/firmware/firmware/sailopt_fw.elf build/report

@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages sailopt builds, tests and runs with
 # (skipped when all are present). Run as root.
 set -eu
-packages="cmake make g++ pkg-config libeigen3-dev catch2 coinor-libipopt-dev
+packages="cmake make g++ pkg-config libeigen3-dev catch2 coinor-libipopt-dev libnlopt-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   qemu-system-arm python3 python3-matplotlib"
 missing=""

@@ -1,8 +1,15 @@
 #!/bin/sh
-# Every test: the host tests (model, derivatives, QP, SQP, Ipopt cross-check,
-# firmware against host) and the firmware tests (QEMU runs, heap ban, sizes).
+# Every test: the host tests (model, derivatives, QP, SQP, Ipopt and NLopt peers, CLI,
+# firmware against host), the firmware tests (QEMU runs, heap ban, sizes), and
+# the CLI and peer-free host tests of a host build without Ipopt.
 set -eu
 cd "$(dirname "$0")/.."
 .ci/build.sh
 ctest --test-dir build/firmware --output-on-failure
 ctest --test-dir build/host --output-on-failure -j"$(nproc)"
+# The host without Ipopt (SAILOPT_WITH_IPOPT=OFF, Ipopt installed but not
+# used): only the CLI and the peer-free host tests are built, the cheap part
+# of that configuration (the library itself is checked by the full build).
+cmake -S . -B build/host-noipopt -DCMAKE_BUILD_TYPE=Release -DSAILOPT_WITH_IPOPT=OFF >/dev/null
+cmake --build build/host-noipopt --target sailopt_cli sailopt_host_tests -j"$(nproc)"
+ctest --test-dir build/host-noipopt --output-on-failure -R '^(cli\.|structure: |nlopt: )'

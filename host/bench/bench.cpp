@@ -25,9 +25,11 @@ namespace {
 // Ipopt as its users would set it: its defaults (IpoptOptions{}: tol 1e-8,
 // mu_init 0.1, bound relaxation, acceptable exit), except where a problem
 // needs otherwise. Measured from the paper's guesses with these options:
-// close-hauled and tack7 solve with the default mu_init; tack10 does not
-// (with mu_init 0.1 Ipopt pulls appendix B's guess deep into the interior
-// and ends in Restoration_Failed), and solves with mu_init 1e-2.
+// close-hauled (20 iterations) and tack7 (23) solve with the default
+// mu_init 0.1; tack10 does not (the iterates diverge: Maximum_Iterations_Exceeded
+// after 3000 iterations at a constraint violation of 1.7e7) and solves with
+// mu_init 1e-2 (80 iterations). mu_init 1e-2 is not used elsewhere: it takes
+// close-hauled to another KKT point (f = +0.21 after 165 iterations).
 IpoptOptions ipopt_user_options(const Scenario& s) {
   IpoptOptions o;
   if (std::string(s.name) == "tack10") o.mu_init = 1e-2;

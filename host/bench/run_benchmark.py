@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""One benchmark run on one machine: sailopt's SQP against Ipopt on the host,
-and the firmware image in QEMU, per scenario. Writes benchmark.md and
-benchmark.json to OUTPUT_DIR and prints the markdown.
+"""One benchmark run on one machine: sailopt's SQP against Ipopt and NLopt
+SLSQP on the host (per scenario from the paper's guesses, and the seeded
+robustness table), and the firmware image in QEMU, per scenario. Writes
+benchmark.md and benchmark.json to OUTPUT_DIR and prints the markdown.
 
-usage: run_benchmark.py HOST_BUILD_DIR FIRMWARE_ELF [OUTPUT_DIR]
-       [--sqp-repeats N] [--ipopt-repeats N]
+usage: run_benchmark.py HOST_BUILD_DIR FIRMWARE_ELF|none [OUTPUT_DIR]
+       [--sqp-repeats N] [--peer-repeats N] [--starts N]
+
+FIRMWARE_ELF "none" leaves the firmware columns out.
 
 HOST_BUILD_DIR is the CMake build of the host (it holds host/sailopt_bench:
 `cmake --build HOST_BUILD_DIR --target sailopt_bench`). OUTPUT_DIR defaults
@@ -23,7 +26,9 @@ import sys
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 FLASH_SECTIONS = (".isr_vector", ".text", ".rodata", ".ARM.extab", ".ARM.exidx",
                   ".preinit_array", ".init_array", ".fini_array", ".data")  # as firmware/size_report.cmake
-TARGET_RATIO = 20.0
+TARGETS = {"ipopt": 20.0, "nlopt_slsqp": 5.0}  # issue 15: sailopt at least this much faster
+SOLVERS = (("sqp", "sailopt SQP"), ("ipopt", "Ipopt, user settings"),
+           ("ipopt_crosscheck", "Ipopt, cross-check settings"), ("nlopt_slsqp", "NLopt SLSQP"))
 
 
 def run(cmd, commands):
@@ -93,59 +98,126 @@ def image_size(elf, commands):
     }
 
 
+def fmt_evals(e):
+    f, d = e["function_evaluations"], e["derivative_evaluations"]
+    return "n/a" if f < 0 else f"{f} / {d}"
+
+
+def timing_table(report):
+    out = [
+        "| scenario | solver | status | iter. | f,c / derivative evals | objective | median wall [us] "
+        "| median CPU [us] | wall / SQP | CPU / SQP | stationarity | feasibility | complementarity |",
+        "|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|",
+    ]
+    for r in report["scenarios"]:
+        sqp = r["sqp"]
+        for key, label in SOLVERS:
+            e, k = r[key], r[key]["kkt"]
+            out.append(
+                f"| {r['scenario']} | {label} | {e['status']} | {e['iterations']} | {fmt_evals(e)} "
+                f"| {e['objective']:.10f} | {e['median_wall_us']:,.0f} | {e['median_cpu_us']:,.0f} "
+                f"| {e['median_wall_us'] / sqp['median_wall_us']:.1f}x "
+                f"| {e['median_cpu_us'] / sqp['median_cpu_us']:.1f}x "
+                f"| {k['stationarity']:.1e} | {k['feasibility']:.1e} | {k['complementarity']:.1e} |")
+    return out
+
+
+def targets(report):
+    out = []
+    for key, target in TARGETS.items():
+        for r in report["scenarios"]:
+            cpu = r[key]["median_cpu_us"] / r["sqp"]["median_cpu_us"]
+            wall = r[key]["median_wall_us"] / r["sqp"]["median_wall_us"]
+            verdict = "met" if min(cpu, wall) >= target else f"MISSED (by {target / min(cpu, wall):.1f}x)"
+            out.append(f"- {r['scenario']}, {key}: CPU {cpu:.1f}x, wall {wall:.1f}x faster than SQP; "
+                       f"target {target:g}x: {verdict}.")
+    return out
+
+
+def robustness_table(report):
+    out = [
+        "| set | starts | sailopt SQP | Ipopt (user) | NLopt SLSQP | best-known vmg | reached it: SQP / Ipopt / SLSQP |",
+        "|---|--:|--:|--:|--:|--:|--:|",
+    ]
+    for r in report["robustness"]:
+        cells = [f"{100 * r[k]['converged_fraction']:.1f}%" for k in ("sqp", "ipopt", "nlopt_slsqp")]
+        best = " / ".join(f"{100 * r[k]['best_fraction']:.1f}%" for k in ("sqp", "ipopt", "nlopt_slsqp"))
+        out.append(f"| {r['set']} | {r['starts']} | {' | '.join(cells)} | {r['best_known_vmg']:.6f} | {best} |")
+    out += ["", "Failure statuses per set and solver (count):", ""]
+    for r in report["robustness"]:
+        for k in ("sqp", "ipopt", "nlopt_slsqp"):
+            counts = ", ".join(f"{n} {c}" for n, c in sorted(r[k]["status_counts"].items()))
+            out.append(f"- {r['set']}, {k}: {counts}")
+    return out
+
+
+def firmware_table(report):
+    img = report.get("firmware_image")
+    if not img:
+        return ["Firmware: not run (FIRMWARE_ELF none)."]
+    out = ["| scenario | FW status | FW iter. | FW instructions | FW stack peak [B] |", "|---|---|--:|--:|--:|"]
+    for r in report["scenarios"]:
+        fw = r.get("firmware") or {}
+        out.append(f"| {r['scenario']} | {fw.get('status', 'missing')} | {fw.get('iterations', '-')} "
+                   f"| {fw.get('instructions', 0):,} | {fw.get('stack_peak_bytes', 0):,} |")
+    out += ["", f"Firmware image: flash {img['flash_bytes']:,} B (.isr_vector .text .rodata .ARM.exidx "
+            f".init_array .fini_array .data ...), static RAM {img['static_ram_bytes']:,} B (.data + .bss), "
+            f"stack reserved {img['stack_reserved_bytes']:,} B. QEMU run ended with "
+            f"{report['firmware_verdict']}. Instructions (QEMU -icount), not cycles."]
+    return out
+
+
 def markdown(report):
-    m, img = report["machine"], report["firmware_image"]
+    m = report["machine"]
+    load0, load1 = m["load_average_1_5_15"], report["load_average_at_end_1_5_15"]
     out = [
         "## sailopt benchmark",
         "",
-        f"Machine: {m['cpu']}, {m['cores']} cores, {m['os']}; load average at start "
-        f"{' / '.join(str(x) for x in m['load_average_1_5_15'])} (1/5/15 min).  ",
+        f"Machine: {m['cpu']}, {m['cores']} cores, {m['os']}; load average "
+        f"{' / '.join(str(x) for x in load0)} (1/5/15 min) at the start, "
+        f"{' / '.join(str(x) for x in load1)} at the end.  ",
         f"Date: {report['date']}. Host build: {m['host_build_type']}, {m['compiler']}. "
-        f"{m['qemu']}. Source: git {m['git_commit']}.",
+        f"{m['qemu']}. Source: git {m['git_commit']}. Ipopt {m['ipopt']}, NLopt {m['nlopt']} (Debian).",
         "",
-        "Host: median wall time per solve of sailopt's SQP and of Ipopt (cold start), both from the "
-        "paper's initial guess on the same NLP, and the process CPU time per solve (mean; for Ipopt "
-        "including each solve's application setup). Firmware: one cold SQP solve per scenario on the "
-        "Cortex-M7 image in QEMU (mps2-an500); instructions (QEMU -icount), not cycles.",
+        "All solvers on the same NLP object with the same exact first derivatives (Ipopt also the "
+        "same exact Hessian, with the OCP's sparsity; SLSQP builds its own BFGS Hessian), from the "
+        "paper's initial guesses, in one run. Time per solve around the whole solver call as a user "
+        "makes it (Ipopt: creating its application and setting options; NLopt: creating its "
+        "optimiser); median over the repeats, wall clock and CPU time of the solving thread "
+        f"(SQP {report['repeats']['sqp']} repeats, peers {report['repeats']['peers']}). KKT "
+        "residuals by one independent function on the dense NLP (host/kkt.hpp), unscaled infinity "
+        "norms; for SLSQP, which returns no multipliers, at least-squares multipliers of its active "
+        "set (host/nlopt_solver.hpp). The SQP does not count its evaluations (n/a).",
         "",
-        "| scenario | N | SQP iter. | SQP median [us] | Ipopt iter. | Ipopt median [us] "
-        "| Ipopt/SQP wall | Ipopt/SQP CPU | vmg SQP / Ipopt [m/s] | FW status | FW iter. "
-        "| FW instructions | FW stack peak [B] |",
-        "|---|--:|--:|--:|--:|--:|--:|--:|--:|---|--:|--:|--:|",
-    ]
-    for r in report["scenarios"]:
-        s, i, fw = r["sqp"], r["ipopt"], r.get("firmware") or {}
-        out.append(
-            f"| {r['scenario']} | {r['N']} | {s['iterations']} | {s['median_us']:.0f} "
-            f"| {i['iterations']} | {i['median_us']:.0f} | {r['time_ratio']:.1f}x "
-            f"| {i['cpu_us'] / s['cpu_us']:.1f}x | {s['vmg']:.4f} / {i['vmg']:.4f} "
-            f"| {fw.get('status', 'missing')} | {fw.get('iterations', '-')} "
-            f"| {fw.get('instructions', 0):,} | {fw.get('stack_peak_bytes', 0):,} |")
-    worst = min(report["scenarios"], key=lambda r: r["time_ratio"])
-    worst_cpu = min(report["scenarios"], key=lambda r: r["ipopt"]["cpu_us"] / r["sqp"]["cpu_us"])
-    busy = m["load_average_1_5_15"][0] > m["cores"]
-    out += [
-        "",
-        f"Firmware image: flash {img['flash_bytes']:,} B (.isr_vector .text .rodata .ARM.exidx "
-        f".init_array .fini_array .data ...), static RAM {img['static_ram_bytes']:,} B (.data + .bss), "
-        f"stack reserved {img['stack_reserved_bytes']:,} B. QEMU run ended with "
-        f"{report['firmware_verdict']}.",
-        "",
-        f"Target: sailopt at least {TARGET_RATIO:g}x faster than Ipopt per solve. Smallest measured "
-        f"wall-time ratio: {worst['time_ratio']:.1f}x ({worst['scenario']}); smallest CPU-time ratio: "
-        f"{worst_cpu['ipopt']['cpu_us'] / worst_cpu['sqp']['cpu_us']:.1f}x ({worst_cpu['scenario']}).",
+        "Settings. Ipopt, user: its defaults (tol 1e-8, mu_init 0.1, bound_relax_factor 1e-8, "
+        "acceptable exit), except tack10: mu_init 1e-2, because with the default its iterates "
+        "diverge from appendix B (Maximum_Iterations_Exceeded after 3000 iterations, measured); 1e-2 "
+        "is not used elsewhere (it takes close-hauled to another KKT point). Ipopt, cross-check: tol 1e-10, mu_init 1e-2, "
+        "bound_relax_factor 0, no acceptable exit (compares KKT points digit by digit). NLopt SLSQP: "
+        "ftol_rel 1e-12, xtol_rel 1e-10, constraint tolerance 1e-10 per row (reaches the SQP's "
+        "objective to 12 digits on close-hauled and tack10; from appendix B it takes tack7 to another "
+        "local optimum at every tolerance tried). sailopt SQP: SqpSettings defaults.",
         "",
     ]
-    if busy:
-        out += [
-            "The load average exceeded the core count: wall times include waiting for a CPU, and a "
-            "long solve waits more often than a short one. The CPU-time ratio is the steadier figure.",
-            "",
-        ]
-    out += [
-        "Commands:",
-        "",
-    ]
+    out += timing_table(report)
+    out += ["", "Targets (issue 15), the smaller of the CPU and wall ratios:", ""] + targets(report)
+    if max(load0[0], load1[0]) > m["cores"]:
+        out += ["", "The load average exceeded the core count: wall times include waiting for a CPU, "
+                "and a long solve waits more often than a short one. The CPU-time ratio is the "
+                "steadier figure."]
+    out += ["", "### Robustness (issue 13)", "",
+            f"{report['robustness'][0]['starts']} seeded starts per set (seed "
+            f"{report['robustness'][0]['seed']}): the paper's controls perturbed by up to +-50% of each "
+            "bound's half-width (host/multistart.hpp's perturbation), states re-simulated "
+            "(\"consistent\"); \"infeasible start\": the same starts with z0's velocities also scaled "
+            "by 1 +- 30%, not re-simulated. Converged = the solver reports success (SQP: solved; "
+            "Ipopt: Solve_Succeeded or Solved_To_Acceptable_Level; SLSQP: SUCCESS, FTOL_REACHED or "
+            "XTOL_REACHED) and the independent constraint violation (host/kkt.hpp) <= 1e-6. Reached "
+            "the best-known optimum: converged with |vmg - best| <= 1e-5 m/s. Same settings as above.",
+            ""]
+    out += robustness_table(report)
+    out += ["", "### Firmware", ""] + firmware_table(report)
+    out += ["", "Commands:", ""]
     out += [f"    {c}" for c in report["commands"]]
     return "\n".join(out) + "\n"
 
@@ -156,27 +228,34 @@ def main():
     p.add_argument("elf")
     p.add_argument("out_dir", nargs="?", default=os.path.join("build", "report"))
     p.add_argument("--sqp-repeats", type=int, default=101)
-    p.add_argument("--ipopt-repeats", type=int, default=11)
+    p.add_argument("--peer-repeats", type=int, default=11)
+    p.add_argument("--starts", type=int, default=200)
     a = p.parse_args()
     bench = os.path.join(a.host_build, "host", "sailopt_bench")
     if not os.access(bench, os.X_OK):
         sys.exit(f"run_benchmark: no {bench}; build it: cmake --build {a.host_build} --target sailopt_bench")
-    if not os.path.exists(a.elf):
+    if a.elf != "none" and not os.path.exists(a.elf):
         sys.exit(f"run_benchmark: no firmware image {a.elf}")
 
     commands = [shlex.join(["host/bench/run_benchmark.sh"] + sys.argv[1:])]
     report = {"date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
-              "machine": machine(a.host_build), "commands": commands}
+              "machine": machine(a.host_build), "commands": commands,
+              "repeats": {"sqp": a.sqp_repeats, "peers": a.peer_repeats}}
+    report["machine"]["ipopt"] = first_line(["pkg-config", "--modversion", "ipopt"])
+    report["machine"]["nlopt"] = first_line(["pkg-config", "--modversion", "nlopt"])
     host = json_lines(run([bench, "--sqp-repeats", str(a.sqp_repeats),
-                           "--ipopt-repeats", str(a.ipopt_repeats)], commands))
-    fw_out = run([os.path.join(REPO, "cross", "qemu-run.sh"), a.elf], commands)
-    firmware = {r["scenario"]: r for r in json_lines(fw_out)}
-    tail = [line.strip() for line in fw_out.splitlines() if line.strip() in ("DONE", "PASS", "FAIL")]
-    report["firmware_verdict"] = " ".join(tail) or "no DONE line"
-    report["firmware_image"] = image_size(a.elf, commands)
-    for r in host:
-        r["firmware"] = firmware.get(r["scenario"])
+                           "--peer-repeats", str(a.peer_repeats)], commands))
+    report["robustness"] = json_lines(run([bench, "--robustness", str(a.starts)], commands))
+    if a.elf != "none":
+        fw_out = run([os.path.join(REPO, "cross", "qemu-run.sh"), a.elf], commands)
+        firmware = {r["scenario"]: r for r in json_lines(fw_out)}
+        tail = [line.strip() for line in fw_out.splitlines() if line.strip() in ("DONE", "PASS", "FAIL")]
+        report["firmware_verdict"] = " ".join(tail) or "no DONE line"
+        report["firmware_image"] = image_size(a.elf, commands)
+        for r in host:
+            r["firmware"] = firmware.get(r["scenario"])
     report["scenarios"] = host
+    report["load_average_at_end_1_5_15"] = [round(x, 2) for x in os.getloadavg()]
 
     os.makedirs(a.out_dir, exist_ok=True)
     md = markdown(report)
