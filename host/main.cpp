@@ -148,6 +148,7 @@ int command_paper() {
   return all ? 0 : 1;
 }
 
+#if SAILOPT_HAVE_IPOPT
 template <class Ocp>
 double max_difference(const PrimalDual<Ocp>& a, const PrimalDual<Ocp>& b) {
   return (a.x - b.x).template lpNorm<Eigen::Infinity>();
@@ -159,7 +160,6 @@ void print_run(const char* label, const SolveReport& r) {
               r.kkt.complementarity, r.solve_time_us);
 }
 
-#if SAILOPT_HAVE_IPOPT
 int command_crosscheck(const std::string& only) {
   constexpr int kSqpRepeats = 51, kIpoptRepeats = 5;
   constexpr double kSameSolution = 1e-6;  // |x_a - x_b|inf for "the same point"
