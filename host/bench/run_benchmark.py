@@ -6,6 +6,7 @@ benchmark.md and benchmark.json to OUTPUT_DIR and prints the markdown.
 
 usage: run_benchmark.py HOST_BUILD_DIR FIRMWARE_ELF|none [OUTPUT_DIR]
        [--sqp-repeats N] [--peer-repeats N] [--starts N]
+       run_benchmark.py --render BENCHMARK_JSON [OUTPUT_DIR]   (markdown of an earlier run)
 
 FIRMWARE_ELF "none" leaves the firmware columns out.
 
@@ -128,9 +129,19 @@ def targets(report):
         for r in report["scenarios"]:
             cpu = r[key]["median_cpu_us"] / r["sqp"]["median_cpu_us"]
             wall = r[key]["median_wall_us"] / r["sqp"]["median_wall_us"]
-            verdict = "met" if min(cpu, wall) >= target else f"MISSED (by {target / min(cpu, wall):.1f}x)"
-            out.append(f"- {r['scenario']}, {key}: CPU {cpu:.1f}x, wall {wall:.1f}x faster than SQP; "
-                       f"target {target:g}x: {verdict}.")
+            verdict = "met" if min(cpu, wall) >= target else f"MISSED (by a factor {target / min(cpu, wall):.1f})"
+            out.append(f"- {r['scenario']}: sailopt's SQP is {cpu:.1f}x (CPU) / {wall:.1f}x (wall) faster "
+                       f"than {key}; target {target:g}x: {verdict}.")
+    ch = next((r for r in report["scenarios"] if r["scenario"] == "close-hauled"), None)
+    if ch:
+        per = {k: ch[k]["median_cpu_us"] / max(ch[k]["iterations"], 1) for k in ("sqp", "nlopt_slsqp")}
+        out += ["", f"Close-hauled is 12 variables and 10 equalities, so per-iteration overhead decides: "
+                f"sailopt takes {ch['sqp']['iterations']} iterations of {per['sqp']:.0f} us CPU each "
+                f"(condensing, the exact RK4 Hessian by AD, its QP), SLSQP {ch['nlopt_slsqp']['iterations']} "
+                f"of {per['nlopt_slsqp']:.0f} us (a BFGS update and a small LSQ subproblem). The SQP's "
+                "advantage there is its iteration count only; structure exploitation has nothing to gain "
+                "on one interval. On tack7 SLSQP's time is that of a run to another local optimum "
+                "(its objective in the table)."]
     return out
 
 
@@ -222,7 +233,20 @@ def markdown(report):
     return "\n".join(out) + "\n"
 
 
+def render(json_path, out_dir):
+    """Re-renders benchmark.md from a benchmark.json of an earlier run (no new measurement)."""
+    with open(json_path) as f:
+        report = json.load(f)
+    md = markdown(report)
+    with open(os.path.join(out_dir, "benchmark.md"), "w") as f:
+        f.write(md)
+    sys.stdout.write(md)
+
+
 def main():
+    if len(sys.argv) >= 3 and sys.argv[1] == "--render":
+        render(sys.argv[2], sys.argv[3] if len(sys.argv) > 3 else os.path.dirname(sys.argv[2]))
+        return
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("host_build")
     p.add_argument("elf")
