@@ -1,17 +1,27 @@
-// sailopt's SQP and Ipopt on one scenario, with the same report, KKT
-// residuals measured the same way (kkt_residuals on the dense NLP), and the
-// median wall time over repeated identical solves.
+// sailopt's SQP and its peers (Ipopt, NLopt SLSQP, where the build has them)
+// on one scenario, with the same report, KKT residuals measured the same way
+// (kkt_residuals on the dense NLP), and the median wall time over repeated
+// identical solves: wall and thread CPU time around the whole solver call
+// as a user makes it (for Ipopt that includes creating its application and
+// setting its options, for NLopt creating its optimiser).
 #pragma once
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <optional>
 #include <vector>
 
-#include "ipopt_solver.hpp"
+#include "kkt.hpp"
 #include "report.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
+#if SAILOPT_HAVE_IPOPT
+#include "ipopt_solver.hpp"
+#endif
+#if SAILOPT_HAVE_NLOPT
+#include "nlopt_solver.hpp"
+#endif
 
 namespace sailopt {
 
@@ -34,11 +44,46 @@ inline double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
+// Wall and CPU time of each of repeated solves.
+struct SolveTimes {
+  std::vector<double> wall_us, cpu_us;
+  template <class Solve>
+  void measure(Solve&& solve) {
+    const double cpu0 = thread_cpu_us();
+    const auto t0 = std::chrono::steady_clock::now();
+    solve();
+    wall_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    cpu_us.push_back(thread_cpu_us() - cpu0);
+  }
+  void report(SolveReport& r) const {
+    r.solve_time_us = median(wall_us);
+    r.solve_cpu_us = median(cpu_us);
+  }
+  static double thread_cpu_us() {
+    std::timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
+  }
+};
+
 template <class Ocp>
 std::optional<PrimalDual<Ocp>> paper_initial_guess(Ocp& ocp) {
   PrimalDual<Ocp> p{Ocp::Vector::Zero(), Ocp::ConVector::Zero(), Ocp::Vector::Zero()};
   if (!ocp.initial_guess(p.x)) return std::nullopt;
   return p;
+}
+
+template <class Ocp>
+PrimalDual<Ocp> primal_start(const typename Ocp::Vector& x) {
+  return {x, Ocp::ConVector::Zero(), Ocp::Vector::Zero()};
+}
+
+template <class Ocp>
+void fill_outcome(const Scenario& s, const char* solver, Ocp& ocp, const typename Ocp::Vector& x,
+                  ScenarioRun<Ocp>& run) {
+  run.report.scenario = s.name;
+  run.report.solver = solver;
+  fill_trajectory(ocp, x, run.report);
 }
 
 // The SQP from `start` (its multipliers seed the exact Hessian), `repeats` times.
@@ -47,52 +92,81 @@ ScenarioRun<Ocp> run_sqp(const Scenario& s, const PrimalDual<Ocp>& start, int re
                          const SqpSettings& settings = {}) {
   Ocp ocp(s.dt);
   auto sqp = std::make_unique<OcpSqp<Ocp>>(settings);  // large workspace: not on the stack
-  std::vector<double> times;
+  SolveTimes times;
   const typename OcpSqp<Ocp>::Result* r = nullptr;
   for (int k = 0; k < std::max(repeats, 1); ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    r = &sqp->solve(ocp, start.x, start.y, start.y_bound);
-    times.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    times.measure([&] { r = &sqp->solve(ocp, start.x, start.y, start.y_bound); });
   }
   ScenarioRun<Ocp> run;
   run.solution = {r->x, r->y, r->y_bound};
   SolveReport& rep = run.report;
-  rep.scenario = s.name;
-  rep.solver = "sqp";
   rep.solved = r->solved();
   rep.status = to_string(r->status);
   if (r->status == SqpStatus::kEvaluationFailure) rep.status += std::string(":") + to_string(ocp.last_eval_status());
   rep.iterations = r->iterations;
   rep.objective = r->objective;
-  rep.solve_time_us = median(times);
+  times.report(rep);
   rep.kkt = kkt_residuals(ocp, r->x, r->y, r->y_bound);
-  fill_trajectory(ocp, r->x, rep);
+  fill_outcome(s, "sqp", ocp, r->x, run);
   return run;
 }
 
-// Ipopt from `start`: cold (its own multipliers) unless `warm`.
+#if SAILOPT_HAVE_IPOPT
+// Ipopt from `start`: cold (its own multipliers) unless `warm`. The
+// default options are the cross-check's (IpoptOptions::crosscheck()).
 template <class Ocp>
-ScenarioRun<Ocp> run_ipopt(const Scenario& s, const PrimalDual<Ocp>& start, bool warm, int repeats = 1) {
+ScenarioRun<Ocp> run_ipopt(const Scenario& s, const PrimalDual<Ocp>& start, bool warm, int repeats = 1,
+                           const IpoptOptions& options = IpoptOptions::crosscheck()) {
   Ocp ocp(s.dt);
-  std::vector<double> times;
+  SolveTimes times;
   IpoptOutcome<Ocp> out;
   for (int k = 0; k < std::max(repeats, 1); ++k) {
-    out = warm ? solve_with_ipopt(ocp, start.x, start.y, start.y_bound) : solve_with_ipopt(ocp, start.x);
-    times.push_back(out.solve_time_us);
+    times.measure([&] {
+      out = warm ? solve_with_ipopt(ocp, start.x, start.y, start.y_bound, options)
+                 : solve_with_ipopt(ocp, start.x, options);
+    });
   }
   ScenarioRun<Ocp> run;
   run.solution = {out.x, out.y, out.y_bound};
   SolveReport& rep = run.report;
-  rep.scenario = s.name;
-  rep.solver = "ipopt";
   rep.solved = out.success;
-  rep.status = out.success ? "solved" : out.status;
+  rep.status = out.status == "Solve_Succeeded" ? "solved" : out.status;
   rep.iterations = out.iterations;
+  rep.function_evaluations = out.function_evaluations;
+  rep.derivative_evaluations = out.derivative_evaluations;
   rep.objective = out.objective;
-  rep.solve_time_us = median(times);
+  times.report(rep);
   rep.kkt = out.kkt;
-  fill_trajectory(ocp, out.x, rep);
+  fill_outcome(s, "ipopt", ocp, out.x, run);
   return run;
 }
+#endif
+
+#if SAILOPT_HAVE_NLOPT
+// NLopt SLSQP from start.x (it takes no multipliers), `repeats` times.
+template <class Ocp>
+ScenarioRun<Ocp> run_nlopt(const Scenario& s, const PrimalDual<Ocp>& start, int repeats = 1,
+                           const NloptOptions& options = {}) {
+  Ocp ocp(s.dt);
+  SolveTimes times;
+  NloptOutcome<Ocp> out;
+  for (int k = 0; k < std::max(repeats, 1); ++k) {
+    times.measure([&] { out = solve_with_nlopt(ocp, start.x, options); });
+  }
+  ScenarioRun<Ocp> run;
+  run.solution = {out.x, out.y, out.y_bound};
+  SolveReport& rep = run.report;
+  rep.solved = out.success;
+  rep.status = out.status;
+  rep.iterations = out.iterations;
+  rep.function_evaluations = out.function_evaluations;
+  rep.derivative_evaluations = out.derivative_evaluations;
+  rep.objective = out.objective;
+  times.report(rep);
+  rep.kkt = out.kkt;
+  fill_outcome(s, "nlopt_slsqp", ocp, out.x, run);
+  return run;
+}
+#endif
 
 }  // namespace sailopt

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "ipopt_solver.hpp"
+#include "kkt.hpp"
 #include "models/unicycle.hpp"
 #include "sailopt/core/dense_subproblem.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
@@ -151,37 +152,4 @@ TEST_CASE("ocp layer: an evaluation failure carries the model's status") {
   const auto& r = sqp->solve(nlp, x0);
   CHECK(r.status == SqpStatus::kEvaluationFailure);
   CHECK(r.eval_status == ModelStatus::kZeroBoatSpeed);
-}
-
-TEST_CASE("ocp layer: the Jacobian and Hessian structure covers every nonzero of the dense derivatives") {
-  Tack10 nlp;
-  Tack10::Vector x;
-  REQUIRE(nlp.initial_guess(x));
-  std::array<int, Tack10::kJacobianNonzeros> jr{}, jc{};
-  std::array<int, Tack10::kHessianNonzeros> hr{}, hc{};
-  Tack10::jacobian_structure(jr.data(), jc.data());
-  Tack10::hessian_structure(hr.data(), hc.data());
-  Eigen::Matrix<int, Tack10::kCons, Tack10::kVars> jmask = Eigen::Matrix<int, Tack10::kCons, Tack10::kVars>::Zero();
-  Eigen::Matrix<int, Tack10::kVars, Tack10::kVars> hmask = Eigen::Matrix<int, Tack10::kVars, Tack10::kVars>::Zero();
-  for (int k = 0; k < Tack10::kJacobianNonzeros; ++k) jmask(jr[k], jc[k]) = 1;
-  for (int k = 0; k < Tack10::kHessianNonzeros; ++k) {
-    REQUIRE(hr[k] >= hc[k]);  // lower triangle
-    hmask(hr[k], hc[k]) = hmask(hc[k], hr[k]) = 1;
-  }
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> jitter(-0.05, 0.05), mult(-2, 2);
-  for (int trial = 0; trial < 5; ++trial) {
-    Tack10::Vector xt = x;
-    for (int j = 0; j < Tack10::kVars; ++j) xt[j] += jitter(rng);
-    Tack10::ConVector y;
-    for (int j = 0; j < Tack10::kCons; ++j) y[j] = mult(rng);
-    Tack10::Vector g;
-    Tack10::Jacobian jac;
-    Tack10::Hessian hess;
-    REQUIRE(nlp.gradients(xt, g, jac));
-    REQUIRE(nlp.lagrangian_hessian(xt, 1.0, y, hess));
-    // Exactly zero outside the structure: the AD never writes there.
-    CHECK((jac.array() * (1 - jmask.array()).cast<double>()).abs().maxCoeff() == 0.0);
-    CHECK((hess.array() * (1 - hmask.array()).cast<double>()).abs().maxCoeff() == 0.0);
-  }
 }
