@@ -9,7 +9,7 @@ target_link_libraries(sailopt_ipopt PUBLIC PkgConfig::IPOPT sailopt::sailopt)
 target_compile_options(sailopt_ipopt PRIVATE -Wall -Wextra -Wpedantic -Werror)
 
 # The sailopt command-line program.
-add_executable(sailopt_cli main.cpp)
+add_executable(sailopt_cli main.cpp mpc_command.cpp)
 set_target_properties(sailopt_cli PROPERTIES OUTPUT_NAME sailopt)
 target_link_libraries(sailopt_cli PRIVATE sailopt::ipopt)
 target_compile_options(sailopt_cli PRIVATE -Wall -Wextra -Wpedantic -Werror)

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 
+#include "mpc_command.hpp"
 #include "solvers.hpp"
 
 using namespace sailopt;
@@ -16,6 +17,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: sailopt solve SCENARIO [--solver sqp|ipopt] [--hessian exact|bfgs] [--json] [--csv FILE]\n"
     "       sailopt paper\n"
+    "       sailopt mpc [--rti] [--json] [--csv FILE]\n"
     "       sailopt crosscheck [SCENARIO]\n"
     "scenarios: close-hauled, tack7, tack10\n";
 
@@ -170,6 +172,7 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stdout);
     return 0;
   }
+  if (command == "mpc") return sailopt_host::command_mpc(argc - 1, argv + 1);
   if (command == "paper") {
     if (argc > 2) return usage_error("paper takes no arguments");
     return command_paper();

@@ -103,6 +103,16 @@ class Sqp {
   explicit Sqp(const SqpSettings& settings = {}) : settings_(settings) {}
   const SqpSettings& settings() const { return settings_; }
 
+  // The QP working set the last QP ended with, and a way to start the next
+  // solve's first QP from a given one instead of an empty one (a
+  // controller's shifted working set). Used by the next solve only.
+  using WorkingSet = QpWorkingSet<Subproblem::kQpVars, Subproblem::kQpIneq>;
+  const WorkingSet& working_set() const { return working_set_; }
+  void warm_start_working_set(const WorkingSet& w) {
+    working_set_ = w;
+    keep_working_set_ = true;
+  }
+
   // Solves from x0; the result lives in this object until the next solve.
   [[nodiscard]] const Result& solve(Nlp& nlp, const Vector& x0) {
     return solve(nlp, x0, ConVector::Zero(), Vector::Zero());
@@ -112,6 +122,8 @@ class Sqp {
   [[nodiscard]] const Result& solve(Nlp& nlp, const Vector& x0, const ConVector& y0,
                                     const Vector& y_bound0) {
     Result& r = result_;
+    const bool keep_working_set = keep_working_set_;
+    keep_working_set_ = false;
     r.status = SqpStatus::kInvalidInput;
     r.qp_status = QpStatus::kOptimal;
     r.eval_status = Nlp::EvalStatus::kOk;
@@ -137,7 +149,7 @@ class Sqp {
     if (!evaluate(nlp, x, f, c)) return fail_evaluation(nlp);
     sub_.reset_quasi_newton();
     if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
-    working_set_.clear();
+    if (!keep_working_set) working_set_.clear();
     convexify_rho_ = convexify_delta_ = 0.0;
     weights_.setZero();
     for (r.iterations = 0;; ++r.iterations) {
@@ -386,6 +398,7 @@ class Sqp {
   typename Subproblem::Qp qp_solver_;
   typename Subproblem::QpData qp_;
   QpWorkingSet<Subproblem::kQpVars, kQpIneq> working_set_;
+  bool keep_working_set_ = false;
   double convexify_rho_ = 0.0, convexify_delta_ = 0.0;
   ConVector weights_;  // merit function weights, one per constraint
   Vector xl_, xu_;

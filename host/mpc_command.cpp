@@ -1,0 +1,119 @@
+#include "mpc_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sailopt/models/sailboat/closed_loop.hpp"
+
+namespace sailopt_host {
+namespace {
+
+using namespace sailopt;
+
+struct MpcArgs {
+  ControllerSettings controller{};
+  bool rti = false, json = false;
+  std::string csv;
+};
+
+std::uint64_t now_ns() {
+  using namespace std::chrono;
+  return static_cast<std::uint64_t>(duration_cast<nanoseconds>(steady_clock::now().time_since_epoch()).count());
+}
+
+void print_json(const ClosedLoopSummary& s, bool rti) {
+  std::printf("{\"mode\":\"%s\",\"steps\":%d,\"tacks\":%d,\"distance_to_windward_m\":%.6f,"
+              "\"average_vmg\":%.6f,\"max_channel_excursion_m\":%.6f,",
+              rti ? "rti" : "sqp", s.steps, s.tacks, s.distance_to_windward_m, s.average_vmg,
+              s.max_channel_excursion_m);
+  std::printf("\"iterations\":{\"median\":%d,\"max\":%d},", s.iterations_median, s.iterations_max);
+  std::printf("\"solve_time_us\":{\"median\":%.1f,\"max\":%.1f},", s.cost_median / 1e3, s.cost_max / 1e3);
+  std::printf("\"feedback_time_us\":{\"median\":%.1f,\"max\":%.1f},", s.feedback_cost_median / 1e3,
+              s.feedback_cost_max / 1e3);
+  std::printf("\"status_counts\":{");
+  bool first = true;
+  for (int k = 0; k < kControlStatusCount; ++k) {
+    if (s.status_counts[k] == 0) continue;
+    std::printf("%s\"%s\":%d", first ? "" : ",", to_string(static_cast<ControlStatus>(k)), s.status_counts[k]);
+    first = false;
+  }
+  std::printf("},\"fallbacks\":%d,\"unsafe\":%d}\n", s.fallbacks, s.unsafe);
+}
+
+void print_text(const ClosedLoopSummary& s, bool rti) {
+  std::printf("channel beat, %s, %d steps of 0.3 s: %d tacks, %.2f m to windward, average vmg %.4f m/s\n",
+              rti ? "real-time iteration" : "SQP", s.steps, s.tacks, s.distance_to_windward_m, s.average_vmg);
+  std::printf("  largest channel excursion beyond W/2: %.3f m; fallbacks %d; unsafe controls %d\n",
+              s.max_channel_excursion_m, s.fallbacks, s.unsafe);
+  std::printf("  iterations per step: median %d, max %d; solve time: median %.0f us, max %.0f us\n",
+              s.iterations_median, s.iterations_max, s.cost_median / 1e3, s.cost_max / 1e3);
+}
+
+bool write_csv(const std::string& path, const std::vector<StepRecord>& steps) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  std::fprintf(f, "step,t,gamma,px,py,vx,vy,omega,alpha,wind_x,wind_y,status,iterations,fallback,safe,time_us\n");
+  for (const StepRecord& r : steps) {
+    std::fprintf(f, "%d,%.3f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%d,%d,%d,%.1f\n", r.step,
+                 r.t, r.x[0], r.x[1], r.x[2], r.x[3], r.x[4], r.u[0], r.u[1], r.wind.x, r.wind.y,
+                 to_string(r.status), r.iterations, r.fallback ? 1 : 0, r.safe ? 1 : 0, r.cost / 1e3);
+  }
+  return std::fclose(f) == 0;
+}
+
+template <ControllerMode kMode>
+ClosedLoopSummary run(const MpcArgs& a, std::vector<StepRecord>& steps) {
+  // Large: not on the stack.
+  auto controller = std::make_unique<Controller<ChannelBeatNlp, kMode>>(ChannelBeat{}, a.controller);
+  steps.reserve(ClosedLoopSettings::kMaxSteps);
+  return run_channel_beat(*controller, ClosedLoopSettings{}, now_ns,
+                          [&](const StepRecord& r) { steps.push_back(r); });
+}
+
+int usage(const std::string& message) {
+  std::fprintf(stderr, "sailopt: %s\nusage: sailopt mpc [--rti] [--json] [--csv FILE] [--max-iterations N]\n", message.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int command_mpc(int argc, char** argv) {
+  MpcArgs a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--rti") {
+      a.rti = true;
+    } else if (arg == "--json") {
+      a.json = true;
+    } else if (arg == "--max-iterations" && i + 1 < argc) {
+      a.controller.max_iterations = std::atoi(argv[++i]);
+      if (a.controller.max_iterations < 1) return usage("--max-iterations needs a positive count");
+    } else if (arg == "--csv" && i + 1 < argc) {
+      a.csv = argv[++i];
+    } else {
+      return usage("bad argument '" + arg + "'");
+    }
+  }
+  std::vector<StepRecord> steps;
+  const ClosedLoopSummary s = a.rti ? run<ControllerMode::kRti>(a, steps) : run<ControllerMode::kSqp>(a, steps);
+  if (a.json) {
+    print_json(s, a.rti);
+  } else {
+    print_text(s, a.rti);
+  }
+  if (!a.csv.empty() && !write_csv(a.csv, steps)) {
+    std::fprintf(stderr, "sailopt: cannot write %s\n", a.csv.c_str());
+    return 1;
+  }
+  if (s.plant_failed || s.steps != ClosedLoopSettings{}.steps) {
+    std::fprintf(stderr, "sailopt: the closed loop stopped after %d steps: the plant failed\n", s.steps);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace sailopt_host

@@ -1,0 +1,186 @@
+// The sailing task of the controller (issue 11): beat to windward in a
+// channel, as an OcpProblem with a fixed (measured) initial state.
+//
+//   state    x = (gamma, px, py, vx, vy, alpha_prev)   (paper (1), plus the sail
+//            angle applied in the previous interval)
+//   controls u = (omega, alpha, s)                     (paper (3), plus the slack s)
+//   params   p = the true wind w (m/s), measured each control period (kNp = 2)
+//   step     (gamma .. vy)+ = RK4 of the paper's dynamics (4)-(20) in the wind p,
+//            alpha_prev+ = alpha                        (a discrete map, kDiscrete)
+//   cost     sum_i [ w_omega omega_i^2 + w_dalpha (alpha_i - alpha_prev_i)^2 + rho s_i ]
+//            - e_up' p_N,   e_up = -w / |w|: the progress against the wind
+//   rows     py_i - s_i <= W/2,  -py_i - s_i <= W/2   (i < N; the channel, soft)
+//   bounds   |omega| <= omega_l, |alpha| <= phi_l, |gamma_i| <= phi_l (i = 1..N),
+//            s >= 0: the paper's (47) with erratum E3, and the slack's sign.
+//
+// Why the previous alpha is a state, not a parameter: the penalty on changes
+// of alpha must couple consecutive intervals inside the horizon (alpha_i -
+// alpha_{i-1} for every i), not only the first one against the last applied
+// value; a state carries alpha_{i-1} to stage i for every i, and for i = 0 it
+// is the measured actuator position, part of the measured x0. It also keeps
+// the runtime parameters the wind alone (kNp = 2).
+//
+// Why the channel is soft with an exact l1 penalty: with hard rows a measured
+// state outside the channel (a gust, a late tack) makes the QP infeasible;
+// the slack keeps every problem feasible, and for rho above the rows'
+// multipliers the minimiser is that of the hard problem whenever it exists
+// (exact penalty, Nocedal & Wright theorem 17.3).
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include "sailopt/models/sailboat/model.hpp"
+#include "sailopt/models/sailboat/params.hpp"
+#include "sailopt/ocp/integrator.hpp"
+#include "sailopt/ocp/problem.hpp"
+#include "sailopt/ocp/shooting_nlp.hpp"
+
+namespace sailopt {
+
+// Indices beyond the paper's state and controls.
+inline constexpr int kAlphaPrev = 5, kBeatStateDim = 6;
+inline constexpr int kSlack = 2, kBeatControlDim = 3;
+
+// The model's statuses, and the one the task adds.
+enum class BeatStatus : unsigned char {
+  kOk,
+  kZeroBoatSpeed,     // ModelStatus::kZeroBoatSpeed
+  kZeroApparentWind,  // ModelStatus::kZeroApparentWind
+  kNonFinite,         // ModelStatus::kNonFinite
+  kNoWind,            // |w| below min_wind: the upwind direction of the cost is undefined
+};
+
+constexpr const char* to_string(BeatStatus s) {
+  switch (s) {
+    case BeatStatus::kOk: return "ok";
+    case BeatStatus::kZeroBoatSpeed: return "zero_boat_speed";
+    case BeatStatus::kZeroApparentWind: return "zero_apparent_wind";
+    case BeatStatus::kNonFinite: return "non_finite";
+    case BeatStatus::kNoWind: return "no_wind";
+  }
+  return "unknown";
+}
+
+constexpr BeatStatus to_beat_status(ModelStatus s) {
+  switch (s) {
+    case ModelStatus::kOk: return BeatStatus::kOk;
+    case ModelStatus::kZeroBoatSpeed: return BeatStatus::kZeroBoatSpeed;
+    case ModelStatus::kZeroApparentWind: return BeatStatus::kZeroApparentWind;
+    case ModelStatus::kNonFinite: return BeatStatus::kNonFinite;
+  }
+  return BeatStatus::kNonFinite;
+}
+
+// The documented weights and sizes of the task.
+struct ChannelBeatSettings {
+  double dt = 0.3;           // s, the tack10 grid (50)
+  double width = 40.0;       // m, channel width W: |py| <= W/2
+  // m / (rad/s)^2: a full-rate turn (2 deg/s) over the 10 intervals costs
+  // 10 * 10 * 0.0349^2 = 0.12 m of progress, ~1% of the 13 m a horizon makes.
+  double w_omega = 10.0;
+  // m / rad^2: flipping the sail in one interval (19.2 deg, a tack) costs
+  // 0.11 m; spread over the horizon much less: a damping, not a veto.
+  double w_dalpha = 1.0;
+  // m of progress per m of slack and interval: 50x the ~2 m of progress one
+  // metre of lateral room buys at the close-hauled course (vx / vy = 1.22,
+  // counted on two boards), so the l1 penalty is exact in practice.
+  double rho = 100.0;
+  // m/s: below this the upwind direction -w/|w| of the cost is not used.
+  double min_wind = 0.5;
+};
+
+struct ChannelBeat {
+  static constexpr int kNx = kBeatStateDim, kNu = kBeatControlDim, kNp = 2, kN = 10;
+  static constexpr int kNg = 2, kNc = 0, kSubsteps = 1;
+  static constexpr InitialState kInitialState = InitialState::kFixed;
+  static constexpr Integrator kIntegrator = Integrator::kDiscrete;
+  // Positions and the slack enter every function affinely (p' = v, the cost
+  // -e_up' p_N, the channel rows): first derivatives only.
+  static constexpr std::array<bool, kNx + kNu> kSeeded = {true, false, false, true, true, true,
+                                                          true, true, false};
+  static constexpr std::array<bool, kNx> kBoundedStates = {true, false, false, false, false, false};
+  static constexpr std::array<CouplingTerm, 0> kCoupling{};
+  using Status = BeatStatus;
+
+  ChannelBeatSettings task{};
+  ModelParams params = kPaperParams;
+
+  // One interval: RK4 (one step, as the paper's NLP) of the paper's model in
+  // the wind p, and the sail angle remembered.
+  template <class T>
+  Status discrete_step(const Values<T, kNx>& x, const Values<T, kNu>& u, const Values<double, kNp>& wind,
+                       double dt, Values<T, kNx>& next) const {
+    State<T> boat, boat_next;
+    for (int k = 0; k < kStateDim; ++k) boat[k] = x[k];
+    const Control<T> c = {u[kOmega], u[kAlpha]};
+    const Wind w{wind[0], wind[1]};
+    const auto f = [&](const State<T>& xs, State<T>& xdot) { return dynamics(xs, c, params, w, xdot); };
+    const ModelStatus s = rk4<1>(f, boat, dt, boat_next);
+    if (s != ModelStatus::kOk) return to_beat_status(s);
+    for (int k = 0; k < kStateDim; ++k) next[k] = boat_next[k];
+    next[kAlphaPrev] = u[kAlpha];
+    return Status::kOk;
+  }
+  template <class T>
+  T stage_cost(int, const Values<T, kNx>& x, const Values<T, kNu>& u, const Values<double, kNp>&) const {
+    const T change = u[kAlpha] - x[kAlphaPrev];
+    T cost = task.w_omega * square(u[kOmega]);
+    cost += task.w_dalpha * square(change);
+    cost += task.rho * u[kSlack];
+    return cost;
+  }
+  // -e_up' p_N: minus the distance made good against the measured wind.
+  template <class T>
+  T terminal_cost(const Values<T, kNx>& x, const Values<double, kNp>& wind) const {
+    const double speed = std::hypot(wind[0], wind[1]);
+    const double ux = -wind[0] / speed, uy = -wind[1] / speed;
+    T upwind = ux * x[kPx];
+    upwind += uy * x[kPy];
+    return -upwind;
+  }
+  template <class T>
+  void path_constraints(int, const Values<T, kNx>& x, const Values<T, kNu>& u, const Values<double, kNp>&,
+                        Values<T, kNg>& g) const {
+    g[0] = x[kPy] - u[kSlack];     // <= W/2
+    g[1] = -x[kPy] - u[kSlack];    // <= W/2
+  }
+  // The measurement check the controller calls before it uses x0 and p.
+  template <class StateVec>
+  Status check_measurement(const StateVec&, const Values<double, kNp>& wind) const {
+    if (!std::isfinite(wind[0]) || !std::isfinite(wind[1])) return Status::kNonFinite;
+    return std::hypot(wind[0], wind[1]) >= task.min_wind ? Status::kOk : Status::kNoWind;
+  }
+
+  template <class Data>
+  void defaults(Data& d) const {
+    d.dt = task.dt;
+    d.parameters = {params.wind_x, params.wind_y};
+    d.x0 = initial_state<typename Data::StateVec>();
+    for (int i = 0; i <= kN; ++i) {
+      d.x_lower[i][kGamma] = -params.angle_limit;  // (47), E3
+      d.x_upper[i][kGamma] = params.angle_limit;
+      if (i == kN) break;
+      d.u_lower[i] << -params.turn_rate_limit, -params.angle_limit, 0.0;
+      d.u_upper[i] << params.turn_rate_limit, params.angle_limit, Data::kInf;
+      d.g_upper[i].setConstant(0.5 * task.width);
+    }
+  }
+  // The close-hauled optimum (37)-(39) on the starboard board, at the centre line.
+  template <class StateVec>
+  static StateVec initial_state() {
+    StateVec x0;
+    x0 << deg_to_rad(-0.3922), 0.0, 0.0, 4.6432, 3.8115, deg_to_rad(9.6073);
+    return x0;
+  }
+  // Hold the course: the sail at the close-hauled angle on the current board.
+  template <class StateVec, class Controls>
+  void initial_guess(const StateVec& x0, Controls& u) const {
+    const double alpha = x0[kVy] >= 0.0 ? deg_to_rad(9.6073) : -deg_to_rad(9.6073);
+    for (auto& ui : u) ui << 0.0, alpha, 0.0;
+  }
+};
+
+using ChannelBeatNlp = ShootingNlp<ChannelBeat>;
+
+}  // namespace sailopt

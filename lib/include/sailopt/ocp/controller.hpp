@@ -1,0 +1,391 @@
+// A receding-horizon controller for any OcpProblem with a fixed initial state
+// (the measured state), on the SQP with the condensed QP.
+//
+// Every control period the caller passes the measured state x0 and the
+// runtime parameters p (the wind of the sailboat); the controller re-solves
+// from its plan, the last solution shifted one interval forward (primal,
+// multipliers and the QP's working set), and returns the first control.
+//
+//   kSqp  step(x0, p): the SQP (core/sqp.hpp), at most max_iterations per call.
+//   kRti  acados' real-time iteration, one SQP iteration per period, split in
+//         prepare(p): before the measurement, evaluate and linearise (the AD,
+//                     the expensive part) at the plan, whose x_0 is the
+//                     prediction of the state;
+//         feedback(x0, p): embed the measured x0 (the linearised continuity
+//                     of interval 0 moves by A_0 (x0 - x0_predicted)), condense,
+//                     solve the QP, take the full step (no line search).
+//         step(x0, p) = prepare + feedback, for callers without the split.
+//
+// A call fails over to the plan: the measurement is checked (finite, the
+// problem's optional check_measurement(x0, p), and the model evaluated at
+// x0 with the plan's first control) and the solve's status is checked; on
+// any failure the control is the shifted previous plan's first control,
+// which is finite and within its bounds by construction, and the result
+// says so (ControlStatus, fallback = true) with the cause.
+//
+// Sizes are the problem's, at compile time; no heap. The object is large
+// (the SQP's or the QP's workspace): the caller places it (static storage
+// on a microcontroller, the heap in host tests outside the step).
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <concepts>
+#include <type_traits>
+
+#include "sailopt/core/qp.hpp"
+#include "sailopt/core/settings.hpp"
+#include "sailopt/core/sqp.hpp"
+#include "sailopt/ocp/condensing.hpp"
+#include "sailopt/ocp/shooting_nlp.hpp"
+#include "sailopt/ocp/stage.hpp"
+
+namespace sailopt {
+
+enum class [[nodiscard]] ControlStatus : unsigned char {
+  kConverged,       // SQP: KKT tolerances met within the iteration cap
+  kIterationCap,    // SQP: the cap reached first; the last iterate's control (bounds hold)
+  kRtiStep,         // RTI: the period's one QP step taken
+  kBadMeasurement,  // fallback: x0 or p not finite, or refused by the problem (eval_status)
+  kModelFailure,    // fallback: the model fails at the measured state (eval_status)
+  kSolverFailure,   // fallback: the SQP or its QP failed (sqp_status, qp_status)
+};
+
+constexpr const char* to_string(ControlStatus s) {
+  switch (s) {
+    case ControlStatus::kConverged: return "converged";
+    case ControlStatus::kIterationCap: return "iteration_cap";
+    case ControlStatus::kRtiStep: return "rti_step";
+    case ControlStatus::kBadMeasurement: return "bad_measurement";
+    case ControlStatus::kModelFailure: return "model_failure";
+    case ControlStatus::kSolverFailure: return "solver_failure";
+  }
+  return "unknown";
+}
+inline constexpr int kControlStatusCount = 6;
+
+enum class ControllerMode : unsigned char { kSqp, kRti };
+
+struct ControllerSettings {
+  // SQP iterations per call (kSqp). 10: a warm start needs 1-3 in steady
+  // sailing; the cap bounds the worst case of a period (a tack).
+  int max_iterations = 10;
+  SqpSettings sqp{};
+  // RTI: a QP Hessian that is not positive definite gets delta I, delta from
+  // rti_regularisation * (1 + |H|max), times 10 per failed attempt, at most
+  // rti_regularisation_max * (1 + |H|max).
+  double rti_regularisation = 1e-8;
+  double rti_regularisation_max = 1e2;
+  // A plan's state bounds count as holding within this (same unit as the bounds).
+  double safety_tol = 1e-7;
+};
+
+template <class Nlp>
+struct [[nodiscard]] ControlResult {
+  using EvalStatus = typename Nlp::EvalStatus;
+  ControlStatus status = ControlStatus::kSolverFailure;
+  EvalStatus eval_status = EvalStatus::kOk;  // cause of kBadMeasurement / kModelFailure
+  SqpStatus sqp_status = SqpStatus::kSolved;  // cause of kSolverFailure (kSqp)
+  QpStatus qp_status = QpStatus::kOptimal;   // cause of a QP failure
+  Eigen::Matrix<double, Nlp::kNu, 1> u = Eigen::Matrix<double, Nlp::kNu, 1>::Zero();  // apply this
+  bool safe = false;      // u finite and within its bounds, the plan within the state bounds
+  bool fallback = false;  // u is the shifted previous plan's
+  int iterations = 0;     // SQP iterations of this call (RTI: 1)
+};
+
+// The controller's plan: a primal-dual point of the NLP and the QP's working
+// set, and its shift by one interval.
+template <class Nlp>
+struct Plan {
+  using Sub = CondensedSubproblem<Nlp>;
+  using WorkingSet = QpWorkingSet<Sub::kQpVars, Sub::kQpIneq>;
+  typename Nlp::Vector x = Nlp::Vector::Zero();
+  typename Nlp::ConVector y = Nlp::ConVector::Zero();
+  typename Nlp::Vector y_bound = Nlp::Vector::Zero();
+  WorkingSet working_set{};
+  bool has_working_set = false;
+
+  // One interval forward: node i takes node i+1's values, the last control
+  // is repeated and the new x_N is F(x_{N-1}, u_{N-1}) (kept if F fails).
+  void shift(const Nlp& nlp) {
+    constexpr int kN = Nlp::kN, kNx = Nlp::kNx, kNg = Nlp::kNg;
+    for (int i = 0; i + 1 < kN; ++i) {
+      Nlp::stage_input(x, i) = Nlp::stage_input(x, i + 1);
+      Nlp::stage_input(y_bound, i) = Nlp::stage_input(y_bound, i + 1);
+      y.template segment<kNx>(kNx * i) = y.template segment<kNx>(kNx * (i + 1));
+      y.template segment<kNg>(Nlp::kEq + kNg * i) = y.template segment<kNg>(Nlp::kEq + kNg * (i + 1));
+    }
+    Nlp::state(x, kN - 1) = Nlp::state(x, kN);
+    Nlp::state(y_bound, kN - 1) = Nlp::state(y_bound, kN);
+    extend(nlp);
+    shift_working_set();
+  }
+
+ private:
+  void extend(const Nlp& nlp) {
+    using P = typename Nlp::Problem;
+    Values<double, P::kNx> xi, next;
+    Values<double, P::kNu> ui;
+    for (int k = 0; k < P::kNx; ++k) xi[k] = x[Nlp::state_index(Nlp::kN - 1, k)];
+    for (int k = 0; k < P::kNu; ++k) ui[k] = x[Nlp::control_index(Nlp::kN - 1, k)];
+    if (step(nlp.problem(), xi, ui, nlp.data().parameters, nlp.dt(), next) != P::Status::kOk) return;
+    for (int k = 0; k < P::kNx; ++k) x[Nlp::state_index(Nlp::kN, k)] = next[k];
+  }
+  // The condensed QP's rows and bounds are grouped by node (condensing.hpp):
+  // the state rows of nodes 1..N, the path rows of stages 0..N-1, the bounds
+  // of du_0..du_{N-1}; each group moves one node down, the last one stays.
+  void shift_working_set() {
+    constexpr int kN = Nlp::kN, kB = Sub::kBoundedPerNode, kNg = Nlp::kNg, kNu = Nlp::kNu;
+    for (int i = 0; i + 1 < kN; ++i) {
+      for (int m = 0; m < kB; ++m) working_set.rows[kB * i + m] = working_set.rows[kB * (i + 1) + m];
+      for (int j = 0; j < kNg; ++j)
+        working_set.rows[Sub::kStateRows + kNg * i + j] = working_set.rows[Sub::kStateRows + kNg * (i + 1) + j];
+      for (int k = 0; k < kNu; ++k)
+        working_set.bounds[Sub::kZ0 + kNu * i + k] = working_set.bounds[Sub::kZ0 + kNu * (i + 1) + k];
+    }
+  }
+};
+
+namespace detail {
+template <class P, class StateVec>
+concept ChecksMeasurement = requires(const P& p, const StateVec& x0, const Values<double, P::kNp>& par) {
+  { p.check_measurement(x0, par) } -> std::same_as<typename P::Status>;
+};
+
+// The RTI's QP: one condensed subproblem, linearised in prepare(), solved in feedback().
+template <class Nlp>
+class RtiIteration {
+ public:
+  using Sub = CondensedSubproblem<Nlp>;
+  using Vector = typename Nlp::Vector;
+  using ConVector = typename Nlp::ConVector;
+
+  explicit RtiIteration(const SqpSettings&) {}
+  [[nodiscard]] bool prepare(Nlp& nlp, const Plan<Nlp>& plan) {
+    prepared_ = false;
+    double f;
+    if (!nlp.evaluate(plan.x, f, c_) || !c_.allFinite()) return false;
+    if (!sub_.linearise(nlp, plan.x, plan.y, HessianMode::kExact)) return false;
+    x0_predicted_ = Nlp::state(plan.x, 0);
+    prepared_ = true;
+    return true;
+  }
+  bool prepared() const { return prepared_; }
+
+  // The QP with the measured x0 (nlp.data().x0) embedded, solved; the full
+  // step written to plan.
+  [[nodiscard]] QpStatus feedback(Nlp& nlp, const ControllerSettings& s, Plan<Nlp>& plan) {
+    prepared_ = false;
+    Vector dx = Vector::Zero(), xl, xu;
+    Nlp::state(dx, 0) = nlp.data().x0 - x0_predicted_;
+    ConVector jd;
+    sub_.jacobian_times(dx, jd);  // A_0 dx_0 and D_0 dx_0: the rows of stage 0
+    const ConVector c = c_ + jd;
+    nlp.bounds(xl, xu);
+    Nlp::state(plan.x, 0) = nlp.data().x0;
+    sub_.assemble(nlp, plan.x, c, xl, xu, 0.0, qp_);
+    const auto* warm = plan.has_working_set ? &plan.working_set : nullptr;
+    const auto& out = solve_regularised(s, warm);
+    if (out.status != QpStatus::kOptimal) return out.status;
+    Vector d, y_bound;
+    ConVector y;
+    double xi;
+    sub_.recover(c, out, d, y, y_bound, xi);
+    plan.x = (plan.x + d).cwiseMax(xl).cwiseMin(xu);
+    plan.y = y;
+    plan.y_bound = y_bound;
+    plan.working_set = out.working_set;
+    plan.has_working_set = true;
+    return QpStatus::kOptimal;
+  }
+
+ private:
+  const typename Sub::QpOut& solve_regularised(const ControllerSettings& s,
+                                               const typename Plan<Nlp>::WorkingSet* warm) {
+    const double scale = 1.0 + qp_.H.cwiseAbs().maxCoeff();
+    double delta = 0.0;
+    for (;;) {
+      const auto& out = qp_solver_.solve(qp_, s.sqp.qp, warm);
+      if (out.status != QpStatus::kNonConvex || delta >= s.rti_regularisation_max * scale) return out;
+      const double next = delta == 0.0 ? s.rti_regularisation * scale : 10.0 * delta;
+      qp_.H.diagonal().array() += next - delta;
+      delta = next;
+    }
+  }
+
+  Sub sub_;
+  typename Sub::Qp qp_solver_;
+  typename Sub::QpData qp_;
+  ConVector c_ = ConVector::Zero();
+  typename Nlp::StateVec x0_predicted_ = Nlp::StateVec::Zero();
+  bool prepared_ = false;
+};
+}  // namespace detail
+
+template <class Nlp, ControllerMode kMode = ControllerMode::kSqp>
+class Controller {
+  using P = typename Nlp::Problem;
+  static_assert(P::kInitialState == InitialState::kFixed, "a controller needs a problem with a fixed x0");
+
+ public:
+  using Result = ControlResult<Nlp>;
+  using StateVec = typename Nlp::StateVec;
+  using ControlVec = Eigen::Matrix<double, Nlp::kNu, 1>;
+  using Params = Values<double, P::kNp>;
+  using Sqp_ = Sqp<Nlp, CondensedSubproblem<Nlp>>;
+  static constexpr ControllerMode kModeValue = kMode;
+
+  explicit Controller(const P& problem = P{}, const ControllerSettings& s = {})
+      : settings_(s), nlp_(problem), engine_(sqp_settings(s)) {}
+
+  Nlp& nlp() { return nlp_; }
+  const Plan<Nlp>& plan() const { return plan_; }
+  const ControllerSettings& settings() const { return settings_; }
+
+  // A cold plan: the problem's initial guess from x0 (controls at their
+  // bounds' projection of zero if even that cannot be simulated).
+  void reset(const StateVec& x0, const Params& p) {
+    nlp_.data().x0 = x0;
+    nlp_.data().parameters = p;
+    plan_ = Plan<Nlp>{};
+    if (nlp_.initial_guess(plan_.x)) return;
+    for (int i = 0; i <= Nlp::kN; ++i) Nlp::state(plan_.x, i) = x0;
+    for (int i = 0; i < Nlp::kN; ++i)
+      Nlp::control(plan_.x, i) = ControlVec::Zero().cwiseMax(nlp_.data().u_lower[i]).cwiseMin(nlp_.data().u_upper[i]);
+  }
+
+  // One control period: the measurement in, the control out.
+  Result step(const StateVec& x0, const Params& p) {
+    if constexpr (kMode == ControllerMode::kRti) {
+      prepare(p);
+      return feedback(x0, p);
+    } else {
+      Result r;
+      if (!accept_measurement(x0, p, r)) return fall_back(r);
+      engine_.warm_start_working_set(plan_.working_set);
+      const auto& s = engine_.solve(nlp_, plan_.x, plan_.y, plan_.y_bound);
+      r.iterations = s.iterations;
+      r.sqp_status = s.status;
+      r.qp_status = s.qp_status;
+      r.eval_status = s.eval_status;
+      if (s.status != SqpStatus::kSolved && s.status != SqpStatus::kIterationLimit) {
+        r.status = s.status == SqpStatus::kEvaluationFailure ? ControlStatus::kModelFailure
+                                                             : ControlStatus::kSolverFailure;
+        return fall_back(r);
+      }
+      plan_.x = s.x;
+      plan_.y = s.y;
+      plan_.y_bound = s.y_bound;
+      plan_.working_set = engine_.working_set();
+      r.status = s.solved() ? ControlStatus::kConverged : ControlStatus::kIterationCap;
+      return apply(r);
+    }
+  }
+
+  // RTI, before the measurement: linearise at the plan (x_0 = the predicted
+  // state) with the parameters known now.
+  void prepare(const Params& p)
+    requires(kMode == ControllerMode::kRti)
+  {
+    nlp_.data().parameters = p;
+    nlp_.data().x0 = Nlp::state(plan_.x, 0);
+    (void)engine_.prepare(nlp_, plan_);
+  }
+  // RTI, after it: embed x0, solve the QP, step.
+  Result feedback(const StateVec& x0, const Params& p)
+    requires(kMode == ControllerMode::kRti)
+  {
+    Result r;
+    if (!engine_.prepared()) {
+      r.eval_status = nlp_.last_eval_status();
+      r.status = ControlStatus::kModelFailure;
+      return fall_back(r);
+    }
+    if (!accept_measurement(x0, p, r)) return fall_back(r);
+    nlp_.data().parameters = p;  // used by the condensed path rows' bounds only
+    r.qp_status = engine_.feedback(nlp_, settings_, plan_);
+    if (r.qp_status != QpStatus::kOptimal) {
+      r.sqp_status = SqpStatus::kQpFailure;
+      r.status = ControlStatus::kSolverFailure;
+      return fall_back(r);
+    }
+    r.iterations = 1;
+    r.status = ControlStatus::kRtiStep;
+    return apply(r);
+  }
+
+ private:
+  using Engine = std::conditional_t<kMode == ControllerMode::kSqp, Sqp_, detail::RtiIteration<Nlp>>;
+
+  static SqpSettings sqp_settings(const ControllerSettings& s) {
+    SqpSettings q = s.sqp;
+    q.max_iterations = s.max_iterations;
+    return q;
+  }
+
+  // Finite, accepted by the problem, and the model evaluates at (x0, u_0 of
+  // the plan); then x0 and p go to the NLP's data. False: r says why.
+  bool accept_measurement(const StateVec& x0, const Params& p, Result& r) {
+    r.status = ControlStatus::kBadMeasurement;
+    r.eval_status = P::Status::kNonFinite;
+    if (!x0.allFinite()) return false;
+    for (double v : p)
+      if (!std::isfinite(v)) return false;
+    if constexpr (detail::ChecksMeasurement<P, StateVec>) {
+      r.eval_status = nlp_.problem().check_measurement(x0, p);
+      if (r.eval_status != P::Status::kOk) return false;
+    }
+    Values<double, P::kNx> xs;
+    Values<double, P::kNu> us;
+    for (int k = 0; k < P::kNx; ++k) xs[k] = x0[k];
+    for (int k = 0; k < P::kNu; ++k) us[k] = plan_.x[Nlp::control_index(0, k)];
+    StageValues<P, double> out;
+    r.eval_status = evaluate_stage(nlp_.problem(), 0, xs, us, p, nlp_.dt(), out);
+    if (r.eval_status != P::Status::kOk) {
+      r.status = ControlStatus::kModelFailure;
+      return false;
+    }
+    nlp_.data().x0 = x0;
+    nlp_.data().parameters = p;
+    return true;
+  }
+
+  Result apply(Result& r) {
+    r.u = Nlp::control(plan_.x, 0);
+    r.safe = safe();
+    plan_.has_working_set = true;
+    plan_.shift(nlp_);
+    return r;
+  }
+  Result fall_back(Result& r) {
+    r.fallback = true;
+    r.u = Nlp::control(plan_.x, 0).cwiseMax(nlp_.data().u_lower[0]).cwiseMin(nlp_.data().u_upper[0]);
+    if (!r.u.allFinite()) r.u = ControlVec::Zero().cwiseMax(nlp_.data().u_lower[0]).cwiseMin(nlp_.data().u_upper[0]);
+    r.safe = safe();
+    plan_.shift(nlp_);
+    return r;
+  }
+
+  // The plan's first control within its bounds, every planned state within its.
+  bool safe() const {
+    const auto& d = nlp_.data();
+    const ControlVec u = Nlp::control(plan_.x, 0);
+    if (!u.allFinite() || (u.array() < d.u_lower[0].array()).any() || (u.array() > d.u_upper[0].array()).any())
+      return false;
+    const double tol = settings_.safety_tol;
+    for (int i = 1; i <= Nlp::kN; ++i) {
+      const StateVec xi = Nlp::state(plan_.x, i);
+      if (!xi.allFinite() || (xi.array() < d.x_lower[i].array() - tol).any() ||
+          (xi.array() > d.x_upper[i].array() + tol).any())
+        return false;
+    }
+    return true;
+  }
+
+  ControllerSettings settings_;
+  Nlp nlp_;
+  Engine engine_;
+  Plan<Nlp> plan_;
+};
+
+}  // namespace sailopt
