@@ -113,6 +113,12 @@ class Sqp {
     keep_working_set_ = true;
   }
 
+  // The subproblem and the QP's workspace, for a caller that runs its own
+  // iteration on them (the controller's real-time iteration) between solves.
+  Subproblem& subproblem() { return sub_; }
+  typename Subproblem::Qp& qp_solver() { return qp_solver_; }
+  typename Subproblem::QpData& qp_data() { return qp_; }
+
   // Solves from x0; the result lives in this object until the next solve.
   [[nodiscard]] const Result& solve(Nlp& nlp, const Vector& x0) {
     return solve(nlp, x0, ConVector::Zero(), Vector::Zero());

@@ -152,20 +152,24 @@ concept ChecksMeasurement = requires(const P& p, const StateVec& x0, const Value
   { p.check_measurement(x0, par) } -> std::same_as<typename P::Status>;
 };
 
-// The RTI's QP: one condensed subproblem, linearised in prepare(), solved in feedback().
+// The RTI's iteration, on the SQP's own subproblem and QP workspace (one
+// copy of each in memory): the SQP itself gives the cold start.
 template <class Nlp>
 class RtiIteration {
  public:
+  using Sqp_ = Sqp<Nlp, CondensedSubproblem<Nlp>>;
   using Sub = CondensedSubproblem<Nlp>;
   using Vector = typename Nlp::Vector;
   using ConVector = typename Nlp::ConVector;
 
-  explicit RtiIteration(const SqpSettings&) {}
+  explicit RtiIteration(const SqpSettings& s) : sqp_(s) {}
+  Sqp_& sqp() { return sqp_; }
+
   [[nodiscard]] bool prepare(Nlp& nlp, const Plan<Nlp>& plan) {
     prepared_ = false;
     double f;
     if (!nlp.evaluate(plan.x, f, c_) || !c_.allFinite()) return false;
-    if (!sub_.linearise(nlp, plan.x, plan.y, HessianMode::kExact)) return false;
+    if (!sqp_.subproblem().linearise(nlp, plan.x, plan.y, HessianMode::kExact)) return false;
     x0_predicted_ = Nlp::state(plan.x, 0);
     prepared_ = true;
     return true;
@@ -176,21 +180,22 @@ class RtiIteration {
   // step written to plan.
   [[nodiscard]] QpStatus feedback(Nlp& nlp, const ControllerSettings& s, Plan<Nlp>& plan) {
     prepared_ = false;
+    Sub& sub = sqp_.subproblem();
     Vector dx = Vector::Zero(), xl, xu;
     Nlp::state(dx, 0) = nlp.data().x0 - x0_predicted_;
     ConVector jd;
-    sub_.jacobian_times(dx, jd);  // A_0 dx_0 and D_0 dx_0: the rows of stage 0
+    sub.jacobian_times(dx, jd);  // A_0 dx_0 and D_0 dx_0: the rows of stage 0
     const ConVector c = c_ + jd;
     nlp.bounds(xl, xu);
     Nlp::state(plan.x, 0) = nlp.data().x0;
-    sub_.assemble(nlp, plan.x, c, xl, xu, 0.0, qp_);
+    sub.assemble(nlp, plan.x, c, xl, xu, 0.0, sqp_.qp_data());
     const auto* warm = plan.has_working_set ? &plan.working_set : nullptr;
     const auto& out = solve_regularised(s, warm);
     if (out.status != QpStatus::kOptimal) return out.status;
     Vector d, y_bound;
     ConVector y;
     double xi;
-    sub_.recover(c, out, d, y, y_bound, xi);
+    sub.recover(c, out, d, y, y_bound, xi);
     plan.x = (plan.x + d).cwiseMax(xl).cwiseMin(xu);
     plan.y = y;
     plan.y_bound = y_bound;
@@ -202,20 +207,19 @@ class RtiIteration {
  private:
   const typename Sub::QpOut& solve_regularised(const ControllerSettings& s,
                                                const typename Plan<Nlp>::WorkingSet* warm) {
-    const double scale = 1.0 + qp_.H.cwiseAbs().maxCoeff();
+    auto& qp = sqp_.qp_data();
+    const double scale = 1.0 + qp.H.cwiseAbs().maxCoeff();
     double delta = 0.0;
     for (;;) {
-      const auto& out = qp_solver_.solve(qp_, s.sqp.qp, warm);
+      const auto& out = sqp_.qp_solver().solve(qp, s.sqp.qp, warm);
       if (out.status != QpStatus::kNonConvex || delta >= s.rti_regularisation_max * scale) return out;
       const double next = delta == 0.0 ? s.rti_regularisation * scale : 10.0 * delta;
-      qp_.H.diagonal().array() += next - delta;
+      qp.H.diagonal().array() += next - delta;
       delta = next;
     }
   }
 
-  Sub sub_;
-  typename Sub::Qp qp_solver_;
-  typename Sub::QpData qp_;
+  Sqp_ sqp_;
   ConVector c_ = ConVector::Zero();
   typename Nlp::StateVec x0_predicted_ = Nlp::StateVec::Zero();
   bool prepared_ = false;
@@ -248,10 +252,13 @@ class Controller {
     nlp_.data().x0 = x0;
     nlp_.data().parameters = p;
     plan_ = Plan<Nlp>{};
-    if (nlp_.initial_guess(plan_.x)) return;
-    for (int i = 0; i <= Nlp::kN; ++i) Nlp::state(plan_.x, i) = x0;
-    for (int i = 0; i < Nlp::kN; ++i)
-      Nlp::control(plan_.x, i) = ControlVec::Zero().cwiseMax(nlp_.data().u_lower[i]).cwiseMin(nlp_.data().u_upper[i]);
+    if (!nlp_.initial_guess(plan_.x)) {
+      for (int i = 0; i <= Nlp::kN; ++i) Nlp::state(plan_.x, i) = x0;
+      for (int i = 0; i < Nlp::kN; ++i)
+        Nlp::control(plan_.x, i) = ControlVec::Zero().cwiseMax(nlp_.data().u_lower[i]).cwiseMin(nlp_.data().u_upper[i]);
+      return;
+    }
+    if constexpr (kMode == ControllerMode::kRti) cold_start();
   }
 
   // One control period: the measurement in, the control out.
@@ -289,7 +296,11 @@ class Controller {
   {
     nlp_.data().parameters = p;
     nlp_.data().x0 = Nlp::state(plan_.x, 0);
-    (void)engine_.prepare(nlp_, plan_);
+    if (engine_.prepare(nlp_, plan_)) return;
+    // The full steps led where the model fails: make the plan consistent
+    // again, its controls simulated from the predicted state, and retry.
+    plan_.has_working_set = false;
+    if (nlp_.simulate(plan_.x)) (void)engine_.prepare(nlp_, plan_);
   }
   // RTI, after it: embed x0, solve the QP, step.
   Result feedback(const StateVec& x0, const Params& p)
@@ -317,10 +328,24 @@ class Controller {
  private:
   using Engine = std::conditional_t<kMode == ControllerMode::kSqp, Sqp_, detail::RtiIteration<Nlp>>;
 
+  // kSqp: the per-call cap; kRti: the SQP's own limit, for the cold start.
   static SqpSettings sqp_settings(const ControllerSettings& s) {
     SqpSettings q = s.sqp;
-    q.max_iterations = s.max_iterations;
+    if (kMode == ControllerMode::kSqp) q.max_iterations = s.max_iterations;
     return q;
+  }
+
+  // RTI starts from a converged plan (as acados' RTI is initialised), the
+  // SQP solved to its tolerances at the first state; kept unless it fails.
+  void cold_start() {
+    auto& sqp = engine_.sqp();
+    const auto& r = sqp.solve(nlp_, plan_.x);
+    if (r.status != SqpStatus::kSolved && r.status != SqpStatus::kIterationLimit) return;
+    plan_.x = r.x;
+    plan_.y = r.y;
+    plan_.y_bound = r.y_bound;
+    plan_.working_set = sqp.working_set();
+    plan_.has_working_set = true;
   }
 
   // Finite, accepted by the problem, and the model evaluates at (x0, u_0 of
