@@ -28,8 +28,9 @@ target_link_options(sailopt_board INTERFACE
   --specs=rdimon.specs    # newlib with semihosting syscalls
   -Wl,--gc-sections
   -Wl,--wrap=_sbrk        # the heap ban, see no_heap.cpp
-  -Wl,--defsym=__stack_size=${SAILOPT_FW_STACK_BYTES}
-  -Wl,--defsym=__ram_budget=${SAILOPT_FW_RAM_BUDGET_BYTES})
+  # An image may set its own (target properties SAILOPT_STACK_BYTES, SAILOPT_RAM_BUDGET_BYTES).
+  "-Wl,--defsym=__stack_size=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_STACK_BYTES>>,$<TARGET_PROPERTY:SAILOPT_STACK_BYTES>,${SAILOPT_FW_STACK_BYTES}>"
+  "-Wl,--defsym=__ram_budget=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_RAM_BUDGET_BYTES>>,$<TARGET_PROPERTY:SAILOPT_RAM_BUDGET_BYTES>,${SAILOPT_FW_RAM_BUDGET_BYTES}>")
 
 # sailopt_firmware_image(<name> <source>...): an ELF image with a link map.
 function(sailopt_firmware_image name)
@@ -41,6 +42,19 @@ endfunction()
 
 sailopt_firmware_image(sailopt_fw main.cpp)
 target_link_libraries(sailopt_fw PRIVATE sailopt::sailopt)
+
+# The controller's closed loop (issue 11), full SQP and real-time iteration.
+# Its controller lives in .bss (56 KB), so it reserves less stack than the
+# paper image, and its own RAM budget.
+set(SAILOPT_MPC_FW_STACK_BYTES 57344)  # bytes
+set(SAILOPT_MPC_FW_RAM_BUDGET_BYTES 122880)  # bytes
+foreach(variant sailopt_mpc_fw sailopt_mpc_rti_fw)
+  sailopt_firmware_image(${variant} mpc_main.cpp)
+  target_link_libraries(${variant} PRIVATE sailopt::sailopt)
+  set_target_properties(${variant} PROPERTIES SAILOPT_STACK_BYTES ${SAILOPT_MPC_FW_STACK_BYTES}
+                                              SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_MPC_FW_RAM_BUDGET_BYTES})
+endforeach()
+target_compile_definitions(sailopt_mpc_rti_fw PRIVATE SAILOPT_MPC_RTI)
 
 sailopt_firmware_image(firmware_selftest selftest.cpp)
 
@@ -69,6 +83,14 @@ if(SAILOPT_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "undefined reference to .sailopt_heap_is_forbidden_on_target")
 
   find_program(SAILOPT_ARM_SIZE arm-none-eabi-size REQUIRED)
+  add_test(NAME mpc_firmware_runs COMMAND sailopt_mpc_fw)
+  set_tests_properties(mpc_firmware_runs PROPERTIES
+    PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900
+    ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900)
+  add_test(NAME mpc_firmware_size
+    COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_mpc_fw>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
+
   add_test(NAME firmware_size
     COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_fw>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
