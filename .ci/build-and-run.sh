@@ -11,6 +11,15 @@ echo "== sailopt crosscheck (host, against Ipopt)"
 build/host/host/sailopt crosscheck
 echo "== firmware in QEMU (mps2-an500, Cortex-M7)"
 cross/qemu-run.sh build/firmware/firmware/sailopt_fw.elf
+echo "== sailopt mpc: the channel beat's closed loop (host, SQP and RTI)"
+mkdir -p build/report
+build/host/host/sailopt mpc --json --csv build/report/mpc_host.csv
+build/host/host/sailopt mpc --rti --json
+echo "== the closed loop on the Cortex-M7 in QEMU (last lines; all in build/report/mpc_firmware.txt)"
+SAILOPT_QEMU_TIMEOUT=900 cross/qemu-run.sh build/firmware/firmware/sailopt_mpc_fw.elf > build/report/mpc_firmware.txt
+tail -3 build/report/mpc_firmware.txt
+SAILOPT_QEMU_TIMEOUT=900 cross/qemu-run.sh build/firmware/firmware/sailopt_mpc_rti_fw.elf | tail -3
+host/plots/plot_mpc.py build/report/mpc_host.csv build/report/mpc_firmware.txt host/plots/figures/mpc_channel_beat.png
 echo "== the paper's figures 4-7, redrawn (host/plots/figures)"
 host/plots/plot_paper_figures.py build/host/host/sailopt host/plots/figures
 echo "== benchmark: SQP vs Ipopt on this machine, firmware figures from QEMU (build/report)"

@@ -26,6 +26,13 @@ target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2)
 target_link_libraries(sailopt_tests PRIVATE sailopt::ipopt)
 catch_discover_tests(sailopt_tests)
 
+# The controller and its closed loop (issue 11): a small executable of its own.
+add_executable(sailopt_mpc_tests main.cpp test_mpc.cpp)
+target_compile_definitions(sailopt_mpc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(sailopt_mpc_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_mpc_tests PRIVATE sailopt::sailopt Catch2::Catch2)
+catch_discover_tests(sailopt_mpc_tests)
+
 # The firmware image against the host build (needs a firmware build tree).
 set(SAILOPT_FIRMWARE_ELF "" CACHE FILEPATH "Firmware image to check against the host build (optional)")
 if(SAILOPT_FIRMWARE_ELF)
