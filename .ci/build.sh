@@ -8,5 +8,6 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc)
 cmake --preset firmware >/dev/null
 cmake --build build/firmware -j"$jobs"
-cmake --preset host -DSAILOPT_FIRMWARE_ELF="$PWD/build/firmware/firmware/sailopt_fw.elf" >/dev/null
+cmake --preset host -DSAILOPT_FIRMWARE_ELF="$PWD/build/firmware/firmware/sailopt_fw.elf" \
+  -DSAILOPT_MPC_FIRMWARE_ELF="$PWD/build/firmware/firmware/sailopt_mpc_fw.elf" >/dev/null
 cmake --build build/host -j"$jobs"

@@ -33,6 +33,14 @@ target_compile_options(sailopt_mpc_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -U
 target_link_libraries(sailopt_mpc_tests PRIVATE sailopt::sailopt Catch2::Catch2)
 catch_discover_tests(sailopt_mpc_tests)
 
+set(SAILOPT_MPC_FIRMWARE_ELF "" CACHE FILEPATH "Controller firmware image to compare with the host's closed loop (optional)")
+if(SAILOPT_MPC_FIRMWARE_ELF)
+  target_sources(sailopt_mpc_tests PRIVATE test_mpc_firmware.cpp)
+  target_compile_definitions(sailopt_mpc_tests PRIVATE
+    SAILOPT_MPC_FIRMWARE_ELF="${SAILOPT_MPC_FIRMWARE_ELF}"
+    SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
+endif()
+
 # The firmware image against the host build (needs a firmware build tree).
 set(SAILOPT_FIRMWARE_ELF "" CACHE FILEPATH "Firmware image to check against the host build (optional)")
 if(SAILOPT_FIRMWARE_ELF)
