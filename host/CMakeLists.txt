@@ -37,7 +37,7 @@ endif()
 message(STATUS "sailopt host peers: Ipopt ${IPOPT_FOUND} (SAILOPT_WITH_IPOPT=${SAILOPT_WITH_IPOPT}), NLopt ${NLOPT_FOUND}")
 
 # The sailopt command-line program (sqp only without Ipopt).
-add_executable(sailopt_cli main.cpp)
+add_executable(sailopt_cli main.cpp mpc_command.cpp)
 set_target_properties(sailopt_cli PROPERTIES OUTPUT_NAME sailopt)
 target_link_libraries(sailopt_cli PRIVATE sailopt::host)
 target_compile_options(sailopt_cli PRIVATE ${host_warnings})

@@ -41,7 +41,7 @@ catch_discover_tests(sailopt_host_tests)
 # The CLI's error paths (SPEC.md: non-zero exit, one line on stderr).
 set(cli_expect sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 set(cli $<TARGET_FILE:sailopt_cli>)
-add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 4 -- ${cli})
+add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 5 -- ${cli})
 add_test(NAME cli.unknown_scenario COMMAND ${cli_expect} 2 "^sailopt: unknown scenario 'tack8'" -- ${cli} solve tack8)
 add_test(NAME cli.bad_flag COMMAND ${cli_expect} 2 "^sailopt: bad argument '--fast'" -- ${cli} solve tack7 --fast)
 add_test(NAME cli.missing_value COMMAND ${cli_expect} 2 "^sailopt: --solver needs a value" -- ${cli} solve tack7 --solver)
@@ -60,6 +60,21 @@ else()
     COMMAND ${cli_expect} 2 "^sailopt: --solver ipopt: this sailopt was built without Ipopt" -- ${cli} solve tack7 --solver ipopt)
   add_test(NAME cli.no_ipopt_crosscheck
     COMMAND ${cli_expect} 2 "^sailopt: crosscheck needs Ipopt" -- ${cli} crosscheck)
+endif()
+
+# The controller and its closed loop (issue 11): a small executable of its own.
+add_executable(sailopt_mpc_tests main.cpp test_mpc.cpp)
+target_compile_definitions(sailopt_mpc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(sailopt_mpc_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_mpc_tests PRIVATE sailopt::sailopt Catch2::Catch2)
+catch_discover_tests(sailopt_mpc_tests)
+
+set(SAILOPT_MPC_FIRMWARE_ELF "" CACHE FILEPATH "Controller firmware image to compare with the host's closed loop (optional)")
+if(SAILOPT_MPC_FIRMWARE_ELF)
+  target_sources(sailopt_mpc_tests PRIVATE test_mpc_firmware.cpp)
+  target_compile_definitions(sailopt_mpc_tests PRIVATE
+    SAILOPT_MPC_FIRMWARE_ELF="${SAILOPT_MPC_FIRMWARE_ELF}"
+    SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
 endif()
 
 # The firmware image against the host build (needs a firmware build tree).
