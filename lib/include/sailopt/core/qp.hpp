@@ -45,7 +45,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -53,39 +55,92 @@
 
 namespace sailopt {
 
+// Only kOptimal returns a solution. Every other status returns x, the
+// multipliers and the objective as NaN, the KKT residuals as +inf and an empty
+// working set, so that no caller can mistake the point for a solution.
 enum class QpStatus : unsigned char {
-  kOptimal,           // KKT point found (the unique minimiser)
-  kInfeasible,        // constraints contradict each other
-  kNonConvex,         // H not (numerically) positive definite
-  kIterationLimit,    // settings.max_iterations working-set changes reached
-  kNumericalFailure,  // NaN/inf in the data, or produced during the solve
+  kOptimal,           // x passed the scaled KKT check (certify_tol) on the original problem
+  kInfeasible,        // a Farkas combination of the constraints was verified (certify_tol)
+  kUnbounded,         // a feasible ray of descent was verified (ray_tol); H is PSD, not PD
+  kNonConvex,         // H is indefinite beyond semidefinite_tol
+  kIterationLimit,    // max_iterations loop passes reached
+  kNumericalFailure,  // NaN/inf in the data, or no point passed the KKT check
+  kInvalidSettings,   // a QpSettings field is NaN, negative or out of range
 };
 
 inline const char* to_string(QpStatus status) {
   switch (status) {
     case QpStatus::kOptimal: return "optimal";
     case QpStatus::kInfeasible: return "infeasible";
+    case QpStatus::kUnbounded: return "unbounded";
     case QpStatus::kNonConvex: return "non_convex";
     case QpStatus::kIterationLimit: return "iteration_limit";
     case QpStatus::kNumericalFailure: return "numerical_failure";
+    case QpStatus::kInvalidSettings: return "invalid_settings";
   }
   return "unknown";
 }
+
+// Fixed-size storage of a QP matrix or vector. Eigen refuses fixed-size
+// objects beyond EIGEN_STACK_ALLOCATION_LIMIT (128 KiB by default:
+// OBJECT_ALLOCATED_ON_STACK_IS_TOO_BIG), wherever they live. Up to that size
+// this is the plain Eigen::Matrix; beyond it, an Eigen::Map over an owned
+// std::array, which has the same interface (element access, blocks,
+// assignment from any expression) and no size check. Such an object belongs in
+// static storage (a global or a static local), never on the stack.
+template <int kRows, int kCols>
+class QpMappedMatrix : public Eigen::Map<Eigen::Matrix<double, kRows, kCols>, Eigen::Aligned16> {
+  using Base = Eigen::Map<Eigen::Matrix<double, kRows, kCols>, Eigen::Aligned16>;
+
+ public:
+  QpMappedMatrix() : Base(data_.data()) {}
+  QpMappedMatrix(const QpMappedMatrix& other) : Base(data_.data()), data_(other.data_) {}
+  QpMappedMatrix& operator=(const QpMappedMatrix& other) {
+    data_ = other.data_;
+    return *this;
+  }
+  template <typename Derived>
+  QpMappedMatrix& operator=(const Eigen::DenseBase<Derived>& other) {
+    Base::operator=(other);
+    return *this;
+  }
+
+ private:
+  alignas(16) std::array<double, static_cast<std::size_t>(kRows) * kCols> data_{};
+};
+
+template <int kRows, int kCols>
+inline constexpr bool kQpFitsEigenLimit =
+    EIGEN_STACK_ALLOCATION_LIMIT == 0 ||
+    static_cast<long long>(sizeof(double)) * kRows * kCols <= EIGEN_STACK_ALLOCATION_LIMIT;
+
+template <int kRows, int kCols>
+using QpMatrix = std::conditional_t<kQpFitsEigenLimit<kRows, kCols>, Eigen::Matrix<double, kRows, kCols>,
+                                    QpMappedMatrix<kRows, kCols>>;
+
+// The real size limits: every index (constraints, both sides, the packed
+// triangle of R) fits an int. Memory is the practical limit: a solver takes
+// about 8 (1.5 n^2 + 2 (me + mi + n) + 16 n) bytes, a problem 8 (n^2 + (me +
+// mi) n + 2 (me + mi + n)) bytes (n = kVars; <150,0,200>: 0.3 MB and 0.5 MB).
+template <int kVars, int kEq, int kIneq>
+inline constexpr bool kQpSizeValid =
+    kVars > 0 && kEq >= 0 && kIneq >= 0 && kEq <= kVars &&
+    static_cast<long long>(kVars) * (kVars + 1) / 2 < 2147483647LL &&
+    static_cast<long long>(kEq) + kIneq + kVars < 2147483647LL;
 
 // Only the lower triangle of H is read (H is taken as symmetric). Infinite
 // bounds (std::numeric_limits<double>::infinity()) mean "absent".
 template <int kVars, int kEq, int kIneq>
 struct QpProblem {
-  static_assert(kVars > 0, "a QP needs at least one variable");
-  static_assert(kEq >= 0 && kIneq >= 0, "constraint counts are non-negative");
-  static_assert(kEq <= kVars, "more equalities than variables");
-  Eigen::Matrix<double, kVars, kVars> H;  // n x n, symmetric positive definite
-  Eigen::Matrix<double, kVars, 1> g;      // n
-  Eigen::Matrix<double, kEq, kVars> A;    // me x n
-  Eigen::Matrix<double, kEq, 1> b;        // me
-  Eigen::Matrix<double, kIneq, kVars> C;  // mi x n
-  Eigen::Matrix<double, kIneq, 1> cl, cu; // mi, cl <= cu
-  Eigen::Matrix<double, kVars, 1> xl, xu; // n, xl <= xu
+  static_assert(kQpSizeValid<kVars, kEq, kIneq>,
+                "0 < kVars, 0 <= kEq <= kVars, 0 <= kIneq, and every index fits an int");
+  QpMatrix<kVars, kVars> H;   // n x n, symmetric positive semidefinite
+  QpMatrix<kVars, 1> g;       // n
+  QpMatrix<kEq, kVars> A;     // me x n
+  QpMatrix<kEq, 1> b;         // me
+  QpMatrix<kIneq, kVars> C;   // mi x n
+  QpMatrix<kIneq, 1> cl, cu;  // mi, cl <= cu
+  QpMatrix<kVars, 1> xl, xu;  // n, xl <= xu
 };
 
 // -1 active at the lower bound, +1 at the upper bound, 0 inactive. Fixed rows
@@ -111,11 +166,11 @@ struct QpKkt {
 template <int kVars, int kEq, int kIneq>
 struct QpResult {
   QpStatus status;
-  int iterations;  // working-set changes after the equalities and warm start
-  Eigen::Matrix<double, kVars, 1> x;
-  Eigen::Matrix<double, kEq, 1> y_eq;
-  Eigen::Matrix<double, kIneq, 1> y_ineq;
-  Eigen::Matrix<double, kVars, 1> y_bound;
+  int iterations;  // loop passes (working-set changes, re-solves, proximal steps)
+  QpMatrix<kVars, 1> x;
+  QpMatrix<kEq, 1> y_eq;
+  QpMatrix<kIneq, 1> y_ineq;
+  QpMatrix<kVars, 1> y_bound;
   QpWorkingSet<kVars, kIneq> working_set;
   QpKkt kkt;
   double objective;  // 1/2 x'Hx + g'x at x
@@ -123,10 +178,8 @@ struct QpResult {
 
 template <int kVars, int kEq, int kIneq>
 class QpSolver {
-  static_assert(kVars > 0, "a QP needs at least one variable");
-  static_assert(kEq >= 0 && kIneq >= 0, "constraint counts are non-negative");
-  static_assert(kEq <= kVars, "more equalities than variables");
-  static_assert(kVars <= 1000 && kIneq <= 100000, "sized for small dense QPs");
+  static_assert(kQpSizeValid<kVars, kEq, kIneq>,
+                "0 < kVars, 0 <= kEq <= kVars, 0 <= kIneq, and every index fits an int");
 
  public:
   using Problem = QpProblem<kVars, kEq, kIneq>;
@@ -139,25 +192,24 @@ class QpSolver {
                                     const WorkingSet* warm_start = nullptr) {
     qp_ = &qp;
     set_ = settings;
-    max_iterations_ = settings.max_iterations > 0
-                          ? settings.max_iterations
-                          : qp_auto_max_iterations(kVars, kEq, kIneq);
     iterations_ = 0;
-    q_ = 0;
-    x_.setZero();
-    u_.setZero();
-    state_.fill(kFree);
-
+    if (!qp_settings_valid(settings)) return finish(QpStatus::kInvalidSettings);
+    max_iterations_ = settings.max_iterations > 0 ? settings.max_iterations
+                                                  : qp_auto_max_iterations(kVars, kEq, kIneq);
     QpStatus status = check_inputs();
     if (status != QpStatus::kOptimal) return finish(status);
-    if (!factorize()) return finish(QpStatus::kNonConvex);
-    x_.noalias() = J_.transpose() * qp.g;  // x0 = -H^-1 g = -J J' g
-    tmp_ = x_;
-    x_.noalias() = -J_ * tmp_;
-
-    status = add_equalities();
-    if (status == QpStatus::kOptimal && warm_start != nullptr) status = add_warm_start(*warm_start);
-    if (status == QpStatus::kOptimal) status = dual_loop();
+    // Runs until one ends with a verified outcome: warm (if given), cold,
+    // then cold with the proximal term (robust where H is ill-conditioned).
+    // Each run has a budget of max_iterations; `iterations` reports the sum.
+    int used = 0;
+    for (int attempt = warm_start != nullptr ? 0 : 1; attempt < 3; ++attempt) {
+      iterations_ = 0;
+      status = run(attempt == 0 ? warm_start : nullptr, attempt == 2);
+      used += iterations_;
+      if (status != QpStatus::kIterationLimit && status != QpStatus::kNumericalFailure) break;
+      if (attempt == 1 && (prox_eps_ > 0.0 || settings.definite_only)) break;  // no proximal run left
+    }
+    iterations_ = used;
     return finish(status);
   }
 
@@ -265,8 +317,10 @@ class QpSolver {
   // ---- set-up
   QpStatus check_inputs() {
     const Problem& qp = *qp_;
-    if (!qp.H.allFinite() || !qp.g.allFinite() || !qp.A.allFinite() || !qp.b.allFinite() ||
-        !qp.C.allFinite())
+    for (int j = 0; j < kVars; ++j)  // only the lower triangle of H is read
+      for (int i = j; i < kVars; ++i)
+        if (!std::isfinite(qp.H(i, j))) return QpStatus::kNumericalFailure;
+    if (!qp.g.allFinite() || !qp.A.allFinite() || !qp.b.allFinite() || !qp.C.allFinite())
       return QpStatus::kNumericalFailure;
     for (int id = 0; id < kCons; ++id) {
       const double lo = lower_of(id), up = upper_of(id);
@@ -281,16 +335,49 @@ class QpSolver {
         const double nrm = id < kEq ? row_norm_eq(id) : row_norm_ineq(id - kEq);
         if (!std::isfinite(nrm)) return QpStatus::kNumericalFailure;
         norm_[static_cast<std::size_t>(id)] = nrm;
-        if (nrm == 0.0) {  // all-zero row: 0 must lie in [lo, up]
-          state_[static_cast<std::size_t>(id)] = kSettled;
+        if (nrm == 0.0) {  // all-zero row: 0 must lie in [lo, up] (its own certificate)
           if (lo > ftol || up < -ftol) status = QpStatus::kInfeasible;
           continue;
         }
       }
-      if (lo > up || lo == kInf || up == -kInf) status = QpStatus::kInfeasible;
-      if (lo == -kInf && up == kInf) state_[static_cast<std::size_t>(id)] = kSettled;
+      if (lo > up || lo == kInf || up == -kInf) status = QpStatus::kInfeasible;  // its own certificate
     }
     return status;
+  }
+  // Absent (both sides infinite) and all-zero rows never take part.
+  void reset_states() {
+    for (int id = 0; id < kCons; ++id) {
+      const bool absent = lower_of(id) == -kInf && upper_of(id) == kInf;
+      const bool zero = id < kRows && norm_[static_cast<std::size_t>(id)] == 0.0;
+      state_[static_cast<std::size_t>(id)] = absent || zero ? kSettled : kFree;
+    }
+  }
+
+  // One run of the method from scratch. H positive definite: Goldfarb-Idnani
+  // on H. Otherwise (or with `proximal`), if H is semidefinite: proximal
+  // point iterations on H + eps I (proximal_loop). Ends with the certificate.
+  QpStatus run(const WorkingSet* warm_start, bool proximal) {
+    q_ = 0;
+    x_.setZero();
+    u_.setZero();
+    xc_.setZero();
+    g_shift_.setZero();
+    prox_eps_ = 0.0;
+    reset_states();
+    if (proximal || !factorize()) {
+      if (set_.definite_only || !semidefinite()) return QpStatus::kNonConvex;
+      prox_eps_ = proximal_eps();
+      if (!factorize()) return QpStatus::kNumericalFailure;
+    }
+    tmp_ = qp_->g + g_shift_;
+    x_.noalias() = J_.transpose() * tmp_;  // x0 = -H^-1 g = -J J' g
+    tmp_ = x_;
+    x_.noalias() = -J_ * tmp_;
+    QpStatus status = add_equalities();
+    if (status == QpStatus::kOptimal && warm_start != nullptr) status = add_warm_start(*warm_start);
+    if (status == QpStatus::kOptimal) status = dual_loop();
+    if (status != QpStatus::kOptimal) return status;
+    return prox_eps_ > 0.0 ? proximal_loop() : certify_point();
   }
   double row_norm_eq(int i) const {
     if constexpr (kEq > 0) return qp_->A.row(i).norm();
@@ -308,11 +395,11 @@ class QpSolver {
   bool factorize() {
     const auto& H = qp_->H;
     double hmax = 0.0;
-    for (int i = 0; i < kVars; ++i) hmax = std::fmax(hmax, std::fabs(H(i, i)));
+    for (int i = 0; i < kVars; ++i) hmax = std::fmax(hmax, std::fabs(H(i, i) + prox_eps_));
     const double pivot_min = set_.hessian_pivot_tol * hmax;
     if (!(hmax > 0.0)) return false;
     for (int j = 0; j < kVars; ++j) {  // column Cholesky
-      double djj = H(j, j);
+      double djj = H(j, j) + prox_eps_;
       for (int k = 0; k < j; ++k) djj -= J_(j, k) * J_(j, k);
       if (!(djj > pivot_min)) return false;
       const double ljj = std::sqrt(djj);
@@ -339,6 +426,50 @@ class QpSolver {
         J_(i, j) = 0.0;
       }
     return true;
+  }
+
+  double h_abs_max() const {
+    double m = 0.0;
+    for (int j = 0; j < kVars; ++j)
+      for (int i = j; i < kVars; ++i) m = std::fmax(m, std::fabs(qp_->H(i, j)));
+    return m;
+  }
+  // Semidefiniteness test by Cholesky with diagonal pivoting (in J_'s
+  // storage, overwritten by factorize): H is semidefinite within
+  // semidefinite_tol when, once the largest remaining pivot is below
+  // semidefinite_tol * max|H_ij|, the remaining Schur complement S has no
+  // entry above that (a semidefinite S has |S_ij| <= max_k S_kk); a pivot or
+  // entry beyond it means a direction of negative curvature.
+  bool semidefinite() {
+    const auto& H = qp_->H;
+    for (int j = 0; j < kVars; ++j)
+      for (int i = j; i < kVars; ++i) J_(i, j) = J_(j, i) = H(i, j);
+    const double tol = set_.semidefinite_tol * h_abs_max();
+    for (int k = 0; k < kVars; ++k) {
+      int p = k;
+      for (int i = k + 1; i < kVars; ++i)
+        if (J_(i, i) > J_(p, p)) p = i;
+      if (!(J_(p, p) > tol)) {
+        for (int j = k; j < kVars; ++j)
+          for (int i = k; i < kVars; ++i)
+            if (!(std::fabs(J_(i, j)) <= tol)) return false;
+        return true;
+      }
+      J_.row(k).swap(J_.row(p));
+      J_.col(k).swap(J_.col(p));
+      const double l = std::sqrt(J_(k, k));
+      for (int i = k + 1; i < kVars; ++i) J_(i, k) /= l;
+      for (int j = k + 1; j < kVars; ++j)
+        for (int i = j; i < kVars; ++i) J_(j, i) = J_(i, j) -= J_(i, k) * J_(j, k);
+    }
+    return true;  // full rank, only below hessian_pivot_tol
+  }
+  // eps of the proximal term: proximal_weight times the scale of H, or of g
+  // for an LP (then one proximal step moves x by up to 1/proximal_weight).
+  double proximal_eps() const {
+    const double h = h_abs_max(), g = qp_->g.template lpNorm<Eigen::Infinity>();
+    const double s = h > 0.0 ? h : g;
+    return set_.proximal_weight * (s > 0.0 ? s : 1.0);
   }
 
   // ---- working-set linear algebra
@@ -477,10 +608,11 @@ class QpSolver {
     x_ += z_;
     for (int j = 0; j < q_; ++j) u_[j] += r_[j];
   }
-  // out = H x + g - sum_W u_j n_j.
+  // out = (H + eps I) x + g - eps x_c - sum_W u_j n_j (eps = 0 unless proximal).
   void stationarity_residual(Vec& out) const {
     sym_mul(x_, out);
     out += qp_->g;
+    if (prox_eps_ > 0.0) out += prox_eps_ * x_ + g_shift_;
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
       add_row(active_id_[jj], -active_sigma_[jj] * u_[j], out);
@@ -513,7 +645,10 @@ class QpSolver {
       double dsq, d2sq;
       d_norms(dsq, d2sq);
       if (dependent(dsq, d2sq)) {  // in the span of earlier equalities
-        if (std::fabs(s0) > tol_dist() * norm_[ii]) return QpStatus::kInfeasible;
+        if (std::fabs(s0) > tol_dist() * norm_[ii]) {
+          dual_direction();
+          return infeasible_if_certified(id, sigma);
+        }
         state_[ii] = kSettled;
         continue;
       }
@@ -627,6 +762,8 @@ class QpSolver {
       // per step); once the drift exceeds the tolerance, re-solve the
       // working-set KKT system, or constraints dependent on W look violated.
       if (working_set_drift() > tol_dist()) {
+        if (iterations_ >= max_iterations_) return QpStatus::kIterationLimit;
+        ++iterations_;  // a re-solve is a loop pass: counted, so the loop ends
         kkt_correct();
         clamp_multipliers();
       }
@@ -679,10 +816,11 @@ class QpSolver {
         // nothing to drop the problem is infeasible, unless the violation is
         // only the rounding left in N_W'x = b_W: re-solve on W and look again.
         if (k < 0) {
-          if (corrected) return QpStatus::kInfeasible;
+          if (corrected) return infeasible_if_certified(id, sigma);
           kkt_correct();
           clamp_multipliers();
           corrected = true;
+          ++iterations_;
           if (slack(id, sigma) >= -tol_dist() * nrm_p) return QpStatus::kOptimal;  // p holds: go on
           continue;
         }
@@ -714,6 +852,150 @@ class QpSolver {
     }
   }
 
+  // With d_ = J'n_p and r_ = R^-1 d1 loaded for a violated constraint p that
+  // depends on W: n_p = N_W r. Farkas: lambda_p = 1, lambda_j = -r_j (>= 0 for
+  // inequalities, any sign for equalities) combine the one-sided constraints
+  // n'x >= rhs into w'x >= beta. Verified here from the data: infeasible when
+  // the normals cancel, |w|_1 <= certify_tol * sum |lambda_k| |n_k|_1, and the
+  // gap beta exceeds both its rounding (certify_tol * sum |lambda_k rhs_k|)
+  // and what |w| could reach within |x|_inf <= (1 + |x_k|) / certify_tol.
+  // Otherwise the claim is unproven: kNumericalFailure.
+  QpStatus infeasible_if_certified(int id, int sigma) {
+    tmp_.setZero();
+    double beta = 0.0, scale_w = 0.0, scale_b = 0.0;
+    auto add = [&](int cid, int csigma, double lambda) {
+      add_row(cid, csigma * lambda, tmp_);
+      const double r = rhs(cid, csigma);
+      beta += lambda * r;
+      scale_w += std::fabs(lambda) * row_abs_sum(cid);
+      scale_b += std::fabs(lambda * r);
+    };
+    add(id, sigma, 1.0);
+    for (int j = 0; j < q_; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      const double lambda = dropable(j) ? std::fmax(0.0, -r_[j]) : -r_[j];
+      if (lambda != 0.0) add(active_id_[jj], active_sigma_[jj], lambda);
+    }
+    const double tol = set_.certify_tol, w1 = tmp_.template lpNorm<1>();
+    const double reach = w1 * (1.0 + x_.template lpNorm<Eigen::Infinity>()) / tol;
+    const bool ok = w1 <= tol * scale_w && beta > tol * scale_b + reach;
+    return ok ? QpStatus::kInfeasible : QpStatus::kNumericalFailure;
+  }
+  double row_abs_sum(int id) const {  // |row|_1
+    if constexpr (kEq > 0) {
+      if (id < kEq) return qp_->A.row(id).template lpNorm<1>();
+    }
+    if constexpr (kIneq > 0) {
+      if (id < kRows) return qp_->C.row(id - kEq).template lpNorm<1>();
+    }
+    return 1.0;
+  }
+  double row_abs_dot(int id, const Vec& v) const {  // sum_j |row_j v_j|
+    if constexpr (kEq > 0) {
+      if (id < kEq) return qp_->A.row(id).cwiseAbs().dot(v.cwiseAbs());
+    }
+    if constexpr (kIneq > 0) {
+      if (id < kRows) return qp_->C.row(id - kEq).cwiseAbs().dot(v.cwiseAbs());
+    }
+    return std::fabs(v[id - kRows]);
+  }
+
+  // Proximal point (Rockafellar 1976): x_{k+1} minimises
+  //   1/2 x'Hx + g'x + eps/2 |x - x_k|^2  on the feasible set,
+  // a strictly convex QP with H + eps I (factorised once) whose linear term
+  // g - eps x_k is the only change: each step re-solves the last working
+  // set's KKT system (kkt_correct), drops negative multipliers and adds
+  // violated constraints. x_{k+1} - x_k -> 0 at a solution (the original
+  // stationarity residual is eps |x_{k+1} - x_k|), and tends to a fixed ray
+  // when the problem is unbounded. Ends on the certificate, a verified ray,
+  // or the iteration limit.
+  QpStatus proximal_loop() {
+    for (;;) {
+      fill_result(result_);
+      if (certified(result_)) return QpStatus::kOptimal;
+      if (descent_ray()) return QpStatus::kUnbounded;
+      if (iterations_ >= max_iterations_) return QpStatus::kIterationLimit;
+      ++iterations_;
+      xc_ = x_;
+      g_shift_ = -prox_eps_ * xc_;
+      kkt_correct();
+      QpStatus status = restore_dual_feasibility(set_.multiplier_tol);
+      if (status == QpStatus::kOptimal) status = dual_loop();
+      if (status != QpStatus::kOptimal) return status;
+    }
+  }
+  // Is d = (x_k+1 - x_k) / |.|_inf, from the feasible x_k+1, a ray of
+  // unboundedness? H d = 0 and g'd < 0 (to ray_tol relative to |H|, |g|), and
+  // every constraint with a finite side stays satisfied along it: A d = 0,
+  // and row'd (d_i for a bound) moves only towards infinite sides.
+  bool descent_ray() {
+    z_ = x_ - xc_;
+    const double m = z_.template lpNorm<Eigen::Infinity>();
+    if (!(m > 0.0)) return false;
+    z_ /= m;
+    const double tol = set_.ray_tol;
+    sym_mul(z_, tmp_);
+    if (!(tmp_.template lpNorm<Eigen::Infinity>() <= tol * h_abs_max())) return false;
+    if (!(qp_->g.dot(z_) < -tol * qp_->g.template lpNorm<1>())) return false;
+    for (int id = 0; id < kCons; ++id) {
+      const double v = row_dot(id, z_), t = tol * row_abs_sum(id);
+      if (v > t && upper_of(id) < kInf) return false;
+      if (v < -t && lower_of(id) > -kInf) return false;
+    }
+    return true;
+  }
+
+  // The end of a strictly convex run: the certificate decides.
+  QpStatus certify_point() {
+    fill_result(result_);
+    return certified(result_) ? QpStatus::kOptimal : QpStatus::kNumericalFailure;
+  }
+
+  // The scaled KKT check on the original problem (H, g, no proximal term),
+  // each residual relative to the magnitude of the terms it is made of:
+  //  stationarity |Hx + g + A'y + C'y + y_b|_inf <= tol * |s|_inf with
+  //    s = |H||x| + |g| (componentwise). The constraint terms are left out of
+  //    the scale on purpose: at a solution they sum to -(Hx + g), and terms
+  //    much larger than that cancel (nearly dependent active rows with huge
+  //    multipliers), which is exactly when the point cannot be trusted;
+  //  each side lo <= row'x (<= up): violation <= tol * sc, and for a nonzero
+  //    multiplier also |row'x - side| <= tol * sc, sc = |row||x| + |side| + |row|_1
+  //    (the last term is the floor of the unit x scale, like feasibility_tol's 1 + |x|).
+  bool certified(const Result& res) {
+    const Problem& qp = *qp_;
+    const double tol = set_.certify_tol;
+    if (!res.x.allFinite() || !std::isfinite(res.objective)) return false;
+    col_.setZero();  // s
+    const auto& H = qp.H;
+    for (int j = 0; j < kVars; ++j) {
+      col_[j] += std::fabs(H(j, j) * res.x[j]);
+      for (int i = j + 1; i < kVars; ++i) {
+        col_[i] += std::fabs(H(i, j) * res.x[j]);
+        col_[j] += std::fabs(H(i, j) * res.x[i]);
+      }
+    }
+    col_ += qp.g.cwiseAbs();
+    if (!(res.kkt.stationarity <= tol * col_.template lpNorm<Eigen::Infinity>())) return false;
+    for (int id = 0; id < kCons; ++id) {
+      const double v = row_dot(id, res.x), av = row_abs_dot(id, res.x) + row_abs_sum(id);
+      const double lo = lower_of(id), up = upper_of(id), y = multiplier_of(res, id);
+      if (lo > -kInf && !(lo - v <= tol * (av + std::fabs(lo)))) return false;
+      if (up < kInf && !(v - up <= tol * (av + std::fabs(up)))) return false;
+      if (y < 0.0 && !(v - lo <= tol * (av + std::fabs(lo)))) return false;
+      if (y > 0.0 && !(up - v <= tol * (av + std::fabs(up)))) return false;
+    }
+    return true;
+  }
+  static double multiplier_of(const Result& res, int id) {
+    if constexpr (kEq > 0) {
+      if (id < kEq) return res.y_eq[id];
+    }
+    if constexpr (kIneq > 0) {
+      if (id < kRows) return res.y_ineq[id - kEq];
+    }
+    return res.y_bound[id - kRows];
+  }
+
   // Newton refinement on the final working set; keep a step only if the
   // scaled KKT residual drops (signs are restored by the caller).
   void refine() {
@@ -734,20 +1016,32 @@ class QpSolver {
   }
 
   // ---- result
+  // Only kOptimal keeps the point (filled and certified by the run); every
+  // other status returns NaN for x, the multipliers and the objective, +inf
+  // residuals and an empty working set.
   const Result& finish(QpStatus status) {
     Result& res = result_;
+    res.status = status;
     res.iterations = iterations_;
+    if (status == QpStatus::kOptimal) return res;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    res.x.setConstant(nan);
+    res.y_eq.setConstant(nan);
+    res.y_ineq.setConstant(nan);
+    res.y_bound.setConstant(nan);
+    res.working_set.clear();
+    res.kkt = {kInf, kInf, kInf};
+    res.objective = nan;
+    return res;
+  }
+
+  // The current iterate in the published form: x, y = -sigma u, the working
+  // set, the objective and the (absolute) KKT residuals.
+  void fill_result(Result& res) {
     res.working_set.clear();
     res.y_eq.setZero();
     res.y_ineq.setZero();
     res.y_bound.setZero();
-    if (status == QpStatus::kNumericalFailure) {
-      res.status = status;
-      res.x.setZero();
-      res.kkt = {kInf, kInf, kInf};
-      res.objective = kInf;
-      return res;
-    }
     res.x = x_;
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
@@ -776,10 +1070,6 @@ class QpSolver {
         res.working_set.bounds[static_cast<std::size_t>(id - kRows)] = -1;
     }
     compute_kkt(res);
-    res.status = status;
-    if (!res.x.allFinite() || !std::isfinite(res.kkt.stationarity) || !std::isfinite(res.objective))
-      res.status = QpStatus::kNumericalFailure;
-    return res;
   }
 
   void compute_kkt(Result& res) {
@@ -808,13 +1098,15 @@ class QpSolver {
   int max_iterations_ = 0;
   int iterations_ = 0;
   int q_ = 0;  // working-set size
-  Eigen::Matrix<double, kVars, kVars> J_;  // L^-T Q, n x n
+  QpMatrix<kVars, kVars> J_;              // L^-T Q, n x n
   std::array<double, kPacked> rpack_{};    // R, q x q upper triangular, column-packed
   Vec x_, u_;          // iterate; multipliers u_[0..q) of the working set (GI sign, >= 0)
   Vec d_, z_, r_;      // J'n_p (n), primal direction (n), dual direction (q)
   Vec tmp_, col_;      // scratch (n)
   Vec rc_, rs_;        // Givens cosines/sines of a drop (n-1)
   Vec x_save_, u_save_;
+  Vec xc_, g_shift_;   // proximal centre x_k and the linear term -eps x_k
+  double prox_eps_ = 0.0;  // eps of the proximal term, 0 when H is definite
   std::array<int, kVars> active_id_{};
   std::array<signed char, kVars> active_sigma_{};
   std::array<signed char, kCons> state_{};

@@ -13,7 +13,8 @@ constexpr int qp_auto_max_iterations(int n_vars, int n_eq, int n_ineq) {
   return 5 * (n_eq + 2 * n_ineq + 2 * n_vars) + 20;
 }
 
-// Dense Goldfarb-Idnani QP (qp.hpp). Distances below are violations divided by
+// Dense Goldfarb-Idnani QP with proximal-point iterations for semidefinite H
+// (qp.hpp). Distances below are violations divided by
 // the constraint row's 2-norm, i.e. measured in x-space, so a row scaled by 1e6
 // is judged the same as the unit row.
 struct QpSettings {
@@ -42,7 +43,44 @@ struct QpSettings {
   // largest u_j |n_j|: those are clamped to 0; more negative ones are dropped
   // from the working set and the method goes on.
   double refinement_sign_tol = 1e-8;
+  // The certificate of kOptimal (qp.hpp, certified): each KKT residual at the
+  // returned point, relative to the magnitude of the terms it sums, at most
+  // this. 1e-9 is ~1e6 x the rounding of those sums (n eps), and below any
+  // accuracy a caller of an optimiser can use; worse points are not solutions.
+  // The same relative gap verifies the Farkas combination of kInfeasible.
+  double certify_tol = 1e-9;
+  // H counts as positive semidefinite when pivoted Cholesky leaves a Schur
+  // complement with no entry above semidefinite_tol * max|H_ij|. Rounding of
+  // a rank-deficient H leaves ~n eps |H| = 1e-14 there; a negative eigenvalue
+  // of more than ~1e-10 |H| (n x this at most) is kNonConvex.
+  double semidefinite_tol = 1e-10;
+  // eps of the proximal term eps/2 |x - x_k|^2 used when H is only
+  // semidefinite: proximal_weight * max|H_ij| (|g|_inf for H = 0). cond(H + eps I)
+  // <= 1/proximal_weight = 1e6 keeps the inner solves accurate to ~1e-10;
+  // larger weights converge more slowly on singular directions of H.
+  double proximal_weight = 1e-6;
+  // A proximal step d (|d|_inf = 1) is a verified ray of kUnbounded when
+  // |H d| <= ray_tol |H|max, g'd < -ray_tol |g|_1, and each row'd with a
+  // finite side in its direction is within ray_tol |row|_1 of zero. 1e-9
+  // leaves ~1e6 x rounding, and the steps of an unbounded problem converge to
+  // an exact ray geometrically.
+  double ray_tol = 1e-9;
+  // true: H must be positive definite (Cholesky with hessian_pivot_tol), a
+  // semidefinite H is kNonConvex as well, with no proximal iterations: for
+  // callers that convexify H themselves and want a unique step (the SQP).
+  bool definite_only = false;
 };
+
+// Valid QP settings: every tolerance in (0, 1) (NaN fails), at most 100
+// refinement steps; max_iterations <= 0 selects the automatic limit.
+constexpr bool qp_settings_valid(const QpSettings& s) {
+  const double tols[] = {s.feasibility_tol, s.multiplier_tol, s.dependency_tol, s.hessian_pivot_tol,
+                         s.refinement_sign_tol, s.certify_tol, s.semidefinite_tol, s.proximal_weight,
+                         s.ray_tol};
+  for (double t : tols)
+    if (!(t > 0.0 && t < 1.0)) return false;
+  return s.refinement_steps >= 0 && s.refinement_steps <= 100;
+}
 
 }  // namespace sailopt
 

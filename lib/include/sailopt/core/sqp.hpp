@@ -268,9 +268,12 @@ class Sqp {
     if (delta < settings_.regularisation_start * h_scale) delta = 0.0;
     for (;;) {
       augment(rho, delta);
-      const auto& out = qp_solver_.solve(qp_, settings_.qp, &working_set_);
+      QpSettings qp_settings = settings_.qp;
+      qp_settings.definite_only = true;  // singular H is convexified here, as before
+      const auto& out = qp_solver_.solve(qp_, qp_settings, &working_set_);
       result_.qp_iterations += out.iterations;
-      if (out.status == QpStatus::kNonConvex) {
+      // Unbounded (H only semidefinite) is cured by the same convexification.
+      if (out.status == QpStatus::kNonConvex || out.status == QpStatus::kUnbounded) {
         augment(-rho, -delta);
         if (rho < rho_max) {
           rho = rho == 0.0 ? rho_start : rho * settings_.regularisation_growth;
