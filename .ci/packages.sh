@@ -4,7 +4,7 @@
 set -eu
 packages="cmake make g++ pkg-config libeigen3-dev catch2 coinor-libipopt-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
-  qemu-system-arm python3 python3-matplotlib"
+  qemu-system-arm python3 python3-matplotlib clang libclang-rt-14-dev"
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing="$missing $p"

@@ -1,4 +1,4 @@
-// Tests of the dense Goldfarb-Idnani QP (lib/include/sailopt/qp.hpp).
+// Tests of the dense Goldfarb-Idnani QP (lib/include/sailopt/core/qp.hpp).
 //
 // The test target is compiled with -DEIGEN_RUNTIME_NO_MALLOC (never defined
 // here: it must be the same in every translation unit of the executable).
@@ -518,10 +518,10 @@ TEST_CASE("qp: non-convex Hessian", "[qp]") {
   CHECK(solve_small(qp).status == QpStatus::kNonConvex);
   qp.H << 1, 2, 2, 1;  // eigenvalues 3, -1
   CHECK(solve_small(qp).status == QpStatus::kNonConvex);
-  qp.H.setZero();  // LP: not strictly convex
-  CHECK(solve_small(qp).status == QpStatus::kNonConvex);
-  qp.H << 1, 0, 0, 0;  // singular semidefinite: Goldfarb-Idnani needs H > 0
-  CHECK(solve_small(qp).status == QpStatus::kNonConvex);
+  qp.H.setZero();  // LP with g = (1, 1) and no constraints: unbounded, not non-convex
+  CHECK(solve_small(qp).status == QpStatus::kUnbounded);
+  qp.H << 1, 0, 0, 0;  // singular semidefinite, g_2 = 1 along the null space: unbounded
+  CHECK(solve_small(qp).status == QpStatus::kUnbounded);
   qp.H << 1, 0, 0, 1e-9;  // ill-conditioned but definite: fine
   CHECK(solve_small(qp).status == QpStatus::kOptimal);
   for (unsigned seed = 0; seed < 10; ++seed) {  // one negative eigenvalue in 20
@@ -544,9 +544,9 @@ TEST_CASE("qp: NaN or inf in the data is a numerical failure", "[qp]") {
   qp.g[1] = nan;
   const DynResult r = solve_small(qp);
   CHECK(r.status == QpStatus::kNumericalFailure);
-  CHECK(r.x.allFinite());
+  CHECK(std::isnan(r.x[0]));  // documented: no point for a non-optimal status
   qp = base;
-  qp.H(0, 1) = kInf;
+  qp.H(1, 0) = kInf;  // the lower triangle is read (the upper one is not)
   CHECK(solve_small(qp).status == QpStatus::kNumericalFailure);
   qp = base;
   qp.A(0, 0) = nan;

@@ -89,14 +89,20 @@ inline const char* to_string(QpStatus status) {
 // assignment from any expression) and no size check. Such an object belongs in
 // static storage (a global or a static local), never on the stack.
 template <int kRows, int kCols>
-class QpMappedMatrix : public Eigen::Map<Eigen::Matrix<double, kRows, kCols>, Eigen::Aligned16> {
+struct QpStorage {  // a base, so that it exists before the Map that points into it
+  alignas(16) std::array<double, static_cast<std::size_t>(kRows) * kCols> data_{};
+};
+template <int kRows, int kCols>
+class QpMappedMatrix : private QpStorage<kRows, kCols>,
+                       public Eigen::Map<Eigen::Matrix<double, kRows, kCols>, Eigen::Aligned16> {
+  using Store = QpStorage<kRows, kCols>;
   using Base = Eigen::Map<Eigen::Matrix<double, kRows, kCols>, Eigen::Aligned16>;
 
  public:
-  QpMappedMatrix() : Base(data_.data()) {}
-  QpMappedMatrix(const QpMappedMatrix& other) : Base(data_.data()), data_(other.data_) {}
+  QpMappedMatrix() : Store(), Base(Store::data_.data()) {}
+  QpMappedMatrix(const QpMappedMatrix& other) : Store(other), Base(Store::data_.data()) {}
   QpMappedMatrix& operator=(const QpMappedMatrix& other) {
-    data_ = other.data_;
+    Store::data_ = other.Store::data_;
     return *this;
   }
   template <typename Derived>
@@ -104,9 +110,6 @@ class QpMappedMatrix : public Eigen::Map<Eigen::Matrix<double, kRows, kCols>, Ei
     Base::operator=(other);
     return *this;
   }
-
- private:
-  alignas(16) std::array<double, static_cast<std::size_t>(kRows) * kCols> data_{};
 };
 
 template <int kRows, int kCols>
@@ -199,7 +202,8 @@ class QpSolver {
     QpStatus status = check_inputs();
     if (status != QpStatus::kOptimal) return finish(status);
     // Runs until one ends with a verified outcome: warm (if given), cold,
-    // then cold with the proximal term (robust where H is ill-conditioned).
+    // then, after a numerical failure of the cold run, cold with the proximal
+    // term (robust where H is ill-conditioned).
     // Each run has a budget of max_iterations; `iterations` reports the sum.
     int used = 0;
     for (int attempt = warm_start != nullptr ? 0 : 1; attempt < 3; ++attempt) {
@@ -207,7 +211,8 @@ class QpSolver {
       status = run(attempt == 0 ? warm_start : nullptr, attempt == 2);
       used += iterations_;
       if (status != QpStatus::kIterationLimit && status != QpStatus::kNumericalFailure) break;
-      if (attempt == 1 && (prox_eps_ > 0.0 || settings.definite_only)) break;  // no proximal run left
+      // After the cold run only a numerical failure of the plain method is retried.
+      if (attempt == 1 && (status == QpStatus::kIterationLimit || prox_eps_ > 0.0 || settings.definite_only)) break;
     }
     iterations_ = used;
     return finish(status);
@@ -975,7 +980,14 @@ class QpSolver {
       }
     }
     col_ += qp.g.cwiseAbs();
-    if (!(res.kkt.stationarity <= tol * col_.template lpNorm<Eigen::Infinity>())) return false;
+    // The residual is itself computed in double: its rounding, up to
+    // n eps (|s| + |A'||y| + |C'||y| + |y_b|), must fit in the tolerance too.
+    z_ = col_ + res.y_bound.cwiseAbs();
+    if constexpr (kEq > 0) z_.noalias() += qp.A.cwiseAbs().transpose() * res.y_eq.cwiseAbs();
+    if constexpr (kIneq > 0) z_.noalias() += qp.C.cwiseAbs().transpose() * res.y_ineq.cwiseAbs();
+    const double rounding = (kVars + kRows + 1) * std::numeric_limits<double>::epsilon() *
+                            z_.template lpNorm<Eigen::Infinity>();
+    if (!(res.kkt.stationarity + rounding <= tol * col_.template lpNorm<Eigen::Infinity>())) return false;
     for (int id = 0; id < kCons; ++id) {
       const double v = row_dot(id, res.x), av = row_abs_dot(id, res.x) + row_abs_sum(id);
       const double lo = lower_of(id), up = upper_of(id), y = multiplier_of(res, id);
