@@ -1,15 +1,38 @@
-// Dense strictly convex QP, sized at compile time, no heap.
+// Dense convex QP, sized at compile time, no heap.
 //
 //   minimize 1/2 x'Hx + g'x  s.t.  A x = b,  cl <= C x <= cu,  xl <= x <= xu
 //
-// Algorithm: Goldfarb-Idnani dual active-set method (Math. Prog. 27, 1983).
-// Why: the SQP's QPs are small, dense and strictly convex (H is a positive
-// definite quasi-Newton/regularised Hessian). The dual method starts from the
-// unconstrained minimum -H^-1 g, which is dual feasible, so it needs no phase 1;
-// it adds one violated constraint at a time, so infeasibility shows up as a
-// violated constraint that no dual step can bring in; the Cholesky factor
-// doubles as the convexity test; and the work per working-set change is
-// O(n^2) with Givens updates, no refactorisation.
+// H positive definite: Goldfarb-Idnani dual active-set method (Math. Prog.
+// 27, 1983). The SQP's QPs are small, dense and strictly convex; the dual
+// method starts from the unconstrained minimum -H^-1 g (dual feasible, no
+// phase 1), adds one violated constraint at a time, the Cholesky factor
+// doubles as the convexity test, and each working-set change costs O(n^2)
+// with Givens updates.
+//
+// H only positive semidefinite (LPs, H = 0, included): proximal-point
+// iterations (Rockafellar 1976), as DAQP does: x_{k+1} = argmin 1/2 x'Hx +
+// g'x + eps/2 |x - x_k|^2 on the feasible set. Why this method: each
+// subproblem is strictly convex with the same H + eps I, so the one
+// Cholesky factor and the Goldfarb-Idnani machinery serve all of them, and
+// only the linear term g - eps x_k changes, so each step is a re-solve of the
+// last working set's KKT system plus a few working-set changes (warm start
+// for free); for LPs it ends after finitely many steps, and on an unbounded
+// problem x_{k+1} - x_k tends to a ray of descent, which is verified and
+// reported as kUnbounded. Semidefiniteness is decided by pivoted Cholesky
+// (semidefinite_tol); an indefinite H is kNonConvex. definite_only keeps the
+// old contract (semidefinite H -> kNonConvex) for callers that convexify.
+//
+// Certified statuses: kOptimal only after the scaled KKT check on the
+// original problem passes at the returned point (certify_tol, `certified`);
+// kInfeasible only with a verified Farkas combination of the constraints;
+// kUnbounded only with a verified ray. A run that ends without a verified
+// outcome is repeated: warm -> cold -> cold with the proximal term (robust
+// where H is ill-conditioned); otherwise the status says what is known
+// (kIterationLimit, kNumericalFailure). Every non-optimal status returns NaN
+// for x, the multipliers and the objective, +inf residuals and an empty
+// working set. Every loop pass (working-set change, re-solve, proximal step)
+// counts toward max_iterations per run (at most three runs), so a solve
+// always returns. Invalid settings -> kInvalidSettings.
 //
 // Internally every two-sided row or bound becomes up to two one-sided
 // constraints n'x >= b with n = sigma*row (sigma = +1 lower side, -1 upper
@@ -24,23 +47,19 @@
 // Published sign convention: H x + g + A'y_eq + C'y_ineq + y_bound = 0 with
 // y = -sigma*u, so y <= 0 at a lower bound, >= 0 at an upper bound.
 //
-// Order of work: input checks (NaN/inf -> kNumericalFailure, empty
-// intervals and all-zero rows excluding 0 -> kInfeasible); Cholesky
-// (kNonConvex if not positive definite); equalities A x = b and fixed
-// rows/bounds (cl == cu, xl == xu) forced in and never dropped (dependent
-// consistent ones are skipped, dependent inconsistent ones are kInfeasible);
-// warm-start constraints forced in, the working-set KKT system re-solved, and
-// negative multipliers dropped until dual feasible; then the Goldfarb-Idnani
-// loop on the most violated constraint (largest violation / row norm). A
-// violated constraint dependent on W with nothing to drop means kInfeasible,
-// but only after W's KKT system is re-solved and it is still violated, so
-// rounding drift is never mistaken for infeasibility. Finally Newton
-// refinement on W (kept only if it lowers the residual), signs restored, and
-// feasibility re-checked. Every loop is bounded by max_iterations.
+// Order of work: settings and input checks (NaN/inf in the read data ->
+// kNumericalFailure; empty intervals, all-zero rows excluding 0 ->
+// kInfeasible, each its own certificate); Cholesky; equalities and fixed
+// rows/bounds forced in and never dropped; warm-start constraints forced in,
+// the working-set KKT system re-solved, negative multipliers dropped; then the
+// Goldfarb-Idnani loop on the most violated constraint; Newton refinement on
+// W; the certificate.
 //
-// Cost per working-set change O(n^2) (+ O(n m) for the violation scan); no
-// heap; the workspace (J: n x n, R packed: n(n+1)/2, a dozen n-vectors and
-// the result) lives in the object, the call stack stays below ~1 KiB.
+// Sizes: matrices beyond Eigen's EIGEN_STACK_ALLOCATION_LIMIT are stored as
+// Eigen::Map over an owned std::array (QpMatrix), so any size whose indices
+// fit an int compiles; such solvers and problems belong in static storage.
+// The call stack of a solve stays below ~1 KiB; the workspace (J: n x n, R
+// packed: n(n+1)/2, ~16 n-vectors) lives in the object.
 #pragma once
 
 #include <array>
@@ -915,9 +934,16 @@ class QpSolver {
   // when the problem is unbounded. Ends on the certificate, a verified ray,
   // or the iteration limit.
   QpStatus proximal_loop() {
+    double last_step = kInf;
     for (;;) {
       fill_result(result_);
-      if (certified(result_)) return QpStatus::kOptimal;
+      // Past the certificate, steps go on while they shrink (each costs a
+      // re-solve and cuts the error by ~eps / (eps + lambda)) down to
+      // feasibility_tol: the certificate bounds the residual, not x's error.
+      const double step = (x_ - xc_).template lpNorm<Eigen::Infinity>();
+      const bool settled = !(step > tol_dist()) || !(step < last_step) || iterations_ >= max_iterations_;
+      last_step = step;
+      if (settled && certified(result_)) return QpStatus::kOptimal;
       if (descent_ray()) return QpStatus::kUnbounded;
       if (iterations_ >= max_iterations_) return QpStatus::kIterationLimit;
       ++iterations_;
