@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 
+#include "polar_command.hpp"
 #include "solvers.hpp"
 
 using namespace sailopt;
@@ -17,6 +18,7 @@ constexpr const char* kUsage =
     "usage: sailopt solve SCENARIO [--solver sqp|ipopt] [--hessian exact|bfgs] [--json] [--csv FILE]\n"
     "       sailopt paper\n"
     "       sailopt crosscheck [SCENARIO]\n"
+    "       sailopt polar [--wind LIST] [--angles FROM:TO:STEP] [--json] [--csv FILE]\n"
     "scenarios: close-hauled, tack7, tack10\n";
 
 int usage_error(const std::string& message) {
@@ -180,6 +182,7 @@ int main(int argc, char** argv) {
     if (!only.empty() && !known_scenario(only)) return usage_error("unknown scenario '" + only + "'");
     return command_crosscheck(only);
   }
+  if (command == "polar") return command_polar(std::vector<std::string>(argv + 2, argv + argc));
   if (command != "solve") return usage_error("unknown command '" + command + "'");
   if (argc < 3) return usage_error("solve needs a scenario");
   SolveArgs a;
