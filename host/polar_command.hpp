@@ -23,10 +23,12 @@ struct PolarOptions {
   bool crosscheck = true;  // Ipopt at every point
 };
 
-// Ipopt beside the SQP at one point, from the same start.
+// Ipopt beside the SQP at one point: cold from the SQP's start, else warm
+// from the SQP's solution (polar_command.cpp, crosscheck).
 struct IpoptCheck {
   bool run = false, solved = false, agrees = false;  // agrees: objective within 1e-8 relative
   std::string status;
+  std::string start;  // "same_start" (cold, from the SQP's start) or "sqp_solution" (warm)
   int iterations = 0;
   double objective = 0.0;
 };

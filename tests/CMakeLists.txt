@@ -26,6 +26,14 @@ target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2)
 target_link_libraries(sailopt_tests PRIVATE sailopt::ipopt)
 catch_discover_tests(sailopt_tests)
 
+# The polar diagram (issue 16): a small executable of its own, linked with
+# the sweep library of `sailopt polar`, so the main test binary is not rebuilt.
+add_executable(sailopt_polar_tests main.cpp test_polar.cpp)
+target_include_directories(sailopt_polar_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sailopt_polar_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_polar_tests PRIVATE sailopt_polar Catch2::Catch2)
+catch_discover_tests(sailopt_polar_tests)
+
 # The firmware image against the host build (needs a firmware build tree).
 set(SAILOPT_FIRMWARE_ELF "" CACHE FILEPATH "Firmware image to check against the host build (optional)")
 if(SAILOPT_FIRMWARE_ELF)
