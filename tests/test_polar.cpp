@@ -126,15 +126,21 @@ TEST_CASE("polar: Ipopt agrees at a seeded sample of grid points") {
   std::mt19937 rng(16);
   std::uniform_int_distribution<std::size_t> pick(0, r.points.size() - 1);
   for (int n = 0; n < 8; ++n) {
-    const SteadyPoint& p = r.points[pick(rng)];
+    const std::size_t i = pick(rng), per_wind = r.points.size() / o.winds.size();
+    const std::size_t j = i % per_wind == 0 ? i + 1 : i - 1;  // the neighbour at the same wind speed
+    const SteadyPoint &p = r.points[i], &neighbour = r.points[j];
     INFO("wind " << p.wind << " twa " << p.twa_deg);
     REQUIRE(p.solved());
+    REQUIRE(neighbour.solved());
     ModelParams params = kPaperParams;
     params.wind_x = p.true_wind.x;
     params.wind_y = p.true_wind.y;
     CourseSpeedNlp nlp(SteadyStateProblem<SteadyGoal::kCourseSpeed>{params});
-    CourseSpeedNlp::Vector x;
-    REQUIRE(nlp.initial_guess(x));  // Ipopt from the problem's own cold guess
+    // Ipopt, cold, from the neighbouring angle's steady state, simulated.
+    CourseSpeedNlp::Vector x = CourseSpeedNlp::Vector::Zero();
+    for (int k : {kGamma, kVx, kVy}) x[CourseSpeedNlp::state_index(0, k)] = neighbour.state[k];
+    for (int k = 0; k < kControlDim; ++k) x[CourseSpeedNlp::control_index(0, k)] = neighbour.control[k];
+    REQUIRE(nlp.simulate(x));
     const auto ip = solve_with_ipopt(nlp, x);
     REQUIRE(ip.success);
     CHECK(std::abs(ip.objective + p.speed) <= 1e-8 * p.speed);  // issue 16: 1e-8 relative

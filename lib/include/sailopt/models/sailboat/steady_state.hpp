@@ -94,7 +94,7 @@ struct SteadyStateProblem : PaperProblem<1, Manoeuvre::kCloseHauled> {
 
   // Appendix A (53)-(57) scaled by W / 5 m/s for the VMG problems (the
   // downwind one mirrored to v_x < 0); on a course, half the wind speed
-  // along it with the sail at 5 deg.
+  // along it with the sail at 5 deg to the side of the wind.
   template <class StateVec, class Controls>
   void initial_guess(StateVec& x0, Controls& u) const {
     Base::initial_guess(x0, u);
@@ -106,6 +106,9 @@ struct SteadyStateProblem : PaperProblem<1, Manoeuvre::kCloseHauled> {
       x0[kGamma] = 0.0;
       x0[kVx] = 2.5 * scale;
       x0[kVy] = 0.0;
+      // The sail on the side of the wind: a wind mirrored about the course
+      // (wind_y -> -wind_y) gets the mirrored guess, hence the mirrored optimum.
+      for (auto& ui : u) ui[kAlpha] = std::copysign(ui[kAlpha], params.wind_y);
     }
   }
 };
