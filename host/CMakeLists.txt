@@ -36,10 +36,21 @@ if(NLOPT_FOUND)
 endif()
 message(STATUS "sailopt host peers: Ipopt ${IPOPT_FOUND} (SAILOPT_WITH_IPOPT=${SAILOPT_WITH_IPOPT}), NLopt ${NLOPT_FOUND}")
 
+# `sailopt polar` (polar_command.hpp): the sweep, shared by the CLI and its
+# tests; it cross-checks every point with Ipopt, so it needs Ipopt.
+if(IPOPT_FOUND)
+  add_library(sailopt_polar STATIC polar_command.cpp)
+  target_link_libraries(sailopt_polar PUBLIC sailopt::host)
+  target_compile_options(sailopt_polar PRIVATE ${host_warnings})
+endif()
+
 # The sailopt command-line program (sqp only without Ipopt).
 add_executable(sailopt_cli main.cpp mpc_command.cpp)
 set_target_properties(sailopt_cli PROPERTIES OUTPUT_NAME sailopt)
 target_link_libraries(sailopt_cli PRIVATE sailopt::host)
+if(IPOPT_FOUND)
+  target_link_libraries(sailopt_cli PRIVATE sailopt_polar)
+endif()
 target_compile_options(sailopt_cli PRIVATE ${host_warnings})
 
 # Benchmark: sailopt's SQP against Ipopt and NLopt SLSQP per scenario, and

@@ -9,6 +9,9 @@
 #include <string>
 
 #include "mpc_command.hpp"
+#if SAILOPT_HAVE_IPOPT
+#include "polar_command.hpp"
+#endif
 #include "solvers.hpp"
 
 using namespace sailopt;
@@ -20,6 +23,7 @@ constexpr const char* kUsage =
     "       sailopt paper\n"
     "       sailopt mpc [--rti] [--json] [--csv FILE]\n"
     "       sailopt crosscheck [SCENARIO]\n"
+    "       sailopt polar [--wind LIST] [--angles FROM:TO:STEP] [--json] [--csv FILE]\n"
     "scenarios: close-hauled, tack7, tack10\n";
 
 // Every error is one line on stderr; the usage text only on --help or a
@@ -264,6 +268,11 @@ int run(int argc, char** argv) {
     if (!only.empty() && !known_scenario(only)) return usage_error("unknown scenario '" + only + "'");
     return command_crosscheck(only);
   }
+#if SAILOPT_HAVE_IPOPT
+  if (command == "polar") return command_polar(std::vector<std::string>(argv + 2, argv + argc));
+#else
+  if (command == "polar") return usage_error("polar needs Ipopt (it cross-checks every point): this sailopt was built without it");
+#endif
   if (command != "solve") return usage_error("unknown command '" + command + "'");
   if (argc < 3) return usage_error("solve needs a scenario");
   SolveArgs a;

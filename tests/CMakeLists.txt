@@ -40,7 +40,7 @@ catch_discover_tests(sailopt_host_tests)
 # The CLI's error paths (SPEC.md: non-zero exit, one line on stderr).
 set(cli_expect sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 set(cli $<TARGET_FILE:sailopt_cli>)
-add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 5 -- ${cli})
+add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 6 -- ${cli})
 add_test(NAME cli.unknown_scenario COMMAND ${cli_expect} 2 "^sailopt: unknown scenario 'tack8'" -- ${cli} solve tack8)
 add_test(NAME cli.bad_flag COMMAND ${cli_expect} 2 "^sailopt: bad argument '--fast'" -- ${cli} solve tack7 --fast)
 add_test(NAME cli.missing_value COMMAND ${cli_expect} 2 "^sailopt: --solver needs a value" -- ${cli} solve tack7 --solver)
@@ -95,6 +95,15 @@ if(SAILOPT_QP_SANITIZE)
   target_link_options(sailopt_qp_tests_sanitized PRIVATE ${sanitize})
   target_link_libraries(sailopt_qp_tests_sanitized PRIVATE sailopt::sailopt Catch2::Catch2)
   add_test(NAME qp_sanitized COMMAND sailopt_qp_tests_sanitized)
+endif()
+if(TARGET sailopt_polar)
+  # The polar diagram (issue 16): a small executable of its own, linked with
+  # the sweep library of `sailopt polar`, so the main test binary is not rebuilt.
+  add_executable(sailopt_polar_tests main.cpp test_polar.cpp)
+  target_include_directories(sailopt_polar_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(sailopt_polar_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+  target_link_libraries(sailopt_polar_tests PRIVATE sailopt_polar Catch2::Catch2)
+  catch_discover_tests(sailopt_polar_tests)
 endif()
 
 # The firmware image against the host build (needs a firmware build tree).
