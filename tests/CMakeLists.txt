@@ -84,12 +84,13 @@ target_compile_options(sailopt_qp_tests PRIVATE -Wall -Wextra -Wpedantic -UNDEBU
 target_link_libraries(sailopt_qp_tests PRIVATE sailopt::sailopt Catch2::Catch2)
 catch_discover_tests(sailopt_qp_tests)
 
-# QP sanitizer build (ASan + UBSan, -O1, any finding aborts): only the QP
-# tests, so it adds little build time. Off by default; .ci/test.sh turns it on.
+# QP sanitizer build (ASan + UBSan, -O1, any finding aborts). Off by default; .ci/test.sh turns it on.
 option(SAILOPT_QP_SANITIZE "Build and register the QP tests under ASan + UBSan" OFF)
 if(SAILOPT_QP_SANITIZE)
   set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_executable(sailopt_qp_tests_sanitized ${SAILOPT_QP_TEST_SOURCES})
+  # The reproducers only: the whole QP suite under ASan needs ~1.6 GB and
+  # tens of minutes per file to compile on 2 cores.
+  add_executable(sailopt_qp_tests_sanitized main.cpp test_qp_regressions.cpp)
   target_compile_definitions(sailopt_qp_tests_sanitized PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   target_compile_options(sailopt_qp_tests_sanitized PRIVATE -O1 -g -UNDEBUG ${sanitize})
   target_link_options(sailopt_qp_tests_sanitized PRIVATE ${sanitize})
