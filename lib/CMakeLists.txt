@@ -1,7 +1,9 @@
 # The solver library is header-only: templates sized at compile time.
+include(GNUInstallDirs)
 add_library(sailopt INTERFACE)
 add_library(sailopt::sailopt ALIAS sailopt)
-target_include_directories(sailopt INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(sailopt INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sailopt INTERFACE Eigen3::Eigen)
 target_compile_features(sailopt INTERFACE cxx_std_20)
 
@@ -10,3 +12,26 @@ target_compile_features(sailopt INTERFACE cxx_std_20)
 add_library(sailopt_instantiate OBJECT src/instantiate.cpp)
 target_link_libraries(sailopt_instantiate PRIVATE sailopt)
 target_compile_options(sailopt_instantiate PRIVATE -Wall -Wextra -Wpedantic -Werror -fno-exceptions)
+
+# The C API, sailopt::sailopt_c.
+add_subdirectory(capi)
+
+# The package: cmake --install puts the headers in <prefix>/include, the C
+# API library in <prefix>/lib, the CMake package (targets sailopt::sailopt,
+# sailopt::sailopt_c) in <prefix>/lib/cmake/sailopt and sailopt.pc in
+# <prefix>/lib/pkgconfig. Both are relocatable: they find the prefix from
+# their own location. tests/consumer uses the installed tree both ways.
+include(CMakePackageConfigHelpers)
+set(sailopt_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/sailopt)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS sailopt sailopt_c EXPORT sailoptTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT sailoptTargets NAMESPACE sailopt:: DESTINATION ${sailopt_cmake_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sailoptConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)  # 0.x: a minor version may break the API
+install(FILES package/sailoptConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/sailoptConfigVersion.cmake
+  DESTINATION ${sailopt_cmake_dir})
+file(RELATIVE_PATH sailopt_pc_to_prefix /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+configure_file(package/sailopt.pc.in ${CMAKE_CURRENT_BINARY_DIR}/sailopt.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sailopt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

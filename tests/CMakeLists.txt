@@ -54,3 +54,32 @@ add_test(NAME ocp_concept_rejects_a_bad_problem
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target problem_without_status)
 set_tests_properties(ocp_concept_rejects_a_bad_problem PROPERTIES
   ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "constraints not satisfied.*OcpProblem|OcpProblem.*not satisfied")
+
+# The C API from C99 (tests/capi/test_capi.c): every function and error code.
+add_executable(test_capi capi/test_capi.c)
+set_target_properties(test_capi PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(test_capi PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(test_capi PRIVATE sailopt::sailopt_c)
+add_test(NAME capi_c_test COMMAND test_capi)
+set_tests_properties(capi_c_test PROPERTIES PASS_REGULAR_EXPRESSION "all C API checks passed")
+
+# The storage each handle needs, as the README's table shows it.
+add_executable(capi_storage_sizes capi/storage_sizes.c)
+target_link_libraries(capi_storage_sizes PRIVATE sailopt::sailopt_c)
+add_test(NAME readme_shows_the_storage_sizes
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DPROGRAM=$<TARGET_FILE:capi_storage_sizes>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains_output.cmake)
+
+# The installed package, used by a project outside this build both ways:
+# find_package(sailopt) and pkg-config (tests/consumer).
+add_test(NAME consumer_uses_the_installed_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
+          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer_uses_the_installed_package PROPERTIES TIMEOUT 600)
+# The README shows the consumer's files as they are.
+foreach(snippet CMakeLists.txt main.c pkgconfig.sh)
+  string(MAKE_C_IDENTIFIER ${snippet} name)
+  add_test(NAME readme_shows_consumer_${name}
+    COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+            -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/consumer/${snippet} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
+endforeach()

@@ -1,0 +1,37 @@
+// The C API's status names (sailopt.h). The solve outcomes and causes use the
+// C++ library's names (to_string in core/sqp.hpp, core/qp.hpp, model.hpp),
+// so that C and C++ callers, the CLI and the firmware print the same words.
+#include "instance.hpp"
+
+extern "C" {
+
+const char* sailopt_status_string(sailopt_status status) {
+  const int code = static_cast<int>(status);
+  if (code == SAILOPT_OK) return "ok";
+  if (code > SAILOPT_OK && code <= SAILOPT_INVALID_INPUT) {
+    return sailopt::to_string(static_cast<sailopt::SqpStatus>(code));
+  }
+  switch (code) {
+    case SAILOPT_ERROR_NULL: return "error_null";
+    case SAILOPT_ERROR_BUFFER_TOO_SMALL: return "error_buffer_too_small";
+    case SAILOPT_ERROR_MISALIGNED: return "error_misaligned";
+    case SAILOPT_ERROR_NOT_INITIALISED: return "error_not_initialised";
+    case SAILOPT_ERROR_BAD_VALUE: return "error_bad_value";
+    case SAILOPT_ERROR_NO_RESULT: return "error_no_result";
+    default: return "unknown";
+  }
+}
+
+const char* sailopt_qp_status_string(sailopt_qp_status status) {
+  const int code = static_cast<int>(status);
+  if (code < SAILOPT_QP_OPTIMAL || code > SAILOPT_QP_NUMERICAL_FAILURE) return "unknown";
+  return sailopt::to_string(static_cast<sailopt::QpStatus>(code));
+}
+
+const char* sailopt_model_status_string(sailopt_model_status status) {
+  const int code = static_cast<int>(status);
+  if (code < SAILOPT_MODEL_OK || code > SAILOPT_MODEL_NON_FINITE) return "unknown";
+  return sailopt::to_string(static_cast<sailopt::ModelStatus>(code));
+}
+
+}  // extern "C"

@@ -1,0 +1,159 @@
+/* sailopt's C API (C99, usable from C and C++): the paper's sailboat problems
+ * (SPEC.md, "The problems") solved by sailopt's SQP, with caller-owned memory.
+ *
+ * One opaque handle type per shipped instantiation:
+ *   sailopt_close_hauled  N = 1,  dt = 0.1 s   (paper section IV, (33))
+ *   sailopt_tack7         N = 7,  dt = 0.3 s   (section V, (46), errata E2, E3)
+ *   sailopt_tack10        N = 10, dt = 0.3 s
+ * and for each the same family of functions, sailopt_<name>_<verb>:
+ *   init            places the solver in the caller's storage
+ *   set_wind        the true wind (m/s), the problem's parameters (26)
+ *   set_guess       the initial guess: states (N+1) x 5 and controls N x 2
+ *   clear_guess     back to the paper's guess (appendix A/B), the default
+ *   set_max_iterations  the SQP's iteration limit (default 100)
+ *   solve           one cold SQP solve from the guess
+ *   result          status, its cause, iterations, objective, vmg, KKT residuals
+ *   states/controls the last iterate's trajectory
+ *
+ * Memory: nothing is allocated. The caller provides storage of at least
+ * SAILOPT_<NAME>_STORAGE_BYTES bytes aligned to SAILOPT_STORAGE_ALIGN, e.g.
+ *   static _Alignas(SAILOPT_STORAGE_ALIGN) unsigned char mem[SAILOPT_TACK10_STORAGE_BYTES];  (C11)
+ * The handle points into that storage and stays valid while it is neither
+ * freed, moved nor reused; there is no deinit. Not thread-safe per handle;
+ * separate handles are independent.
+ *
+ * Errors: every function returns a sailopt_status. A NULL pointer, a buffer
+ * too short or misaligned, a handle not made by init, or a non-finite value
+ * gives an error code and changes nothing; none of them crashes.
+ *
+ * Layouts (row-major, SI units, radians):
+ *   state   [gamma, px, py, vx, vy]   (SAILOPT_NX = 5)
+ *   control [omega, alpha]            (SAILOPT_NU = 2)
+ *   states  node 0..N, SAILOPT_NX doubles each; controls interval 0..N-1. */
+#ifndef SAILOPT_H
+#define SAILOPT_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SAILOPT_VERSION_MAJOR 0
+#define SAILOPT_VERSION_MINOR 1
+#define SAILOPT_VERSION_PATCH 0
+
+#define SAILOPT_NX 5
+#define SAILOPT_NU 2
+#define SAILOPT_CLOSE_HAULED_N 1
+#define SAILOPT_TACK7_N 7
+#define SAILOPT_TACK10_N 10
+
+/* Storage per instance, bytes: an upper bound on every supported target
+ * (x86-64 host, Cortex-M7), checked against sizeof at compile time
+ * (lib/capi/instance.hpp) and by init at run time. */
+#define SAILOPT_STORAGE_ALIGN 16
+#define SAILOPT_CLOSE_HAULED_STORAGE_BYTES 5632
+#define SAILOPT_TACK7_STORAGE_BYTES 23808
+#define SAILOPT_TACK10_STORAGE_BYTES 35328
+
+typedef enum sailopt_status {
+  /* The call succeeded; after solve: a KKT point within the tolerances. */
+  SAILOPT_OK = 0,
+  /* Solve outcomes, one per sailopt::SqpStatus (core/sqp.hpp). */
+  SAILOPT_ITERATION_LIMIT = 1,
+  SAILOPT_LOCALLY_INFEASIBLE = 2,
+  SAILOPT_LINE_SEARCH_FAILURE = 3,
+  SAILOPT_QP_FAILURE = 4,          /* cause: sailopt_result.qp_status */
+  SAILOPT_EVALUATION_FAILURE = 5,  /* cause: sailopt_result.model_status */
+  SAILOPT_INVALID_INPUT = 6,       /* non-finite guess or inconsistent problem data */
+  /* Errors of the call itself: nothing was changed. */
+  SAILOPT_ERROR_NULL = 16,             /* a pointer argument is NULL */
+  SAILOPT_ERROR_BUFFER_TOO_SMALL = 17, /* storage or output array too short */
+  SAILOPT_ERROR_MISALIGNED = 18,       /* storage not aligned to SAILOPT_STORAGE_ALIGN */
+  SAILOPT_ERROR_NOT_INITIALISED = 19,  /* the handle was not made by this family's init */
+  SAILOPT_ERROR_BAD_VALUE = 20,        /* a non-finite number or an out-of-range count */
+  SAILOPT_ERROR_NO_RESULT = 21         /* no solve has produced a trajectory yet */
+} sailopt_status;
+
+/* The cause of SAILOPT_QP_FAILURE: sailopt::QpStatus (core/qp.hpp). */
+typedef enum sailopt_qp_status {
+  SAILOPT_QP_OPTIMAL = 0,
+  SAILOPT_QP_INFEASIBLE = 1,
+  SAILOPT_QP_NON_CONVEX = 2,
+  SAILOPT_QP_ITERATION_LIMIT = 3,
+  SAILOPT_QP_NUMERICAL_FAILURE = 4
+} sailopt_qp_status;
+
+/* The cause of SAILOPT_EVALUATION_FAILURE: sailopt::ModelStatus (model.hpp). */
+typedef enum sailopt_model_status {
+  SAILOPT_MODEL_OK = 0,
+  SAILOPT_MODEL_ZERO_BOAT_SPEED = 1,    /* |v| ~ 0: (12), (19) undefined */
+  SAILOPT_MODEL_ZERO_APPARENT_WIND = 2, /* |s| ~ 0: (11), (18) undefined */
+  SAILOPT_MODEL_NON_FINITE = 3
+} sailopt_model_status;
+
+typedef struct sailopt_result {
+  sailopt_status status;             /* of the last solve */
+  sailopt_qp_status qp_status;       /* SAILOPT_QP_OPTIMAL unless status is SAILOPT_QP_FAILURE */
+  sailopt_model_status model_status; /* SAILOPT_MODEL_OK unless status is SAILOPT_EVALUATION_FAILURE */
+  int iterations;                    /* SQP iterations */
+  int qp_iterations;                 /* QP working-set changes, summed */
+  double objective;                  /* -v_{z,x,N} (32) or -p_{z,x,N} (45) */
+  double vmg;                        /* m/s: v_{z,x,N}, or p_{z,x,N} / (N dt) for a tack */
+  double stationarity;               /* KKT residuals, infinity norms */
+  double feasibility;
+  double complementarity;
+} sailopt_result;
+
+/* Static names: "ok", "iteration_limit", ..., as the CLI's JSON prints them
+ * (SAILOPT_OK is "solved" there); "unknown" for a value outside the enum. */
+const char* sailopt_status_string(sailopt_status status);
+const char* sailopt_qp_status_string(sailopt_qp_status status);
+const char* sailopt_model_status_string(sailopt_model_status status);
+
+typedef struct sailopt_close_hauled sailopt_close_hauled;
+typedef struct sailopt_tack7 sailopt_tack7;
+typedef struct sailopt_tack10 sailopt_tack10;
+
+/* close-hauled, N = 1 */
+sailopt_status sailopt_close_hauled_init(void* storage, size_t storage_bytes, sailopt_close_hauled** handle);
+sailopt_status sailopt_close_hauled_set_wind(sailopt_close_hauled* h, double wind_x, double wind_y);
+sailopt_status sailopt_close_hauled_set_guess(sailopt_close_hauled* h, const double* states, size_t n_states,
+                                              const double* controls, size_t n_controls);
+sailopt_status sailopt_close_hauled_clear_guess(sailopt_close_hauled* h);
+sailopt_status sailopt_close_hauled_set_max_iterations(sailopt_close_hauled* h, int max_iterations);
+sailopt_status sailopt_close_hauled_solve(sailopt_close_hauled* h);
+sailopt_status sailopt_close_hauled_result(const sailopt_close_hauled* h, sailopt_result* result);
+sailopt_status sailopt_close_hauled_states(const sailopt_close_hauled* h, double* states, size_t capacity);
+sailopt_status sailopt_close_hauled_controls(const sailopt_close_hauled* h, double* controls, size_t capacity);
+
+/* tack7, N = 7 */
+sailopt_status sailopt_tack7_init(void* storage, size_t storage_bytes, sailopt_tack7** handle);
+sailopt_status sailopt_tack7_set_wind(sailopt_tack7* h, double wind_x, double wind_y);
+sailopt_status sailopt_tack7_set_guess(sailopt_tack7* h, const double* states, size_t n_states,
+                                       const double* controls, size_t n_controls);
+sailopt_status sailopt_tack7_clear_guess(sailopt_tack7* h);
+sailopt_status sailopt_tack7_set_max_iterations(sailopt_tack7* h, int max_iterations);
+sailopt_status sailopt_tack7_solve(sailopt_tack7* h);
+sailopt_status sailopt_tack7_result(const sailopt_tack7* h, sailopt_result* result);
+sailopt_status sailopt_tack7_states(const sailopt_tack7* h, double* states, size_t capacity);
+sailopt_status sailopt_tack7_controls(const sailopt_tack7* h, double* controls, size_t capacity);
+
+/* tack10, N = 10 */
+sailopt_status sailopt_tack10_init(void* storage, size_t storage_bytes, sailopt_tack10** handle);
+sailopt_status sailopt_tack10_set_wind(sailopt_tack10* h, double wind_x, double wind_y);
+sailopt_status sailopt_tack10_set_guess(sailopt_tack10* h, const double* states, size_t n_states,
+                                        const double* controls, size_t n_controls);
+sailopt_status sailopt_tack10_clear_guess(sailopt_tack10* h);
+sailopt_status sailopt_tack10_set_max_iterations(sailopt_tack10* h, int max_iterations);
+sailopt_status sailopt_tack10_solve(sailopt_tack10* h);
+sailopt_status sailopt_tack10_result(const sailopt_tack10* h, sailopt_result* result);
+sailopt_status sailopt_tack10_states(const sailopt_tack10* h, double* states, size_t capacity);
+sailopt_status sailopt_tack10_controls(const sailopt_tack10* h, double* controls, size_t capacity);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SAILOPT_H */
