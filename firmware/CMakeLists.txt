@@ -17,7 +17,7 @@ set(linker_script ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an500.ld)
 
 # An OBJECT library, so that every object (vector table, __wrap__sbrk) is on
 # each image's link line rather than picked from an archive on demand.
-add_library(sailopt_board OBJECT startup.c board.cpp format.cpp json_line.cpp no_heap.cpp)
+add_library(sailopt_board OBJECT startup.c board.cpp board_c.cpp format.cpp json_line.cpp no_heap.cpp)
 target_include_directories(sailopt_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(sailopt_board PUBLIC cxx_std_20)
 # PUBLIC: warnings are errors in every firmware source, images included.
@@ -44,6 +44,10 @@ target_link_libraries(sailopt_fw PRIVATE sailopt::sailopt)
 
 sailopt_firmware_image(firmware_selftest selftest.cpp)
 
+# The C API from C (c_example/main.c, compiled as C), same board and heap ban.
+sailopt_firmware_image(sailopt_c_example_fw c_example/main.c)
+target_link_libraries(sailopt_c_example_fw PRIVATE sailopt::sailopt_c)
+
 # Allocates, so it must fail to link; built only by the firmware_heap_ban test.
 sailopt_firmware_image(heap_canary heap_canary.cpp)
 set_target_properties(heap_canary PROPERTIES EXCLUDE_FROM_ALL TRUE)
@@ -52,7 +56,8 @@ if(SAILOPT_BUILD_TESTS)
   # Run in QEMU through CMAKE_CROSSCOMPILING_EMULATOR (cross/qemu-run.sh).
   add_test(NAME firmware_runs COMMAND sailopt_fw)
   add_test(NAME firmware_selftest COMMAND firmware_selftest)
-  set_tests_properties(firmware_runs firmware_selftest PROPERTIES
+  add_test(NAME firmware_c_example_runs COMMAND sailopt_c_example_fw)
+  set_tests_properties(firmware_runs firmware_selftest firmware_c_example_runs PROPERTIES
     PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS"
     FAIL_REGULAR_EXPRESSION "FAIL")
 
