@@ -24,9 +24,11 @@ static_assert(SAILOPT_EVALUATION_FAILURE == static_cast<int>(SqpStatus::kEvaluat
 static_assert(SAILOPT_INVALID_INPUT == static_cast<int>(SqpStatus::kInvalidInput));
 static_assert(SAILOPT_QP_OPTIMAL == static_cast<int>(QpStatus::kOptimal));
 static_assert(SAILOPT_QP_INFEASIBLE == static_cast<int>(QpStatus::kInfeasible));
+static_assert(SAILOPT_QP_UNBOUNDED == static_cast<int>(QpStatus::kUnbounded));
 static_assert(SAILOPT_QP_NON_CONVEX == static_cast<int>(QpStatus::kNonConvex));
 static_assert(SAILOPT_QP_ITERATION_LIMIT == static_cast<int>(QpStatus::kIterationLimit));
 static_assert(SAILOPT_QP_NUMERICAL_FAILURE == static_cast<int>(QpStatus::kNumericalFailure));
+static_assert(SAILOPT_QP_INVALID_SETTINGS == static_cast<int>(QpStatus::kInvalidSettings));
 static_assert(SAILOPT_MODEL_OK == static_cast<int>(ModelStatus::kOk));
 static_assert(SAILOPT_MODEL_ZERO_BOAT_SPEED == static_cast<int>(ModelStatus::kZeroBoatSpeed));
 static_assert(SAILOPT_MODEL_ZERO_APPARENT_WIND == static_cast<int>(ModelStatus::kZeroApparentWind));

@@ -24,7 +24,7 @@ const char* sailopt_status_string(sailopt_status status) {
 
 const char* sailopt_qp_status_string(sailopt_qp_status status) {
   const int code = static_cast<int>(status);
-  if (code < SAILOPT_QP_OPTIMAL || code > SAILOPT_QP_NUMERICAL_FAILURE) return "unknown";
+  if (code < SAILOPT_QP_OPTIMAL || code > SAILOPT_QP_INVALID_SETTINGS) return "unknown";
   return sailopt::to_string(static_cast<sailopt::QpStatus>(code));
 }
 

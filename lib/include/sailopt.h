@@ -54,8 +54,8 @@ extern "C" {
  * (lib/capi/instance.hpp) and by init at run time. */
 #define SAILOPT_STORAGE_ALIGN 16
 #define SAILOPT_CLOSE_HAULED_STORAGE_BYTES 5632
-#define SAILOPT_TACK7_STORAGE_BYTES 23808
-#define SAILOPT_TACK10_STORAGE_BYTES 35328
+#define SAILOPT_TACK7_STORAGE_BYTES 22784
+#define SAILOPT_TACK10_STORAGE_BYTES 33792
 
 typedef enum sailopt_status {
   /* The call succeeded; after solve: a KKT point within the tolerances. */
@@ -80,9 +80,11 @@ typedef enum sailopt_status {
 typedef enum sailopt_qp_status {
   SAILOPT_QP_OPTIMAL = 0,
   SAILOPT_QP_INFEASIBLE = 1,
-  SAILOPT_QP_NON_CONVEX = 2,
-  SAILOPT_QP_ITERATION_LIMIT = 3,
-  SAILOPT_QP_NUMERICAL_FAILURE = 4
+  SAILOPT_QP_UNBOUNDED = 2,
+  SAILOPT_QP_NON_CONVEX = 3,
+  SAILOPT_QP_ITERATION_LIMIT = 4,
+  SAILOPT_QP_NUMERICAL_FAILURE = 5,
+  SAILOPT_QP_INVALID_SETTINGS = 6
 } sailopt_qp_status;
 
 /* The cause of SAILOPT_EVALUATION_FAILURE: sailopt::ModelStatus (model.hpp). */

@@ -55,12 +55,15 @@ static void test_status_strings(void) {
   }
   CHECK(strcmp(sailopt_qp_status_string(SAILOPT_QP_OPTIMAL), "optimal") == 0, "QpStatus::kOptimal's name");
   CHECK(strcmp(sailopt_qp_status_string(SAILOPT_QP_INFEASIBLE), "infeasible") == 0, "QpStatus::kInfeasible's name");
+  CHECK(strcmp(sailopt_qp_status_string(SAILOPT_QP_UNBOUNDED), "unbounded") == 0, "QpStatus::kUnbounded's name");
   CHECK(strcmp(sailopt_qp_status_string(SAILOPT_QP_NON_CONVEX), "non_convex") == 0, "QpStatus::kNonConvex's name");
+  CHECK(strcmp(sailopt_qp_status_string(SAILOPT_QP_INVALID_SETTINGS), "invalid_settings") == 0,
+        "QpStatus::kInvalidSettings's name");
   CHECK(strcmp(sailopt_qp_status_string(SAILOPT_QP_ITERATION_LIMIT), "iteration_limit") == 0,
         "QpStatus::kIterationLimit's name");
   CHECK(strcmp(sailopt_qp_status_string(SAILOPT_QP_NUMERICAL_FAILURE), "numerical_failure") == 0,
         "QpStatus::kNumericalFailure's name");
-  CHECK(strcmp(sailopt_qp_status_string((sailopt_qp_status)5), "unknown") == 0, "5 is no QpStatus");
+  CHECK(strcmp(sailopt_qp_status_string((sailopt_qp_status)7), "unknown") == 0, "7 is no QpStatus");
   CHECK(strcmp(sailopt_model_status_string(SAILOPT_MODEL_OK), "ok") == 0, "ModelStatus::kOk's name");
   CHECK(strcmp(sailopt_model_status_string(SAILOPT_MODEL_ZERO_BOAT_SPEED), "zero_boat_speed") == 0,
         "ModelStatus::kZeroBoatSpeed's name");
