@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hs_problems.hpp"
+#include "ipopt_solver.hpp"
 #include "kkt.hpp"
 #include "sailopt/core/sqp.hpp"
 
