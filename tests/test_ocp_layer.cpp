@@ -63,7 +63,7 @@ void crosscheck_paths(Nlp& nlp, typename Nlp::Vector& x_condensed) {
   REQUIRE(rd.solved());
   check_kkt(nlp, rc);
   check_kkt(nlp, rd);
-  const IpoptOutcome<Nlp> ip = solve_with_ipopt(nlp, x0);
+  const IpoptOutcome<Nlp> ip = solve_with_ipopt(nlp, x0, IpoptOptions::crosscheck());  // tol 1e-10: a 1e-8 comparison
   REQUIRE(ip.success);
   INFO("ipopt: " << ip.iterations << " iterations at " << ip.objective);
   CHECK(std::abs(ip.objective - rd.objective) <= 1e-8 * std::abs(rd.objective));

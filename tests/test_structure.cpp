@@ -92,12 +92,11 @@ TEMPLATE_TEST_CASE("structure: covers every nonzero of the dense derivatives", "
 
 TEST_CASE("structure: the shooting OCPs are sparse (stage-wise counts)") {
   // Per interval a dense 5x7 block and -I (5) in the Jacobian; in the
-  // Hessian the lower triangle over the five seeded inputs (gamma, vx, vy,
-  // omega, alpha: the positions enter only through (4)) = 15 per interval,
-  // and 6 over (gamma, vx, vy) at the last node; boundary rows: 8 entries
+  // Hessian the 7x7 lower triangle per interval (28) and 6 over the seeded
+  // (gamma, vx, vy) at the last node; boundary rows: 8 entries
   // close-hauled ((29)-(31)), 10 for a tack ((40)-(44)).
   STATIC_REQUIRE(CloseHauled::kJacobianNonzeros == 40 + 8);
   STATIC_REQUIRE(Tack10::kJacobianNonzeros == 10 * 40 + 10);
-  STATIC_REQUIRE(Tack10::kHessianNonzeros == 10 * 15 + 6);
+  STATIC_REQUIRE(Tack10::kHessianNonzeros == 10 * 28 + 6);
   STATIC_REQUIRE(Tack10::kJacobianNonzeros < Tack10::kCons * Tack10::kVars / 10);
 }

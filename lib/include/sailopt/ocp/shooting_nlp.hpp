@@ -180,13 +180,16 @@ class ShootingNlp {
 
   // Structural nonzeros for sparse solvers: the Jacobian's rows and columns
   // (dense stage blocks, -I, coupling terms) and the lower triangle of the
-  // Lagrangian's Hessian (pairs of seeded inputs in each stage block).
+  // Lagrangian's Hessian (the stage blocks, the seeded states of x_N).
   static constexpr int kSeeds = StageLayout<P>::kSeeds;
   static constexpr int kTerminalSeeds = StageLayout<P>::kTerminalSeeds;
   static constexpr int kJacobianNonzeros =
       kN * (kNx * kStride + kNx + kNg * kStride) + static_cast<int>(P::kCoupling.size());
+  // The stage blocks are declared whole (lower triangle): with only the
+  // seeded pairs Ipopt's factorisation takes another path on close-hauled
+  // and ends at another KKT point (measured); the extra entries are zeros.
   static constexpr int kHessianNonzeros =
-      kN * kSeeds * (kSeeds + 1) / 2 + kTerminalSeeds * (kTerminalSeeds + 1) / 2;
+      kN * kStride * (kStride + 1) / 2 + kTerminalSeeds * (kTerminalSeeds + 1) / 2;
   static void jacobian_structure(int* rows, int* cols);
   static void hessian_structure(int* rows, int* cols);
 
@@ -263,17 +266,17 @@ void ShootingNlp<P>::jacobian_structure(int* rows, int* cols) {
 template <OcpProblem P>
 void ShootingNlp<P>::hessian_structure(int* rows, int* cols) {
   int n = 0;
-  const auto seeded = StageLayout<P>::seeded();
-  for (int i = 0; i <= kN; ++i) {
-    for (int a = 0; a < kSeeds; ++a) {
-      if (i == kN && seeded[a] >= kNx) break;
-      for (int b = 0; b <= a; ++b) {
-        rows[n] = kStride * i + seeded[a];
-        cols[n] = kStride * i + seeded[b];
-        ++n;
-      }
-    }
-  }
+  const auto put = [&](int r, int c) {
+    rows[n] = r;
+    cols[n] = c;
+    ++n;
+  };
+  for (int i = 0; i < kN; ++i)  // each stage block's lower triangle
+    for (int a = 0; a < kStride; ++a)
+      for (int b = 0; b <= a; ++b) put(kStride * i + a, kStride * i + b);
+  const auto seeded = StageLayout<P>::seeded();  // x_N: the seeded states' pairs
+  for (int a = 0; a < kTerminalSeeds; ++a)
+    for (int b = 0; b <= a; ++b) put(kStride * kN + seeded[a], kStride * kN + seeded[b]);
 }
 
 }  // namespace sailopt
