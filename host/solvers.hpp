@@ -111,6 +111,22 @@ ScenarioRun<Ocp> run_sqp(const Scenario& s, const PrimalDual<Ocp>& start, int re
   return run;
 }
 
+// A peer's outcome (Ipopt, NLopt) as a run: its point, status and counts.
+template <class Ocp, class Outcome>
+ScenarioRun<Ocp> peer_run(const Outcome& out, const std::string& status) {
+  ScenarioRun<Ocp> run;
+  run.solution = {out.x, out.y, out.y_bound};
+  SolveReport& rep = run.report;
+  rep.solved = out.success;
+  rep.status = status;
+  rep.iterations = out.iterations;
+  rep.function_evaluations = out.function_evaluations;
+  rep.derivative_evaluations = out.derivative_evaluations;
+  rep.objective = out.objective;
+  rep.kkt = out.kkt;
+  return run;
+}
+
 #if SAILOPT_HAVE_IPOPT
 // Ipopt from `start`: cold (its own multipliers) unless `warm`. The
 // default options are the cross-check's (IpoptOptions::crosscheck()).
@@ -126,17 +142,8 @@ ScenarioRun<Ocp> run_ipopt(const Scenario& s, const PrimalDual<Ocp>& start, bool
                  : solve_with_ipopt(ocp, start.x, options);
     });
   }
-  ScenarioRun<Ocp> run;
-  run.solution = {out.x, out.y, out.y_bound};
-  SolveReport& rep = run.report;
-  rep.solved = out.success;
-  rep.status = out.status == "Solve_Succeeded" ? "solved" : out.status;
-  rep.iterations = out.iterations;
-  rep.function_evaluations = out.function_evaluations;
-  rep.derivative_evaluations = out.derivative_evaluations;
-  rep.objective = out.objective;
-  times.report(rep);
-  rep.kkt = out.kkt;
+  ScenarioRun<Ocp> run = peer_run<Ocp>(out, out.status == "Solve_Succeeded" ? "solved" : out.status);
+  times.report(run.report);
   fill_outcome(s, "ipopt", ocp, out.x, run);
   return run;
 }
@@ -153,17 +160,8 @@ ScenarioRun<Ocp> run_nlopt(const Scenario& s, const PrimalDual<Ocp>& start, int 
   for (int k = 0; k < std::max(repeats, 1); ++k) {
     times.measure([&] { out = solve_with_nlopt(ocp, start.x, options); });
   }
-  ScenarioRun<Ocp> run;
-  run.solution = {out.x, out.y, out.y_bound};
-  SolveReport& rep = run.report;
-  rep.solved = out.success;
-  rep.status = out.status;
-  rep.iterations = out.iterations;
-  rep.function_evaluations = out.function_evaluations;
-  rep.derivative_evaluations = out.derivative_evaluations;
-  rep.objective = out.objective;
-  times.report(rep);
-  rep.kkt = out.kkt;
+  ScenarioRun<Ocp> run = peer_run<Ocp>(out, out.status);
+  times.report(run.report);
   fill_outcome(s, "nlopt_slsqp", ocp, out.x, run);
   return run;
 }

@@ -118,17 +118,15 @@ sailopt_status clear_guess(Handle* h) {
   return SAILOPT_OK;
 }
 
-// The SQP keeps its settings from construction: a new limit rebuilds it,
-// which also forgets the last result (it lived in the solver).
+// A new iteration limit for the next solve; the last result is forgotten,
+// as a solve with other settings would replace it.
 template <class Handle>
 sailopt_status set_max_iterations(Handle* h, int max_iterations) {
   if (const sailopt_status s = check(h); s != SAILOPT_OK) return s;
   if (max_iterations < 1) return SAILOPT_ERROR_BAD_VALUE;
   SqpSettings settings = h->sqp.settings();
   settings.max_iterations = max_iterations;
-  using Solver = typename Handle::Solver;
-  h->sqp.~Solver();
-  new (&h->sqp) Solver(settings);
+  h->sqp.set_settings(settings);
   h->has_result = false;
   h->last = nullptr;
   return SAILOPT_OK;

@@ -102,6 +102,8 @@ class Sqp {
 
   explicit Sqp(const SqpSettings& settings = {}) : settings_(settings) {}
   const SqpSettings& settings() const { return settings_; }
+  // New settings for the next solve (checked there, like those of the constructor).
+  void set_settings(const SqpSettings& settings) { settings_ = settings; }
 
   // The QP working set the last QP ended with, and a way to start the next
   // solve's first QP from a given one instead of an empty one (a
