@@ -22,6 +22,10 @@ struct MultistartOptions {
   int starts = 20;         // perturbed starts, after the unperturbed guess
   std::uint64_t seed = 1;  // std::mt19937_64: the same starts on every platform
   double spread = 1.0;     // perturbation amplitude, fraction of each control's bound half-width
+  // After the forward simulation, z0's velocities are scaled by 1 + this * U(-1, 1)
+  // and the states are not simulated again: an "infeasible start" (continuity
+  // and boundary rows violated). 0: a consistent shooting guess.
+  double velocity_spread = 0.0;
   // A solved trial whose step-halving defect exceeds this is spurious: the
   // RK4 map has fixed points far from any solution of the ODE (Ipopt reaches
   // close-hauled "optima" at v_x = 158 and 958 m/s, defects 177 and 703).
@@ -87,34 +91,57 @@ double halving_defect(const Ocp& ocp, const typename Ocp::Vector& x) {
   return defect;
 }
 
+// The seeded start generator: uniform() in [-1, 1) from the top 53 bits of a
+// std::mt19937_64, so every platform draws the same starts.
+class StartGenerator {
+ public:
+  explicit StartGenerator(std::uint64_t seed) : rng_(seed) {}
+  double uniform() { return 2.0 * static_cast<double>(rng_() >> 11) * 0x1.0p-53 - 1.0; }
+
+  // The guess's controls perturbed by options.spread times each bound's
+  // half-width (clamped to the bounds), the states simulated forward from z0,
+  // then z0's velocities perturbed by options.velocity_spread (relative) and
+  // not simulated again. False if the simulation fails (x is then partial).
+  template <class Ocp>
+  bool perturb(const Ocp& ocp, const typename Ocp::Vector& guess, const MultistartOptions& options,
+               typename Ocp::Vector& x) {
+    typename Ocp::Vector lower, upper;
+    ocp.bounds(lower, upper);
+    x = guess;
+    for (int i = 0; i < Ocp::kN; ++i) {
+      for (int k = 0; k < kControlDim; ++k) {
+        const int j = Ocp::control_index(i, k);
+        const double half_width = 0.5 * (upper[j] - lower[j]);
+        x[j] = std::clamp(guess[j] + options.spread * half_width * uniform(), lower[j], upper[j]);
+      }
+    }
+    const bool simulated = simulate_forward(ocp, x) == ModelStatus::kOk;
+    for (const int k : {kVx, kVy}) {
+      const double factor = 1.0 + options.velocity_spread * uniform();  // drawn always: same controls either way
+      if (options.velocity_spread > 0.0) x[Ocp::state_index(0, k)] *= factor;
+    }
+    return simulated;
+  }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
 // solve(ocp, x0, x) -> bool: solves from x0, writes its point to x, and
 // returns true when that point is a KKT point.
 template <class Ocp, class Solve>
 MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOptions& options = {}) {
   using Vector = typename Ocp::Vector;
   MultistartResult<Ocp> result;
-  Vector guess, lower, upper;
+  Vector guess;
   if (!ocp.initial_guess(guess)) return result;
-  ocp.bounds(lower, upper);
-  std::mt19937_64 rng(options.seed);
-  const auto uniform = [&rng] {  // in [-1, 1), from the top 53 bits
-    return 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
-  };
+  StartGenerator generator(options.seed);
   for (int start = 0; start <= options.starts; ++start) {
     MultistartTrial<Ocp> trial;
     trial.start = start;
     trial.x0 = guess;
-    if (start > 0) {
-      for (int i = 0; i < Ocp::kN; ++i) {
-        for (int k = 0; k < kControlDim; ++k) {
-          const int j = Ocp::control_index(i, k);
-          const double half_width = 0.5 * (upper[j] - lower[j]);
-          trial.x0[j] = std::clamp(guess[j] + options.spread * half_width * uniform(), lower[j],
-                                   upper[j]);
-        }
-      }
-    }
-    trial.simulated = simulate_forward(ocp, trial.x0) == ModelStatus::kOk;
+    trial.simulated = start > 0 ? generator.perturb(ocp, guess, options, trial.x0)
+                                : simulate_forward(ocp, trial.x0) == ModelStatus::kOk;
     trial.x = trial.x0;
     if (trial.simulated) {
       trial.solved = solve(ocp, static_cast<const Vector&>(trial.x0), trial.x);

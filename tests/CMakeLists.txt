@@ -54,3 +54,9 @@ add_test(NAME ocp_concept_rejects_a_bad_problem
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target problem_without_status)
 set_tests_properties(ocp_concept_rejects_a_bad_problem PROPERTIES
   ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "constraints not satisfied.*OcpProblem|OcpProblem.*not satisfied")
+
+# The SQP's robustness sets (issue 13), tests/robustness/: a measuring program
+# sqp_robustness 200 --ipopt measures the full sets, SQP beside Ipopt.
+add_executable(sqp_robustness robustness/sqp_robustness.cpp)
+target_link_libraries(sqp_robustness PRIVATE sailopt::ipopt)
+target_compile_options(sqp_robustness PRIVATE -O2 -Wall -Wextra -Wpedantic)

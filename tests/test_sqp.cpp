@@ -208,3 +208,46 @@ TEST_CASE("sqp: a full tack10 solve does not touch the heap") {
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK(status == SqpStatus::kSolved);
 }
+
+// Issue 17, ../shared/bugs/sqp_settings_hang.cpp: regularisation_growth <= 1
+// or backtrack = 1 made the convexification loop or the line search run
+// forever. Now refused at the API boundary, naming the field; and every loop
+// has a bound of its own even with valid settings.
+TEST_CASE("sqp: settings out of range are refused by name, and every loop is bounded") {
+  Tack10 ocp(0.3);
+  Tack10::Vector x0;
+  REQUIRE(ocp.initial_guess(x0));
+  const auto refused = [&](SqpSettings s) {
+    auto sqp = make_sqp<Tack10>(s);
+    const auto& r = sqp->solve(ocp, x0);
+    CHECK(r.status == SqpStatus::kInvalidInput);
+    return r.invalid_input;
+  };
+  SqpSettings s;
+  s.regularisation_growth = 1.0;
+  CHECK(refused(s) == InputError::kRegularisationGrowth);
+  s = {};
+  s.backtrack = 1.0;
+  CHECK(refused(s) == InputError::kBacktrack);
+  s = {};
+  s.feasibility_tol = kNan;
+  CHECK(refused(s) == InputError::kFeasibilityTol);
+  s = {};
+  s.max_iterations = -1;
+  CHECK(refused(s) == InputError::kMaxIterations);
+  s = {};
+  s.qp.feasibility_tol = kNan;  // issue 17: gave "optimal" with a violation of 19.5
+  CHECK(refused(s) == InputError::kQpFeasibilityTol);
+  s = {};
+  s.qp.dependency_tol = -1.0;
+  CHECK(refused(s) == InputError::kQpDependencyTol);
+  // One convexification attempt and one trial step: the solve returns (the
+  // status depends on the problem; returning at all is the point).
+  s = {};
+  s.max_convexify_attempts = 1;
+  s.max_step_trials = 1;
+  auto sqp = make_sqp<Tack10>(s);
+  const auto& r = sqp->solve(ocp, x0);
+  CHECK(r.iterations <= s.max_iterations);
+  CHECK(r.invalid_input == InputError::kNone);
+}

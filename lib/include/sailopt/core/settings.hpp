@@ -53,27 +53,118 @@ enum class HessianMode : unsigned char {
   kBfgs,   // Powell-damped BFGS (block-wise per shooting interval in the OCP)
 };
 
-// Dense SQP (sqp.hpp). Residuals are infinity norms, unscaled.
+// Dense SQP (sqp.hpp). Residuals are infinity norms, unscaled. Sqp::solve
+// refuses settings outside the ranges noted here (check_settings below).
 struct SqpSettings {
-  int max_iterations = 100;
+  int max_iterations = 100;            // >= 0
   HessianMode hessian = HessianMode::kExact;
-  double stationarity_tol = 1e-8;      // |grad f + J'y + y_bound|inf
-  double feasibility_tol = 1e-9;       // max constraint and bound violation
-  double complementarity_tol = 1e-9;   // max |multiplier| * slack
-  double armijo = 1e-4;                // sufficient decrease of the l1 merit function
-  double backtrack = 0.5;              // step length reduction per rejected trial
-  double min_step = 1e-10;             // smaller step lengths end in kLineSearchFailure
+  double stationarity_tol = 1e-8;      // |grad f + J'y + y_bound|inf, > 0
+  double feasibility_tol = 1e-9;       // max constraint and bound violation, > 0
+  double complementarity_tol = 1e-9;   // max |multiplier| * slack, > 0
+  double armijo = 1e-4;                // sufficient decrease of the l1 merit function, in (0, 0.5)
+  double backtrack = 0.5;              // step length reduction per rejected trial, in (0, 1)
+  double min_step = 1e-10;             // smaller step lengths end the line search, in (0, 1)
+  // Trial points per line search, a bound of its own whatever backtrack and
+  // min_step say (0.5^40 ~ 1e-12 < min_step), in [1, 1000].
+  int max_step_trials = 40;
   // Convexification of a QP Hessian that is not positive definite (sqp.hpp,
-  // solve_qp): the first rho of rho |a'd - b|^2 and delta of delta I, relative
-  // to (1 + |H|max) / (1 + max |a|^2) and to 1 + |H|max; the growth per
-  // failed attempt; and the relative size beyond which it is kQpFailure.
+  // solve_qp): the first rho of rho |a'd - b|^2 and delta of delta I,
+  // relative to (1 + |H|max) / (1 + max |a|^2) and to 1 + |H|max, > 0; the
+  // growth per failed attempt, > 1; and the relative size beyond which it is
+  // kQpFailure, >= regularisation_start. At most max_convexify_attempts QP
+  // solves per subproblem, in [1, 1000].
   double regularisation_start = 1e-8;
   double regularisation_growth = 10.0;
   double regularisation_max = 1e4;
-  double elastic_weight = 10.0;        // elastic QP: weight on xi, times the weighted plus the plain l1 violation
-  double infeasible_xi = 1.0 - 1e-7;   // elastic relaxation this close to 1: no linearised progress
+  int max_convexify_attempts = 60;
+  double elastic_weight = 10.0;        // elastic QP: weight on xi, times the weighted plus the plain l1 violation, > 0
+  double infeasible_xi = 1.0 - 1e-7;   // elastic relaxation this close to 1: no linearised progress, in (0, 1]
   bool second_order_correction = true;
   QpSettings qp{};
 };
+
+// The setting (or other input) Sqp::solve refused with kInvalidInput.
+enum class InputError : unsigned char {
+  kNone,
+  kMaxIterations, kHessian, kStationarityTol, kFeasibilityTol, kComplementarityTol, kArmijo,
+  kBacktrack, kMinStep, kMaxStepTrials, kRegularisationStart, kRegularisationGrowth,
+  kRegularisationMax, kMaxConvexifyAttempts, kElasticWeight, kInfeasibleXi,
+  kQpFeasibilityTol, kQpMultiplierTol, kQpDependencyTol, kQpHessianPivotTol, kQpRefinementSteps,
+  kQpRefinementSignTol,
+  kProblemData,    // the problem's own check() refused its data (its status says why)
+  kInitialGuess,   // x0 or the warm-start multipliers not finite
+  kBounds,         // a lower bound above its upper bound, or NaN
+};
+
+constexpr const char* to_string(InputError e) {
+  switch (e) {
+    case InputError::kNone: return "none";
+    case InputError::kMaxIterations: return "max_iterations";
+    case InputError::kHessian: return "hessian";
+    case InputError::kStationarityTol: return "stationarity_tol";
+    case InputError::kFeasibilityTol: return "feasibility_tol";
+    case InputError::kComplementarityTol: return "complementarity_tol";
+    case InputError::kArmijo: return "armijo";
+    case InputError::kBacktrack: return "backtrack";
+    case InputError::kMinStep: return "min_step";
+    case InputError::kMaxStepTrials: return "max_step_trials";
+    case InputError::kRegularisationStart: return "regularisation_start";
+    case InputError::kRegularisationGrowth: return "regularisation_growth";
+    case InputError::kRegularisationMax: return "regularisation_max";
+    case InputError::kMaxConvexifyAttempts: return "max_convexify_attempts";
+    case InputError::kElasticWeight: return "elastic_weight";
+    case InputError::kInfeasibleXi: return "infeasible_xi";
+    case InputError::kQpFeasibilityTol: return "qp.feasibility_tol";
+    case InputError::kQpMultiplierTol: return "qp.multiplier_tol";
+    case InputError::kQpDependencyTol: return "qp.dependency_tol";
+    case InputError::kQpHessianPivotTol: return "qp.hessian_pivot_tol";
+    case InputError::kQpRefinementSteps: return "qp.refinement_steps";
+    case InputError::kQpRefinementSignTol: return "qp.refinement_sign_tol";
+    case InputError::kProblemData: return "problem_data";
+    case InputError::kInitialGuess: return "initial_guess";
+    case InputError::kBounds: return "bounds";
+  }
+  return "unknown";
+}
+
+namespace detail {
+// lo < v < hi (open) or lo <= v <= hi (closed), false for NaN.
+constexpr bool in_open(double v, double lo, double hi) { return v > lo && v < hi; }
+constexpr bool in_closed(double v, double lo, double hi) { return v >= lo && v <= hi; }
+constexpr double kHuge = 1.7976931348623157e308;  // largest finite double
+}  // namespace detail
+
+// The first setting out of its documented range, or kNone. QpSettings'
+// max_iterations takes every value (<= 0: automatic).
+constexpr InputError check_settings(const QpSettings& q) {
+  using detail::in_closed, detail::in_open, detail::kHuge;
+  if (!in_open(q.feasibility_tol, 0.0, 1.0)) return InputError::kQpFeasibilityTol;
+  if (!in_closed(q.multiplier_tol, 0.0, 1.0)) return InputError::kQpMultiplierTol;
+  if (!in_open(q.dependency_tol, 0.0, 1.0)) return InputError::kQpDependencyTol;
+  if (!in_open(q.hessian_pivot_tol, 0.0, 1.0)) return InputError::kQpHessianPivotTol;
+  if (!(q.refinement_steps >= 0 && q.refinement_steps <= 100)) return InputError::kQpRefinementSteps;
+  if (!in_closed(q.refinement_sign_tol, 0.0, 1.0)) return InputError::kQpRefinementSignTol;
+  return InputError::kNone;
+}
+
+constexpr InputError check_settings(const SqpSettings& s) {
+  using detail::in_closed, detail::in_open, detail::kHuge;
+  if (s.max_iterations < 0) return InputError::kMaxIterations;
+  if (s.hessian != HessianMode::kExact && s.hessian != HessianMode::kBfgs) return InputError::kHessian;
+  if (!in_open(s.stationarity_tol, 0.0, kHuge)) return InputError::kStationarityTol;
+  if (!in_open(s.feasibility_tol, 0.0, kHuge)) return InputError::kFeasibilityTol;
+  if (!in_open(s.complementarity_tol, 0.0, kHuge)) return InputError::kComplementarityTol;
+  if (!in_open(s.armijo, 0.0, 0.5)) return InputError::kArmijo;
+  if (!in_open(s.backtrack, 0.0, 1.0)) return InputError::kBacktrack;
+  if (!in_open(s.min_step, 0.0, 1.0)) return InputError::kMinStep;
+  if (!(s.max_step_trials >= 1 && s.max_step_trials <= 1000)) return InputError::kMaxStepTrials;
+  if (!in_open(s.regularisation_start, 0.0, kHuge)) return InputError::kRegularisationStart;
+  if (!in_open(s.regularisation_growth, 1.0, kHuge)) return InputError::kRegularisationGrowth;
+  if (!in_closed(s.regularisation_max, s.regularisation_start, kHuge)) return InputError::kRegularisationMax;
+  if (!(s.max_convexify_attempts >= 1 && s.max_convexify_attempts <= 1000)) return InputError::kMaxConvexifyAttempts;
+  if (!in_open(s.elastic_weight, 0.0, kHuge)) return InputError::kElasticWeight;
+  if (!(s.infeasible_xi > 0.0 && s.infeasible_xi <= 1.0)) return InputError::kInfeasibleXi;
+  return check_settings(s.qp);
+}
 
 }  // namespace sailopt

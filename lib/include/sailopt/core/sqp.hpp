@@ -8,7 +8,9 @@
 // An infeasible linearisation falls back to the elastic QP (every linearised
 // constraint relaxed by 1 - xi, xi penalised); when even that cannot reduce
 // the violation the point is reported locally infeasible. Bounds hold at
-// every iterate. Termination: the KKT residuals of SqpSettings, in the
+// every iterate. Every loop has a bound of its own (max_step_trials,
+// max_convexify_attempts), and the settings are validated first
+// (kInvalidInput, the refused field in SqpResult::invalid_input). Termination: the KKT residuals of SqpSettings, in the
 // infinity norm, unscaled (the paper's problems are O(1..10) in every unit).
 #pragma once
 
@@ -31,7 +33,7 @@ enum class SqpStatus : unsigned char {
   kLineSearchFailure,  // no acceptable step length above min_step
   kQpFailure,          // the QP subproblem failed (non-convex beyond regularisation, numerical)
   kEvaluationFailure,  // the model could not be evaluated (singular or non-finite)
-  kInvalidInput,       // non-finite initial guess, or lower bound above upper bound
+  kInvalidInput,       // a setting out of range, bad problem data, non-finite guess, crossed bounds: see invalid_input
 };
 
 constexpr const char* to_string(SqpStatus s) {
@@ -79,6 +81,7 @@ struct [[nodiscard]] SqpResult {
   SqpStatus status = SqpStatus::kInvalidInput;
   QpStatus qp_status = QpStatus::kOptimal;     // the failing QP's status (kQpFailure)
   EvalStatus eval_status = EvalStatus::kOk;    // the model's status (kEvaluationFailure)
+  InputError invalid_input = InputError::kNone;  // the refused setting or input (kInvalidInput)
   int iterations = 0;
   int qp_iterations = 0;
   double objective = std::numeric_limits<double>::quiet_NaN();
@@ -121,15 +124,8 @@ class Sqp {
     r.x = x0;
     r.y = y0;
     r.y_bound = y_bound0;
-    if constexpr (requires { nlp.check(); }) {
-      if (nlp.check() != decltype(nlp.check())::kOk) return r;
-    }
-    nlp.bounds(xl_, xu_);
-    nlp.inequality_bounds(cl_, cu_);
-    if (!x0.allFinite() || !y0.allFinite() || !y_bound0.allFinite() || (xl_.array() > xu_.array()).any() || (cl_.array() > cu_.array()).any()) {
-      r.status = SqpStatus::kInvalidInput;
-      return r;
-    }
+    r.invalid_input = check_input(nlp, x0, y0, y_bound0);
+    if (r.invalid_input != InputError::kNone) return r;
     Vector& x = r.x;
     x = x.cwiseMax(xl_).cwiseMin(xu_);
     double f;
@@ -187,7 +183,7 @@ class Sqp {
       Vector x_trial;
       bool accepted = false;
       bool tried_correction = !settings_.second_order_correction;
-      while (t >= settings_.min_step) {
+      for (int trial = 0; trial < settings_.max_step_trials && t >= settings_.min_step; ++trial) {
         x_trial = (x + t * d).cwiseMax(xl_).cwiseMin(xu_);
         if (evaluate(nlp, x_trial, f_trial, c_trial)) {
           const double merit_trial = f_trial + weighted_violation(c_trial);
@@ -233,6 +229,20 @@ class Sqp {
   }
 
  private:
+  // The settings, the problem's own data check, the start and the bounds
+  // (NaN bounds count as crossed).
+  InputError check_input(Nlp& nlp, const Vector& x0, const ConVector& y0, const Vector& y_bound0) {
+    if (const InputError e = check_settings(settings_); e != InputError::kNone) return e;
+    if constexpr (requires { nlp.check(); }) {
+      if (nlp.check() != decltype(nlp.check()){}) return InputError::kProblemData;
+    }
+    if (!x0.allFinite() || !y0.allFinite() || !y_bound0.allFinite()) return InputError::kInitialGuess;
+    nlp.bounds(xl_, xu_);
+    nlp.inequality_bounds(cl_, cu_);
+    if (!(xl_.array() <= xu_.array()).all() || !(cl_.array() <= cu_.array()).all()) return InputError::kBounds;
+    return InputError::kNone;
+  }
+
   const Result& fail(SqpStatus status) {
     result_.status = status;
     return result_;
@@ -289,7 +299,7 @@ class Sqp {
   // definite for large rho when it is so on the active constraints' null
   // space, as at a strict local minimum - so exact-Hessian steps survive. If
   // that is not enough, delta I is added. Both start from the last values
-  // that worked, reduced.
+  // that worked, reduced. At most max_convexify_attempts QP solves.
   QpStatus solve_qp(Nlp& nlp, const Vector& x, const ConVector& c, double elastic_weight, Vector& d,
                     ConVector& y, Vector& y_bound, double& xi) {
     sub_.assemble(nlp, x, c, xl_, xu_, elastic_weight, qp_);
@@ -303,7 +313,7 @@ class Sqp {
     double delta = convexify_delta_ / settings_.regularisation_growth;
     if (rho < rho_start) rho = 0.0;
     if (delta < settings_.regularisation_start * h_scale) delta = 0.0;
-    for (;;) {
+    for (int attempt = 0; attempt < settings_.max_convexify_attempts; ++attempt) {
       augment(rho, delta);
       const auto& out = qp_solver_.solve(qp_, settings_.qp, &working_set_);
       result_.qp_iterations += out.iterations;
@@ -327,6 +337,7 @@ class Sqp {
       sub_.recover(c, out, d, y, y_bound, xi);
       return QpStatus::kOptimal;
     }
+    return QpStatus::kNonConvex;
   }
 
   // Adds rho/2 |a'd - b|^2 over the equality rows and the working set, and
