@@ -137,7 +137,7 @@ constexpr double kHuge = 1.7976931348623157e308;  // largest finite double
 // The first setting out of its documented range, or kNone. QpSettings'
 // max_iterations takes every value (<= 0: automatic).
 constexpr InputError check_settings(const QpSettings& q) {
-  using detail::in_closed, detail::in_open, detail::kHuge;
+  using detail::in_closed, detail::in_open;
   if (!in_open(q.feasibility_tol, 0.0, 1.0)) return InputError::kQpFeasibilityTol;
   if (!in_closed(q.multiplier_tol, 0.0, 1.0)) return InputError::kQpMultiplierTol;
   if (!in_open(q.dependency_tol, 0.0, 1.0)) return InputError::kQpDependencyTol;
