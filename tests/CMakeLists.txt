@@ -164,3 +164,11 @@ foreach(snippet CMakeLists.txt main.c pkgconfig.sh)
     COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
             -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/consumer/${snippet} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
 endforeach()
+
+# The SQP's robustness sets (issue 13), tests/robustness/: a measuring program
+# sqp_robustness 200 --ipopt measures the full sets, SQP beside Ipopt.
+if(TARGET sailopt_ipopt)
+  add_executable(sqp_robustness EXCLUDE_FROM_ALL robustness/sqp_robustness.cpp)
+  target_link_libraries(sqp_robustness PRIVATE sailopt::ipopt)
+  target_compile_options(sqp_robustness PRIVATE -O2 -Wall -Wextra -Wpedantic)
+endif()
