@@ -9,9 +9,7 @@ cd "$(dirname "$0")/.."
 echo "== sailopt paper (host)"
 build/host/host/sailopt paper
 echo "== sailopt crosscheck (host, against Ipopt)"
-# Known open failure: Ipopt from appendix A ends at another KKT point of
-# close-hauled (see the tests marked [!mayfail]); the job reports it and goes on.
-build/host/host/sailopt crosscheck || echo "crosscheck: FAILED (known open failure on close-hauled, see README)"
+build/host/host/sailopt crosscheck
 echo "== firmware in QEMU (mps2-an500, Cortex-M7)"
 cross/qemu-run.sh build/firmware/firmware/sailopt_fw.elf
 echo "== sailopt mpc: the channel beat's closed loop (host, SQP and RTI)"

@@ -58,14 +58,12 @@ struct IpoptOptions {
   double warm_start_mu = 1e-9;
 
   // The cross-check's settings: tol 1e-10, so that the unscaled residuals
-  // stay below 1e-8 (multipliers and gradients here are O(100)); mu_init
-  // 1e-2, with which every problem here solves from the paper's guesses
-  // (the default 0.1 pulls a good guess far into the interior: tack10 fails,
-  // Restoration_Failed); exact bounds; no acceptable exit.
+  // stay below 1e-8 (multipliers and gradients here are O(100)); exact
+  // bounds; no acceptable exit. mu_init stays Ipopt's default: a problem
+  // that needs another says so itself (ipopt_options_for in solvers.hpp).
   static IpoptOptions crosscheck() {
     IpoptOptions o;
     o.tol = 1e-10;
-    o.mu_init = 1e-2;
     o.exact_bounds = true;
     o.acceptable_exit = false;
     return o;

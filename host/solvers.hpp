@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <type_traits>
 #include <ctime>
 #include <memory>
 #include <optional>
@@ -128,11 +129,25 @@ ScenarioRun<Ocp> peer_run(const Outcome& out, const std::string& status) {
 }
 
 #if SAILOPT_HAVE_IPOPT
+// Ipopt's options `o` for a paper problem. Measured from the paper's guesses:
+// close-hauled and tack7 solve at Ipopt's default mu_init 0.1; tack10 does
+// not (its iterates diverge: Maximum_Iterations_Exceeded after 3000
+// iterations at a constraint violation of 1.7e7) and solves with mu_init
+// 1e-2. 1e-2 nowhere else: from appendix A it takes close-hauled to another
+// KKT point (gamma at its -12 degree bound, vmg 2.70 after 275 iterations),
+// and 0.02..0.1 to (37)-(39). An interior-point method's first barrier
+// parameter picks the basin it converges in.
+template <class Ocp>
+IpoptOptions ipopt_options_for(IpoptOptions o) {
+  if constexpr (std::is_same_v<Ocp, Tack10>) o.mu_init = 1e-2;
+  return o;
+}
+
 // Ipopt from `start`: cold (its own multipliers) unless `warm`. The
-// default options are the cross-check's (IpoptOptions::crosscheck()).
+// default options are the cross-check's for this problem.
 template <class Ocp>
 ScenarioRun<Ocp> run_ipopt(const Scenario& s, const PrimalDual<Ocp>& start, bool warm, int repeats = 1,
-                           const IpoptOptions& options = IpoptOptions::crosscheck()) {
+                           const IpoptOptions& options = ipopt_options_for<Ocp>(IpoptOptions::crosscheck())) {
   Ocp ocp(s.dt);
   SolveTimes times;
   IpoptOutcome<Ocp> out;

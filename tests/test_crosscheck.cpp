@@ -48,10 +48,6 @@ void crosscheck(const Scenario& s) {
 }
 }  // namespace
 
-// KNOWN FAILURE (open): since the OCP layer and the merged Ipopt adapter,
-// Ipopt from appendix A ends at another KKT point of close-hauled (275
-// iterations, objective 1.94 above the paper's); the cause is not found yet.
-// [!mayfail] keeps the check running and reported, not silenced.
-TEST_CASE("crosscheck: close-hauled, SQP and Ipopt", "[!mayfail]") { crosscheck<CloseHauled>(kCloseHauledScenario); }
+TEST_CASE("crosscheck: close-hauled, SQP and Ipopt") { crosscheck<CloseHauled>(kCloseHauledScenario); }
 TEST_CASE("crosscheck: tack7, SQP and Ipopt") { crosscheck<Tack7>(kTack7Scenario); }
 TEST_CASE("crosscheck: tack10, SQP and Ipopt") { crosscheck<Tack10>(kTack10Scenario); }

@@ -11,6 +11,7 @@
 #include "hs_problems.hpp"
 #include "ipopt_solver.hpp"
 #include "multistart.hpp"
+#include "solvers.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 
 using namespace sailopt;
@@ -112,11 +113,7 @@ TEMPLATE_TEST_CASE("ipopt: solves the HS problems to their published optima", ""
   require_kkt(out.kkt);
 }
 
-// KNOWN FAILURE (open): since the OCP layer and the merged Ipopt adapter,
-// Ipopt from appendix A ends at another KKT point of close-hauled (275
-// iterations, objective 1.94 above the paper's); the cause is not found yet.
-// [!mayfail] keeps the check running and reported, not silenced.
-TEST_CASE("ipopt: close-hauled from appendix A reaches the paper's (37)-(39)", "[!mayfail]") {
+TEST_CASE("ipopt: close-hauled from appendix A reaches the paper's (37)-(39)") {
   CloseHauled ocp(0.1);
   CloseHauled::Vector x0;
   REQUIRE(ocp.initial_guess(x0));
@@ -150,7 +147,7 @@ TEMPLATE_TEST_CASE("ipopt: tacks from appendix B reach a KKT point", "", Tack7, 
   TestType ocp(0.3);
   typename TestType::Vector x0;
   REQUIRE(ocp.initial_guess(x0));
-  const auto out = solve_with_ipopt(ocp, x0, kTight);
+  const auto out = solve_with_ipopt(ocp, x0, ipopt_options_for<TestType>(kTight));
   INFO(out.status << " after " << out.iterations << " iterations");
   REQUIRE(out.success);
   require_kkt(out.kkt);

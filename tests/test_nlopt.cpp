@@ -14,6 +14,7 @@
 #include "sailopt/models/sailboat/paper_problems.hpp"
 #if SAILOPT_HAVE_IPOPT
 #include "ipopt_solver.hpp"
+#include "solvers.hpp"
 #endif
 
 using namespace sailopt;
@@ -127,7 +128,7 @@ TEST_CASE("nlopt: tack10 reaches the objective Ipopt reaches from appendix B") {
   TestType ocp(0.3);
   typename TestType::Vector x0;
   REQUIRE(ocp.initial_guess(x0));
-  const auto ipopt = solve_with_ipopt(ocp, x0, IpoptOptions::crosscheck());
+  const auto ipopt = solve_with_ipopt(ocp, x0, ipopt_options_for<Tack10>(IpoptOptions::crosscheck()));
   REQUIRE(ipopt.success);
   const auto out = solve_with_nlopt(ocp, x0);
   INFO(out.status << " after " << out.iterations << " iterations, f " << out.objective << ", Ipopt "
@@ -139,11 +140,7 @@ TEST_CASE("nlopt: tack10 reaches the objective Ipopt reaches from appendix B") {
   CHECK(std::abs(out.objective - ipopt.objective) <= 1e-8 * std::abs(ipopt.objective));
 }
 
-// KNOWN FAILURE (open): since the OCP layer and the merged Ipopt adapter,
-// Ipopt from appendix A ends at another KKT point of close-hauled (275
-// iterations, objective 1.94 above the paper's); the cause is not found yet.
-// [!mayfail] keeps the check running and reported, not silenced.
-TEMPLATE_TEST_CASE("nlopt: the least-squares multipliers at Ipopt's KKT point are Ipopt's", "[!mayfail]",
+TEMPLATE_TEST_CASE("nlopt: the least-squares multipliers at Ipopt's KKT point are Ipopt's", "",
                    CloseHauled, hs::Hs071, hs::Hs100) {
   TestType p = [] {
     if constexpr (requires { TestType::kN; }) {

@@ -24,16 +24,10 @@ namespace {
 
 // Ipopt as its users would set it: its defaults (IpoptOptions{}: tol 1e-8,
 // mu_init 0.1, bound relaxation, acceptable exit), except where a problem
-// needs otherwise. Measured from the paper's guesses with these options:
-// close-hauled (20 iterations) and tack7 (23) solve with the default
-// mu_init 0.1; tack10 does not (the iterates diverge: Maximum_Iterations_Exceeded
-// after 3000 iterations at a constraint violation of 1.7e7) and solves with
-// mu_init 1e-2 (80 iterations). mu_init 1e-2 is not used elsewhere: it takes
-// close-hauled to another KKT point (f = +0.21 after 165 iterations).
-IpoptOptions ipopt_user_options(const Scenario& s) {
-  IpoptOptions o;
-  if (std::string(s.name) == "tack10") o.mu_init = 1e-2;
-  return o;
+// needs otherwise (ipopt_options_for, solvers.hpp: tack10's mu_init).
+template <class Ocp>
+IpoptOptions ipopt_user_options() {
+  return ipopt_options_for<Ocp>(IpoptOptions{});
 }
 
 void print_entry(const char* key, const SolveReport& r, int repeats) {
@@ -57,8 +51,8 @@ bool timing(int sqp_repeats, int peer_repeats) {
       return;
     }
     const SolveReport sqp = run_sqp<Ocp>(s, *start, sqp_repeats).report;
-    const SolveReport ipopt = run_ipopt<Ocp>(s, *start, false, peer_repeats, ipopt_user_options(s)).report;
-    const SolveReport tight = run_ipopt<Ocp>(s, *start, false, peer_repeats, IpoptOptions::crosscheck()).report;
+    const SolveReport ipopt = run_ipopt<Ocp>(s, *start, false, peer_repeats, ipopt_user_options<Ocp>()).report;
+    const SolveReport tight = run_ipopt<Ocp>(s, *start, false, peer_repeats).report;
     const SolveReport nlopt = run_nlopt<Ocp>(s, *start, peer_repeats).report;
     std::printf("{\"scenario\":\"%s\",\"N\":%d,\"dt\":%g,", s.name, Ocp::kN, s.dt);
     print_entry("sqp", sqp, sqp_repeats);
@@ -68,7 +62,7 @@ bool timing(int sqp_repeats, int peer_repeats) {
     print_entry("ipopt_crosscheck", tight, peer_repeats);
     std::putchar(',');
     print_entry("nlopt_slsqp", nlopt, peer_repeats);
-    std::printf(",\"ipopt_mu_init\":%s}\n", std::isnan(ipopt_user_options(s).mu_init) ? "\"default\"" : "0.01");
+    std::printf(",\"ipopt_mu_init\":%s}\n", std::isnan(ipopt_user_options<Ocp>().mu_init) ? "\"default\"" : "0.01");
     std::fflush(stdout);
     ok = ok && sqp.solved;
   });
@@ -132,7 +126,7 @@ void robustness_set(const Scenario& s, double best_vmg, bool infeasible, int sta
     const PrimalDual<Ocp> start = primal_start<Ocp>(x0);
     const auto a = run_sqp<Ocp>(s, start);
     sqp.add(a.report, constraint_violation(ocp, a.solution.x), best_vmg);
-    const auto b = run_ipopt<Ocp>(s, start, false, 1, ipopt_user_options(s));
+    const auto b = run_ipopt<Ocp>(s, start, false, 1, ipopt_user_options<Ocp>());
     ipopt.add(b.report, constraint_violation(ocp, b.solution.x), best_vmg);
     const auto c = run_nlopt<Ocp>(s, start);
     nlopt.add(c.report, constraint_violation(ocp, c.solution.x), best_vmg);
