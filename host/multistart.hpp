@@ -91,30 +91,6 @@ double halving_defect(const Ocp& ocp, const typename Ocp::Vector& x) {
   return defect;
 }
 
-<<<<<<< HEAD
-// [-1, 1) from the top 53 bits of a std::mt19937_64 draw: the same numbers
-// on every platform (std::uniform_real_distribution is not specified exactly).
-inline double uniform_pm1(std::mt19937_64& rng) {
-  return 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
-}
-
-// guess with each control moved by up to +-spread times its bound's
-// half-width, uniformly, clamped to the bounds; states unchanged.
-template <class Ocp>
-typename Ocp::Vector perturb_controls(const typename Ocp::Vector& guess, const typename Ocp::Vector& lower,
-                                      const typename Ocp::Vector& upper, double spread,
-                                      std::mt19937_64& rng) {
-  typename Ocp::Vector x = guess;
-  for (int i = 0; i < Ocp::kN; ++i) {
-    for (int k = 0; k < kControlDim; ++k) {
-      const int j = Ocp::control_index(i, k);
-      const double half_width = 0.5 * (upper[j] - lower[j]);
-      x[j] = std::clamp(guess[j] + spread * half_width * uniform_pm1(rng), lower[j], upper[j]);
-    }
-  }
-  return x;
-}
-=======
 // The seeded start generator: uniform() in [-1, 1) from the top 53 bits of a
 // std::mt19937_64, so every platform draws the same starts.
 class StartGenerator {
@@ -150,7 +126,6 @@ class StartGenerator {
  private:
   std::mt19937_64 rng_;
 };
->>>>>>> sqp
 
 // solve(ocp, x0, x) -> bool: solves from x0, writes its point to x, and
 // returns true when that point is a KKT point.
@@ -160,15 +135,6 @@ MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOption
   MultistartResult<Ocp> result;
   Vector guess;
   if (!ocp.initial_guess(guess)) return result;
-<<<<<<< HEAD
-  ocp.bounds(lower, upper);
-  std::mt19937_64 rng(options.seed);
-  for (int start = 0; start <= options.starts; ++start) {
-    MultistartTrial<Ocp> trial;
-    trial.start = start;
-    trial.x0 = start > 0 ? perturb_controls<Ocp>(guess, lower, upper, options.spread, rng) : guess;
-    trial.simulated = simulate_forward(ocp, trial.x0) == ModelStatus::kOk;
-=======
   StartGenerator generator(options.seed);
   for (int start = 0; start <= options.starts; ++start) {
     MultistartTrial<Ocp> trial;
@@ -176,7 +142,6 @@ MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOption
     trial.x0 = guess;
     trial.simulated = start > 0 ? generator.perturb(ocp, guess, options, trial.x0)
                                 : simulate_forward(ocp, trial.x0) == ModelStatus::kOk;
->>>>>>> sqp
     trial.x = trial.x0;
     if (trial.simulated) {
       trial.solved = solve(ocp, static_cast<const Vector&>(trial.x0), trial.x);

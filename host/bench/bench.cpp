@@ -105,34 +105,29 @@ struct Tally {
   }
 };
 
-// The starts of one set: the paper's controls perturbed by up to +-50% of
-// each bound's half-width (multistart.hpp), states re-simulated from z0;
-// "infeasible": also z0's velocities scaled by 1 +- 30%, not re-simulated.
+// The starts of one set (StartGenerator, multistart.hpp): the paper's
+// controls perturbed by up to +-50% of each bound's half-width, states
+// re-simulated from z0; "infeasible": also z0's velocities scaled by 1 +- 30%,
+// not re-simulated. The same seed draws the same controls in both sets.
 template <class Ocp>
-bool make_start(Ocp& ocp, bool infeasible, std::mt19937_64& controls_rng, std::mt19937_64& velocity_rng,
-                typename Ocp::Vector& x) {
-  typename Ocp::Vector guess, lower, upper;
+bool make_start(Ocp& ocp, bool infeasible, StartGenerator& generator, typename Ocp::Vector& x) {
+  typename Ocp::Vector guess;
   if (!ocp.initial_guess(guess)) return false;
-  ocp.bounds(lower, upper);
-  x = perturb_controls<Ocp>(guess, lower, upper, 0.5, controls_rng);
-  const double sx = 1.0 + 0.3 * uniform_pm1(velocity_rng), sy = 1.0 + 0.3 * uniform_pm1(velocity_rng);
-  if (simulate_forward(ocp, x) != ModelStatus::kOk) return false;
-  if (infeasible) {
-    x[Ocp::state_index(0, kVx)] *= sx;
-    x[Ocp::state_index(0, kVy)] *= sy;
-  }
-  return true;
+  MultistartOptions options;
+  options.spread = 0.5;
+  options.velocity_spread = infeasible ? 0.3 : 0.0;
+  return generator.perturb(ocp, guess, options, x);
 }
 
 template <class Ocp>
 void robustness_set(const Scenario& s, double best_vmg, bool infeasible, int starts, std::uint64_t seed) {
-  std::mt19937_64 controls_rng(seed), velocity_rng(seed + 1);  // the same controls in both sets
+  StartGenerator generator(seed);
   Tally sqp, ipopt, nlopt;
   int simulated = 0;
   for (int k = 0; k < starts; ++k) {
     Ocp ocp(s.dt);
     typename Ocp::Vector x0;
-    if (!make_start(ocp, infeasible, controls_rng, velocity_rng, x0)) continue;  // counts as failed
+    if (!make_start(ocp, infeasible, generator, x0)) continue;  // counts as failed
     ++simulated;
     const PrimalDual<Ocp> start = primal_start<Ocp>(x0);
     const auto a = run_sqp<Ocp>(s, start);
