@@ -1,9 +1,9 @@
 # The C API (lib/include/sailopt.h): a static library of the paper's problems
-# behind extern "C" functions, one source per instantiation. Part of the
+# and the controller behind extern "C" functions, one source per instantiation. Part of the
 # library: no heap, no exceptions, no RTTI, no I/O, in the host and the
 # firmware builds alike. It needs no C++ runtime, so a C compiler can link it
 # (with -lm): tests/consumer builds a C program with pkg-config and cc.
-add_library(sailopt_c STATIC status.cpp close_hauled.cpp tack7.cpp tack10.cpp)
+add_library(sailopt_c STATIC status.cpp close_hauled.cpp tack7.cpp tack10.cpp controller.cpp)
 add_library(sailopt::sailopt_c ALIAS sailopt_c)
 target_link_libraries(sailopt_c PRIVATE sailopt)
 target_include_directories(sailopt_c PUBLIC

@@ -14,6 +14,8 @@
  *   solve           one cold SQP solve from the guess
  *   result          status, its cause, iterations, objective, vmg, KKT residuals
  *   states/controls the last iterate's trajectory
+ * and one more handle, sailopt_controller: the N = 10 receding-horizon
+ * controller of the channel beat (its own family, at the end of this file).
  *
  * Memory: nothing is allocated. The caller provides storage of at least
  * SAILOPT_<NAME>_STORAGE_BYTES bytes aligned to SAILOPT_STORAGE_ALIGN, e.g.
@@ -24,7 +26,8 @@
  *
  * Errors: every function returns a sailopt_status. A NULL pointer, a buffer
  * too short or misaligned, a handle not made by init, or a non-finite value
- * gives an error code and changes nothing; none of them crashes.
+ * (but the controller's measurements, see there) gives an error code and
+ * changes nothing; none of them crashes.
  *
  * Layouts (row-major, SI units, radians):
  *   state   [gamma, px, py, vx, vy]   (SAILOPT_NX = 5)
@@ -53,9 +56,10 @@ extern "C" {
  * (x86-64 host, Cortex-M7), checked against sizeof at compile time
  * (lib/capi/instance.hpp) and by init at run time. */
 #define SAILOPT_STORAGE_ALIGN 16
-#define SAILOPT_CLOSE_HAULED_STORAGE_BYTES 5632
+#define SAILOPT_CLOSE_HAULED_STORAGE_BYTES 5888
 #define SAILOPT_TACK7_STORAGE_BYTES 22784
 #define SAILOPT_TACK10_STORAGE_BYTES 33792
+#define SAILOPT_CONTROLLER_STORAGE_BYTES 54016
 
 typedef enum sailopt_status {
   /* The call succeeded; after solve: a KKT point within the tolerances. */
@@ -73,7 +77,11 @@ typedef enum sailopt_status {
   SAILOPT_ERROR_MISALIGNED = 18,       /* storage not aligned to SAILOPT_STORAGE_ALIGN */
   SAILOPT_ERROR_NOT_INITIALISED = 19,  /* the handle was not made by this family's init */
   SAILOPT_ERROR_BAD_VALUE = 20,        /* a non-finite number or an out-of-range count */
-  SAILOPT_ERROR_NO_RESULT = 21         /* no solve has produced a trajectory yet */
+  SAILOPT_ERROR_NO_RESULT = 21,        /* no solve has produced a trajectory yet */
+  /* The controller's call order (sailopt_controller_*). */
+  SAILOPT_ERROR_NO_MEASUREMENT = 22,   /* step or prepare before the first set_state */
+  SAILOPT_ERROR_WRONG_MODE = 23,       /* prepare or feedback on a controller in SQP mode */
+  SAILOPT_ERROR_NOT_PREPARED = 24      /* feedback without a prepare since the last control */
 } sailopt_status;
 
 /* The cause of SAILOPT_QP_FAILURE: sailopt::QpStatus (core/qp.hpp). */
@@ -87,12 +95,15 @@ typedef enum sailopt_qp_status {
   SAILOPT_QP_INVALID_SETTINGS = 6
 } sailopt_qp_status;
 
-/* The cause of SAILOPT_EVALUATION_FAILURE: sailopt::ModelStatus (model.hpp). */
+/* The cause of SAILOPT_EVALUATION_FAILURE: sailopt::ModelStatus (model.hpp);
+ * of the controller's fallbacks: sailopt::BeatStatus (channel_beat.hpp), the
+ * same values and SAILOPT_MODEL_NO_WIND. */
 typedef enum sailopt_model_status {
   SAILOPT_MODEL_OK = 0,
   SAILOPT_MODEL_ZERO_BOAT_SPEED = 1,    /* |v| ~ 0: (12), (19) undefined */
   SAILOPT_MODEL_ZERO_APPARENT_WIND = 2, /* |s| ~ 0: (11), (18) undefined */
-  SAILOPT_MODEL_NON_FINITE = 3
+  SAILOPT_MODEL_NON_FINITE = 3,
+  SAILOPT_MODEL_NO_WIND = 4             /* controller: |w| below 0.5 m/s, no upwind direction */
 } sailopt_model_status;
 
 typedef struct sailopt_result {
@@ -153,6 +164,93 @@ sailopt_status sailopt_tack10_solve(sailopt_tack10* h);
 sailopt_status sailopt_tack10_result(const sailopt_tack10* h, sailopt_result* result);
 sailopt_status sailopt_tack10_states(const sailopt_tack10* h, double* states, size_t capacity);
 sailopt_status sailopt_tack10_controls(const sailopt_tack10* h, double* controls, size_t capacity);
+
+/* The channel beat's receding-horizon controller (issue 11; the C++ class
+ * sailopt::Controller of ocp/controller.hpp on models/sailboat/channel_beat.hpp):
+ * beat to windward in a channel 40 m wide, N = 10 intervals of 0.3 s, the
+ * measured true wind as the parameters. Every control period:
+ *   set_wind, set_state   the measurement (taken as given: a non-finite or
+ *                         windless one is the controller's to refuse, below)
+ *   step                  SQP mode: at most max_iterations SQP iterations,
+ *                         warm-started from the last plan; RTI mode: prepare
+ *                         and feedback in one call
+ *   prepare, feedback     RTI mode (one real-time iteration split at the
+ *                         measurement): prepare linearises at the plan with
+ *                         the wind known before the measurement; feedback
+ *                         embeds the state set last and solves one QP
+ *   result                the control to apply and how it was found
+ *   states, controls      the plan, for the next period (see below)
+ * The first step or prepare after init or reset starts the plan cold from
+ * the state set last (RTI: a full SQP solve, to the SQP's tolerances).
+ *
+ * A step always gives a control (SAILOPT_OK): when the measurement is
+ * refused or the solver fails, the controller falls back to the last plan's
+ * control for this period (fallback = 1, status says why), finite and within
+ * its bounds. safe = 1: the control is within its bounds and every planned
+ * state within its bounds.
+ *
+ * Layouts: the controller's state [gamma, px, py, vx, vy, alpha_prev]
+ * (alpha_prev the sail angle applied in the last period, rad), its controls
+ * [omega, alpha, s] (s >= 0 the channel's slack, m). The plan after a step
+ * is that step's solution shifted one interval forward, the start of the
+ * next solve: node 0 is the state predicted at the next measurement, the
+ * last interval repeats the last control. */
+#define SAILOPT_CONTROLLER_N 10
+#define SAILOPT_CONTROLLER_NX 6
+#define SAILOPT_CONTROLLER_NU 3
+#define SAILOPT_CONTROLLER_DEFAULT_MAX_ITERATIONS 10
+
+typedef enum sailopt_controller_mode {
+  SAILOPT_CONTROLLER_SQP = 0, /* sailopt::ControllerMode::kSqp */
+  SAILOPT_CONTROLLER_RTI = 1  /* kRti: acados' real-time iteration */
+} sailopt_controller_mode;
+
+/* How the control was found: sailopt::ControlStatus value for value. */
+typedef enum sailopt_control_status {
+  SAILOPT_CONTROL_CONVERGED = 0,       /* SQP: KKT tolerances met within max_iterations */
+  SAILOPT_CONTROL_ITERATION_CAP = 1,   /* SQP: the cap first; the last iterate's control */
+  SAILOPT_CONTROL_RTI_STEP = 2,        /* RTI: the period's one QP step */
+  SAILOPT_CONTROL_BAD_MEASUREMENT = 3, /* fallback: non-finite or refused (model_status) */
+  SAILOPT_CONTROL_MODEL_FAILURE = 4,   /* fallback: the model fails at the state (model_status) */
+  SAILOPT_CONTROL_SOLVER_FAILURE = 5   /* fallback: sqp_status, qp_status */
+} sailopt_control_status;
+
+/* The control to apply and how it was found (sailopt::ControlResult). */
+typedef struct sailopt_control {
+  sailopt_control_status status;     /* of the last step or feedback */
+  sailopt_status sqp_status;         /* SAILOPT_OK .. SAILOPT_INVALID_INPUT: the SQP's outcome (SQP mode) */
+  sailopt_qp_status qp_status;       /* the failing QP's status */
+  sailopt_model_status model_status; /* the cause of BAD_MEASUREMENT and MODEL_FAILURE */
+  double control[SAILOPT_NU];        /* apply this: [omega (rad/s), alpha (rad)] */
+  double slack;                      /* m, the planned channel slack s of this interval */
+  int safe;                          /* 1: the control and the plan within their bounds */
+  int fallback;                      /* 1: the control is the last plan's */
+  int iterations;                    /* SQP iterations of this call (RTI: 1, fallbacks: 0 or more) */
+  double stationarity;               /* SQP mode: KKT residuals of the last iterate, infinity */
+  double feasibility;                /* norms; RTI mode: not computed, INFINITY */
+  double complementarity;
+} sailopt_control;
+
+const char* sailopt_control_status_string(sailopt_control_status status);
+
+typedef struct sailopt_controller sailopt_controller;
+
+/* mode: SQP or RTI; max_iterations >= 1: SQP mode's cap per step (the
+ * default SAILOPT_CONTROLLER_DEFAULT_MAX_ITERATIONS), unused by RTI. The
+ * wind starts as the paper's (26), (-5, 0) m/s; there is no state yet. */
+sailopt_status sailopt_controller_init(void* storage, size_t storage_bytes, sailopt_controller_mode mode,
+                                       int max_iterations, sailopt_controller** handle);
+sailopt_status sailopt_controller_set_wind(sailopt_controller* h, double wind_x, double wind_y);
+sailopt_status sailopt_controller_set_state(sailopt_controller* h, const double* state, size_t n_state);
+sailopt_status sailopt_controller_step(sailopt_controller* h);
+sailopt_status sailopt_controller_prepare(sailopt_controller* h);
+sailopt_status sailopt_controller_feedback(sailopt_controller* h);
+/* Forgets the plan (not the wind or state): the next step starts cold. */
+sailopt_status sailopt_controller_reset(sailopt_controller* h);
+sailopt_status sailopt_controller_result(const sailopt_controller* h, sailopt_control* control);
+/* The plan: (N+1) x SAILOPT_CONTROLLER_NX states, N x SAILOPT_CONTROLLER_NU controls. */
+sailopt_status sailopt_controller_states(const sailopt_controller* h, double* states, size_t capacity);
+sailopt_status sailopt_controller_controls(const sailopt_controller* h, double* controls, size_t capacity);
 
 #ifdef __cplusplus
 }

@@ -12,6 +12,8 @@ int main(void) {
          SAILOPT_TACK7_STORAGE_BYTES);
   printf("| `sailopt_tack10` | %d | `SAILOPT_TACK10_STORAGE_BYTES` | %d |\n", SAILOPT_TACK10_N,
          SAILOPT_TACK10_STORAGE_BYTES);
+  printf("| `sailopt_controller` (SQP or RTI) | %d | `SAILOPT_CONTROLLER_STORAGE_BYTES` | %d |\n", SAILOPT_CONTROLLER_N,
+         SAILOPT_CONTROLLER_STORAGE_BYTES);
   printf("| every handle: alignment | | `SAILOPT_STORAGE_ALIGN` | %d |\n", SAILOPT_STORAGE_ALIGN);
   return 0;
 }

@@ -45,7 +45,21 @@ static void test_status_strings(void) {
       {SAILOPT_ERROR_NOT_INITIALISED, "error_not_initialised"},
       {SAILOPT_ERROR_BAD_VALUE, "error_bad_value"},
       {SAILOPT_ERROR_NO_RESULT, "error_no_result"},
+      {SAILOPT_ERROR_NO_MEASUREMENT, "error_no_measurement"},
+      {SAILOPT_ERROR_WRONG_MODE, "error_wrong_mode"},
+      {SAILOPT_ERROR_NOT_PREPARED, "error_not_prepared"},
+      {25, "unknown"},
       {7, "unknown"},
+      {-1, "unknown"},
+  };
+  static const struct { int code; const char* name; } control_names[] = {
+      {SAILOPT_CONTROL_CONVERGED, "converged"},
+      {SAILOPT_CONTROL_ITERATION_CAP, "iteration_cap"},
+      {SAILOPT_CONTROL_RTI_STEP, "rti_step"},
+      {SAILOPT_CONTROL_BAD_MEASUREMENT, "bad_measurement"},
+      {SAILOPT_CONTROL_MODEL_FAILURE, "model_failure"},
+      {SAILOPT_CONTROL_SOLVER_FAILURE, "solver_failure"},
+      {6, "unknown"},
       {-1, "unknown"},
   };
   size_t i;
@@ -71,7 +85,13 @@ static void test_status_strings(void) {
         "ModelStatus::kZeroApparentWind's name");
   CHECK(strcmp(sailopt_model_status_string(SAILOPT_MODEL_NON_FINITE), "non_finite") == 0,
         "ModelStatus::kNonFinite's name");
+  CHECK(strcmp(sailopt_model_status_string(SAILOPT_MODEL_NO_WIND), "no_wind") == 0, "BeatStatus::kNoWind's name");
   CHECK(strcmp(sailopt_model_status_string((sailopt_model_status)-1), "unknown") == 0, "-1 is no ModelStatus");
+  CHECK(strcmp(sailopt_model_status_string((sailopt_model_status)5), "unknown") == 0, "5 is no BeatStatus");
+  for (i = 0; i < sizeof control_names / sizeof control_names[0]; ++i) {
+    CHECK(strcmp(sailopt_control_status_string((sailopt_control_status)control_names[i].code),
+                 control_names[i].name) == 0, "sailopt::ControlStatus's names; 6 and -1 are none");
+  }
 }
 
 /* The argument checks of one family, sailopt_<name>_*, with N intervals.
@@ -253,10 +273,256 @@ static void test_tacks_solve(void) {
   free(owner10);
 }
 
+/* The controller (sailopt_controller_*): the channel beat's N = 10 MPC. */
+#define DEG (3.14159265358979323846 / 180.0)
+enum {
+  kCtlStates = (SAILOPT_CONTROLLER_N + 1) * SAILOPT_CONTROLLER_NX,
+  kCtlControls = SAILOPT_CONTROLLER_N * SAILOPT_CONTROLLER_NU
+};
+/* The task's start (channel_beat.hpp): the close-hauled optimum (37)-(39) on
+ * the starboard board at the centre line, alpha_prev the sail's angle there. */
+static const double kBeatStart[SAILOPT_CONTROLLER_NX] = {-0.3922 * DEG, 0.0, 0.0, 4.6432, 3.8115, 9.6073 * DEG};
+
+static sailopt_controller* controller_in(void** owner, sailopt_controller_mode mode, int max_iterations) {
+  sailopt_controller* h = NULL;
+  void* mem = aligned_block(owner, SAILOPT_CONTROLLER_STORAGE_BYTES, 0);
+  CHECK(sailopt_controller_init(mem, SAILOPT_CONTROLLER_STORAGE_BYTES, mode, max_iterations, &h) == SAILOPT_OK &&
+            h == mem, "init succeeds on enough aligned storage, and the handle is the storage");
+  if (h == NULL) abort();
+  return h;
+}
+
+/* Every function refuses NULL, and memory no controller init made. */
+static void test_controller_handles(sailopt_controller* bad, sailopt_status expected, const char* reason) {
+  double xs[kCtlStates], us[kCtlControls];
+  sailopt_control c;
+  CHECK(sailopt_controller_set_wind(bad, -5.0, 0.0) == expected, reason);
+  CHECK(sailopt_controller_set_state(bad, kBeatStart, SAILOPT_CONTROLLER_NX) == expected, reason);
+  CHECK(sailopt_controller_step(bad) == expected, reason);
+  CHECK(sailopt_controller_prepare(bad) == expected, reason);
+  CHECK(sailopt_controller_feedback(bad) == expected, reason);
+  CHECK(sailopt_controller_reset(bad) == expected, reason);
+  CHECK(sailopt_controller_result(bad, &c) == expected, reason);
+  CHECK(sailopt_controller_states(bad, xs, kCtlStates) == expected, reason);
+  CHECK(sailopt_controller_controls(bad, us, kCtlControls) == expected, reason);
+}
+
+static void test_controller_arguments(void) {
+  void* owner;
+  void* mem = aligned_block(&owner, SAILOPT_CONTROLLER_STORAGE_BYTES, 0);
+  void* odd = (unsigned char*)mem + 8;
+  void* tack_owner;
+  void* live_owner;
+  void* tack_mem = aligned_block(&tack_owner, SAILOPT_TACK7_STORAGE_BYTES, 0);
+  sailopt_tack7* tack;
+  sailopt_controller* h = NULL;
+  const size_t bytes = SAILOPT_CONTROLLER_STORAGE_BYTES;
+  CHECK(sailopt_controller_init(NULL, bytes, SAILOPT_CONTROLLER_SQP, 10, &h) == SAILOPT_ERROR_NULL, "NULL storage");
+  CHECK(sailopt_controller_init(mem, bytes, SAILOPT_CONTROLLER_SQP, 10, NULL) == SAILOPT_ERROR_NULL,
+        "a NULL handle pointer");
+  CHECK(sailopt_controller_init(mem, bytes - 512, SAILOPT_CONTROLLER_SQP, 10, &h) == SAILOPT_ERROR_BUFFER_TOO_SMALL,
+        "the C++ side asserts that the constant is less than 512 bytes over sizeof");
+  CHECK(sailopt_controller_init(odd, bytes, SAILOPT_CONTROLLER_RTI, 10, &h) == SAILOPT_ERROR_MISALIGNED,
+        "8 bytes past a 16-byte boundary");
+  CHECK(sailopt_controller_init(mem, bytes, (sailopt_controller_mode)2, 10, &h) == SAILOPT_ERROR_BAD_VALUE,
+        "2 is no mode");
+  CHECK(sailopt_controller_init(mem, bytes, SAILOPT_CONTROLLER_SQP, 0, &h) == SAILOPT_ERROR_BAD_VALUE,
+        "a cap below one iteration");
+  CHECK(h == NULL, "a refused init leaves the handle alone");
+  test_controller_handles(NULL, SAILOPT_ERROR_NULL, "a NULL handle is refused");
+  memset(mem, 0, bytes);
+  test_controller_handles((sailopt_controller*)mem, SAILOPT_ERROR_NOT_INITIALISED, "zeroed memory is no handle");
+  test_controller_handles((sailopt_controller*)odd, SAILOPT_ERROR_NOT_INITIALISED, "a misaligned pointer");
+  CHECK(sailopt_tack7_init(tack_mem, SAILOPT_TACK7_STORAGE_BYTES, &tack) == SAILOPT_OK, "enough storage");
+  test_controller_handles((sailopt_controller*)(void*)tack, SAILOPT_ERROR_NOT_INITIALISED,
+                          "a problem's handle is no controller");
+  CHECK(sailopt_tack7_solve((sailopt_tack7*)controller_in(&live_owner, SAILOPT_CONTROLLER_SQP, 10)) ==
+            SAILOPT_ERROR_NOT_INITIALISED, "and a controller is no problem's handle");
+  free(live_owner);
+  free(tack_owner);
+  free(owner);
+}
+
+/* Call order and buffers on a live controller: errors that change nothing. */
+static void test_controller_call_order(void) {
+  void* owner;
+  sailopt_controller* h = controller_in(&owner, SAILOPT_CONTROLLER_SQP, SAILOPT_CONTROLLER_DEFAULT_MAX_ITERATIONS);
+  sailopt_control c;
+  double xs[kCtlStates], us[kCtlControls];
+  CHECK(sailopt_controller_step(h) == SAILOPT_ERROR_NO_MEASUREMENT, "no state set yet");
+  CHECK(sailopt_controller_result(h, &c) == SAILOPT_ERROR_NO_RESULT, "no control yet");
+  CHECK(sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_ERROR_NO_RESULT, "no plan yet");
+  CHECK(sailopt_controller_controls(h, us, kCtlControls) == SAILOPT_ERROR_NO_RESULT, "no plan yet");
+  CHECK(sailopt_controller_prepare(h) == SAILOPT_ERROR_WRONG_MODE, "prepare is RTI's");
+  CHECK(sailopt_controller_feedback(h) == SAILOPT_ERROR_WRONG_MODE, "feedback is RTI's");
+  CHECK(sailopt_controller_set_state(h, NULL, SAILOPT_CONTROLLER_NX) == SAILOPT_ERROR_NULL, "NULL state");
+  CHECK(sailopt_controller_set_state(h, kBeatStart, SAILOPT_NX) == SAILOPT_ERROR_BUFFER_TOO_SMALL,
+        "the paper's 5 values lack alpha_prev");
+  CHECK(sailopt_controller_set_state(h, xs, SAILOPT_CONTROLLER_NX + 1) == SAILOPT_ERROR_BAD_VALUE,
+        "7 values are another layout");
+  CHECK(sailopt_controller_step(h) == SAILOPT_ERROR_NO_MEASUREMENT, "the refused states were not taken");
+  CHECK(sailopt_controller_set_state(h, kBeatStart, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "a state");
+  CHECK(sailopt_controller_step(h) == SAILOPT_OK, "a step with a state");
+  CHECK(sailopt_controller_result(h, NULL) == SAILOPT_ERROR_NULL, "NULL output");
+  CHECK(sailopt_controller_states(h, NULL, kCtlStates) == SAILOPT_ERROR_NULL, "NULL output");
+  CHECK(sailopt_controller_controls(h, NULL, kCtlControls) == SAILOPT_ERROR_NULL, "NULL output");
+  CHECK(sailopt_controller_states(h, xs, kCtlStates - 1) == SAILOPT_ERROR_BUFFER_TOO_SMALL, "one value short");
+  CHECK(sailopt_controller_controls(h, us, kCtlControls - 1) == SAILOPT_ERROR_BUFFER_TOO_SMALL, "one short");
+  CHECK(sailopt_controller_reset(h) == SAILOPT_OK, "reset a live controller");
+  CHECK(sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_ERROR_NO_RESULT, "reset forgets the plan");
+  CHECK(sailopt_controller_result(h, &c) == SAILOPT_OK, "but not the last control");
+  CHECK(sailopt_controller_step(h) == SAILOPT_OK && sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_OK,
+        "the next step starts a plan cold from the state set last");
+  free(owner);
+}
+
+/* Steps with the plan's prediction as the next measurement (a plant that is
+ * the controller's own model); checks each control. Returns the last px. */
+static double sail(sailopt_controller* h, int periods, sailopt_control_status expected, int max_iterations) {
+  double xs[kCtlStates];
+  sailopt_control c;
+  int k;
+  CHECK(sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_OK, "the plan whose node 0 is the measurement");
+  for (k = 0; k < periods; ++k) {
+    const double px = xs[1];
+    CHECK(sailopt_controller_step(h) == SAILOPT_OK && sailopt_controller_result(h, &c) == SAILOPT_OK, "a control");
+    CHECK(c.status == expected && !c.fallback && c.safe, "steady sailing in the paper's wind needs no fallback");
+    CHECK(c.iterations >= 1 && c.iterations <= max_iterations, "within the cap");
+    CHECK(fabs(c.control[0]) <= 2.0 * DEG + 1e-12 && fabs(c.control[1]) <= 12.0 * DEG + 1e-12,
+          "|omega| <= 2 deg/s (28), |alpha| <= 12 deg (27)");
+    CHECK(c.slack >= 0.0 && c.slack < 1e-6, "near the centre line the channel needs no slack");
+    CHECK(sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_OK, "the plan after the step");
+    CHECK(fabs(xs[5] - c.control[1]) < 1e-8, "the plan's node 0 follows the applied alpha (alpha_prev+ = alpha)");
+    CHECK(xs[1] - px > 1.2 && xs[1] - px < 1.6,
+          "one period (0.3 s) at vx ~ 4.6 m/s against the wind: px grows ~1.39 m");
+    CHECK(sailopt_controller_set_state(h, xs, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the next measurement");
+  }
+  return xs[1];
+}
+
+static void test_controller_sqp(void) {
+  void* owner;
+  sailopt_controller* h = controller_in(&owner, SAILOPT_CONTROLLER_SQP, 50);
+  sailopt_control c;
+  double xs[kCtlStates], us[kCtlControls];
+  CHECK(sailopt_controller_set_state(h, kBeatStart, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the start");
+  CHECK(sailopt_controller_set_wind(h, -5.0, 0.0) == SAILOPT_OK, "the paper's wind (26)");
+  CHECK(sailopt_controller_step(h) == SAILOPT_OK && sailopt_controller_result(h, &c) == SAILOPT_OK, "a control");
+  CHECK(c.status == SAILOPT_CONTROL_CONVERGED && c.sqp_status == SAILOPT_OK && c.iterations > 1,
+        "from the cold plan (its multipliers zero) the SQP converges within 50 (22 here)");
+  CHECK(c.stationarity <= 1e-8 && c.feasibility <= 1e-9 && c.complementarity <= 1e-9,
+        "converged means within SqpSettings' tolerances");
+  CHECK(c.qp_status == SAILOPT_QP_OPTIMAL && c.model_status == SAILOPT_MODEL_OK, "no cause on success");
+  CHECK(sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_OK, "a plan");
+  CHECK(sailopt_controller_controls(h, us, kCtlControls) == SAILOPT_OK, "its controls");
+  CHECK(fabs(xs[1] - 0.3 * kBeatStart[3]) < 0.1, "node 0 is predicted 0.3 s ahead: px ~ vx dt (1.43 m here)");
+  CHECK(us[(SAILOPT_CONTROLLER_N - 1) * SAILOPT_CONTROLLER_NU + 1] ==
+            us[(SAILOPT_CONTROLLER_N - 2) * SAILOPT_CONTROLLER_NU + 1], "the shift repeats the last control");
+  CHECK(sailopt_controller_set_state(h, xs, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the prediction as measurement");
+  CHECK(sail(h, 6, SAILOPT_CONTROL_CONVERGED, c.iterations - 1) > 8.0,
+        "warm-started from its plan a period needs fewer iterations than the cold start; 7 periods make ~10 m");
+  free(owner);
+}
+
+/* A refused measurement or a failing model: the last plan's control. */
+static void expect_fallback(sailopt_controller* h, sailopt_control_status status, sailopt_model_status cause,
+                            const char* reason) {
+  double us[kCtlControls];
+  sailopt_control c;
+  CHECK(sailopt_controller_controls(h, us, kCtlControls) == SAILOPT_OK, "the plan before the step");
+  CHECK(sailopt_controller_step(h) == SAILOPT_OK && sailopt_controller_result(h, &c) == SAILOPT_OK,
+        "a fallback is a control too");
+  CHECK(c.status == status && c.model_status == cause && c.fallback, reason);
+  CHECK(c.control[0] == us[0] && c.control[1] == us[1], "the fallback is the plan's first control, within bounds");
+}
+
+static void test_controller_fallbacks(void) {
+  void* owner;
+  sailopt_controller* h = controller_in(&owner, SAILOPT_CONTROLLER_SQP, 50);
+  double x[SAILOPT_CONTROLLER_NX];
+  sailopt_control c;
+  memcpy(x, kBeatStart, sizeof x);
+  CHECK(sailopt_controller_set_state(h, x, SAILOPT_CONTROLLER_NX) == SAILOPT_OK && sailopt_controller_step(h) ==
+            SAILOPT_OK, "a first plan");
+  x[3] = NAN;
+  CHECK(sailopt_controller_set_state(h, x, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "a measurement is taken as given");
+  expect_fallback(h, SAILOPT_CONTROL_BAD_MEASUREMENT, SAILOPT_MODEL_NON_FINITE, "a NaN velocity is refused");
+  x[3] = x[4] = 0.0;
+  CHECK(sailopt_controller_set_state(h, x, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "a boat at rest");
+  expect_fallback(h, SAILOPT_CONTROL_MODEL_FAILURE, SAILOPT_MODEL_ZERO_BOAT_SPEED, "(12), (19) undefined at |v| = 0");
+  memcpy(x, kBeatStart, sizeof x);
+  CHECK(sailopt_controller_set_state(h, x, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "a good state again");
+  CHECK(sailopt_controller_set_wind(h, 0.1, 0.2) == SAILOPT_OK, "a wind is taken as given");
+  expect_fallback(h, SAILOPT_CONTROL_BAD_MEASUREMENT, SAILOPT_MODEL_NO_WIND, "below 0.5 m/s no upwind direction");
+  CHECK(sailopt_controller_set_wind(h, -5.0, INFINITY) == SAILOPT_OK, "an infinite wind, taken");
+  expect_fallback(h, SAILOPT_CONTROL_BAD_MEASUREMENT, SAILOPT_MODEL_NON_FINITE, "and refused by the step");
+  CHECK(sailopt_controller_set_wind(h, -5.0, 0.0) == SAILOPT_OK && sailopt_controller_step(h) == SAILOPT_OK &&
+            sailopt_controller_result(h, &c) == SAILOPT_OK, "the paper's wind again");
+  CHECK(!c.fallback && c.safe && c.status == SAILOPT_CONTROL_CONVERGED, "the controller recovers");
+  free(owner);
+}
+
+static void test_controller_iteration_cap(void) {
+  void* owner;
+  sailopt_controller* h = controller_in(&owner, SAILOPT_CONTROLLER_SQP, 1);
+  sailopt_control c;
+  CHECK(sailopt_controller_set_state(h, kBeatStart, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the start");
+  CHECK(sailopt_controller_step(h) == SAILOPT_OK && sailopt_controller_result(h, &c) == SAILOPT_OK, "a control");
+  CHECK(c.status == SAILOPT_CONTROL_ITERATION_CAP && c.sqp_status == SAILOPT_ITERATION_LIMIT && c.iterations == 1,
+        "the cold plan's multipliers start at zero: one iteration is not a KKT point");
+  CHECK(!c.fallback && fabs(c.control[0]) <= 2.0 * DEG && fabs(c.control[1]) <= 12.0 * DEG,
+        "the last iterate's control is used, within its bounds");
+  CHECK(c.stationarity > 1e-8 && isfinite(c.stationarity), "the residuals of that iterate: not converged");
+  free(owner);
+}
+
+static void test_controller_rti(void) {
+  void* sqp_owner;
+  void* owner;
+  sailopt_controller* sqp = controller_in(&sqp_owner, SAILOPT_CONTROLLER_SQP, 50);
+  sailopt_controller* h = controller_in(&owner, SAILOPT_CONTROLLER_RTI, 10);
+  sailopt_control c, reference;
+  double xs[kCtlStates];
+  CHECK(sailopt_controller_prepare(h) == SAILOPT_ERROR_NO_MEASUREMENT, "the first plan needs a state");
+  CHECK(sailopt_controller_set_state(h, kBeatStart, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the start");
+  CHECK(sailopt_controller_feedback(h) == SAILOPT_ERROR_NOT_PREPARED, "feedback follows prepare");
+  CHECK(sailopt_controller_prepare(h) == SAILOPT_OK, "the cold plan (a full SQP solve), linearised");
+  CHECK(sailopt_controller_result(h, &c) == SAILOPT_ERROR_NO_RESULT, "prepare gives no control");
+  CHECK(sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_OK && fabs(xs[1]) < 1e-12,
+        "the cold plan starts at x0 (px = 0)");
+  CHECK(sailopt_controller_feedback(h) == SAILOPT_OK && sailopt_controller_result(h, &c) == SAILOPT_OK, "control");
+  CHECK(c.status == SAILOPT_CONTROL_RTI_STEP && c.iterations == 1 && !c.fallback && c.safe, "one QP step");
+  CHECK(isinf(c.stationarity) && isinf(c.feasibility) && isinf(c.complementarity), "RTI computes no residuals");
+  CHECK(sailopt_controller_feedback(h) == SAILOPT_ERROR_NOT_PREPARED, "one feedback per prepare");
+  CHECK(sailopt_controller_set_state(sqp, kBeatStart, SAILOPT_CONTROLLER_NX) == SAILOPT_OK &&
+            sailopt_controller_step(sqp) == SAILOPT_OK && sailopt_controller_result(sqp, &reference) == SAILOPT_OK,
+        "the SQP controller from the same state, converged (test_controller_sqp)");
+  CHECK(fabs(c.control[0] - reference.control[0]) < 1e-7 && fabs(c.control[1] - reference.control[1]) < 1e-7,
+        "from its converged plan at the predicted x0, RTI's QP step is ~0: both give the KKT point's control");
+  CHECK(sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_OK &&
+            sailopt_controller_set_state(h, xs, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the prediction as measurement");
+  CHECK(sailopt_controller_prepare(h) == SAILOPT_OK && sailopt_controller_feedback(h) == SAILOPT_OK &&
+            sailopt_controller_result(h, &c) == SAILOPT_OK && c.status == SAILOPT_CONTROL_RTI_STEP && c.safe,
+        "a second period, split");
+  CHECK(sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_OK &&
+            sailopt_controller_set_state(h, xs, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the next measurement");
+  CHECK(sail(h, 5, SAILOPT_CONTROL_RTI_STEP, 1) > 8.0, "step = prepare + feedback; 7 periods make ~9.7 m");
+  CHECK(sailopt_controller_reset(h) == SAILOPT_OK && sailopt_controller_feedback(h) == SAILOPT_ERROR_NOT_PREPARED,
+        "reset drops the preparation with the plan");
+  free(sqp_owner);
+  free(owner);
+}
+
 int main(void) {
   test_status_strings();
   test_close_hauled_solves();
   test_tacks_solve();
+  test_controller_arguments();
+  test_controller_call_order();
+  test_controller_sqp();
+  test_controller_fallbacks();
+  test_controller_iteration_cap();
+  test_controller_rti();
   printf(failures == 0 ? "all C API checks passed\n" : "%d C API checks failed\n", failures);
   return failures == 0 ? 0 : 1;
 }

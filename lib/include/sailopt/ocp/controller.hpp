@@ -91,6 +91,7 @@ struct [[nodiscard]] ControlResult {
   bool safe = false;      // u finite and within its bounds, the plan within the state bounds
   bool fallback = false;  // u is the shifted previous plan's
   int iterations = 0;     // SQP iterations of this call (RTI: 1)
+  KktResiduals kkt{};     // SQP: of the solve's last iterate; RTI: not computed (infinite)
 };
 
 // The controller's plan: a primal-dual point of the NLP and the QP's working
@@ -275,6 +276,7 @@ class Controller {
       r.sqp_status = s.status;
       r.qp_status = s.qp_status;
       r.eval_status = s.eval_status;
+      r.kkt = s.kkt;
       if (s.status != SqpStatus::kSolved && s.status != SqpStatus::kIterationLimit) {
         r.status = s.status == SqpStatus::kEvaluationFailure ? ControlStatus::kModelFailure
                                                              : ControlStatus::kSolverFailure;
