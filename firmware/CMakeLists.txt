@@ -59,8 +59,12 @@ target_compile_definitions(sailopt_mpc_rti_fw PRIVATE SAILOPT_MPC_RTI)
 sailopt_firmware_image(firmware_selftest selftest.cpp)
 
 # The C API from C (c_example/main.c, compiled as C), same board and heap ban.
+# Its handles' storage is one static arena in .bss (the controller's 54 KB),
+# as the controller images' controller: their stack and RAM budget.
 sailopt_firmware_image(sailopt_c_example_fw c_example/main.c)
 target_link_libraries(sailopt_c_example_fw PRIVATE sailopt::sailopt_c)
+set_target_properties(sailopt_c_example_fw PROPERTIES SAILOPT_STACK_BYTES ${SAILOPT_MPC_FW_STACK_BYTES}
+                                                      SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_MPC_FW_RAM_BUDGET_BYTES})
 
 # Allocates, so it must fail to link; built only by the firmware_heap_ban test.
 sailopt_firmware_image(heap_canary heap_canary.cpp)
@@ -71,8 +75,14 @@ if(SAILOPT_BUILD_TESTS)
   add_test(NAME firmware_runs COMMAND sailopt_fw)
   add_test(NAME firmware_selftest COMMAND firmware_selftest)
   add_test(NAME firmware_c_example_runs COMMAND sailopt_c_example_fw)
-  set_tests_properties(firmware_runs firmware_selftest firmware_c_example_runs PROPERTIES
+  set_tests_properties(firmware_runs firmware_selftest PROPERTIES
     PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS"
+    FAIL_REGULAR_EXPRESSION "FAIL")
+  # ... and the C example's last control period of each mode, a safe control
+  # that is no fallback, then PASS.
+  set(period_ok "[^\r\n]*\"fallback\":0,\"safe\":1,")
+  set_tests_properties(firmware_c_example_runs PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"mode\":\"sqp\",\"step\":3,${period_ok}.*\"mode\":\"rti\",\"step\":3,${period_ok}.*DONE[\r\n]+PASS"
     FAIL_REGULAR_EXPRESSION "FAIL")
 
   # Instruction counts, like all the output, must be the same on every run.

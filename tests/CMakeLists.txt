@@ -144,6 +144,20 @@ target_link_libraries(test_capi PRIVATE sailopt::sailopt_c)
 add_test(NAME capi_c_test COMMAND test_capi)
 set_tests_properties(capi_c_test PROPERTIES PASS_REGULAR_EXPRESSION "all C API checks passed")
 
+# The README's controller example (C11, for _Alignas): it runs, warm
+# periods converge, no fallback; and it is the text the README shows.
+add_executable(capi_controller_example capi/controller_example.c)
+set_target_properties(capi_controller_example PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(capi_controller_example PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(capi_controller_example PRIVATE sailopt::sailopt_c)
+add_test(NAME capi_controller_example_runs COMMAND capi_controller_example)
+set_tests_properties(capi_controller_example_runs PROPERTIES
+  PASS_REGULAR_EXPRESSION "period 4: converged" FAIL_REGULAR_EXPRESSION "fallback")
+add_test(NAME readme_shows_the_controller_example
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+          -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/capi/controller_example.c
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
+
 # The storage each handle needs, as the README's table shows it.
 add_executable(capi_storage_sizes capi/storage_sizes.c)
 target_link_libraries(capi_storage_sizes PRIVATE sailopt::sailopt_c)
