@@ -218,7 +218,8 @@ typedef enum sailopt_control_status {
 /* The control to apply and how it was found (sailopt::ControlResult). */
 typedef struct sailopt_control {
   sailopt_control_status status;     /* of the last step or feedback */
-  sailopt_status sqp_status;         /* SAILOPT_OK .. SAILOPT_INVALID_INPUT: the SQP's outcome (SQP mode) */
+  sailopt_status sqp_status;         /* SAILOPT_OK .. SAILOPT_INVALID_INPUT: the SQP's outcome in SQP
+                                        mode; RTI: SAILOPT_QP_FAILURE if its QP failed, else SAILOPT_OK */
   sailopt_qp_status qp_status;       /* the failing QP's status */
   sailopt_model_status model_status; /* the cause of BAD_MEASUREMENT and MODEL_FAILURE */
   double control[SAILOPT_NU];        /* apply this: [omega (rad/s), alpha (rad)] */
