@@ -2,11 +2,8 @@
 # Every test: the host tests (model, derivatives, QP, SQP, Ipopt and NLopt
 # peers, CLI, controller, firmware against host), the firmware tests (QEMU
 # runs, heap ban, sizes), the CLI and peer-free host tests of a host build
-# without Ipopt, and the QP's regression tests (the fuzzing reproducers)
-# under ASan + UBSan (their own small executable, -O1). The QP fuzz target
-# (tests/fuzz/run.sh) is not run here: it has an open finding
-# (tests/fuzz/findings/), and a test command that fails on a known finding
-# would block every landing.
+# without Ipopt, and the reliability block (issue 17, marked below): the
+# QP's regression tests under ASan + UBSan and the QP and SQP fuzz targets.
 set -eu
 cd "$(dirname "$0")/.."
 .ci/build.sh
@@ -18,7 +15,16 @@ ctest --test-dir build/host --output-on-failure -j"$(nproc)"
 cmake -S . -B build/host-noipopt -DCMAKE_BUILD_TYPE=Release -DSAILOPT_WITH_IPOPT=OFF >/dev/null
 cmake --build build/host-noipopt --target sailopt_cli sailopt_host_tests -j"$(nproc)"
 ctest --test-dir build/host-noipopt --output-on-failure -R '^(cli\.|structure: |nlopt: )'
+# ---- begin: reliability (issue 17) -------------------------------------
+# The QP's regression tests (the fuzzing reproducers) under ASan + UBSan, their
+# own small executable (-O1); the QP and SQP libFuzzer targets (clang, ASan +
+# UBSan) for 60 s each, side by side, failing on any finding
+# (tests/fuzz/run.sh; the SQP target runs the model, the OCP layer and the
+# SQP under the sanitizers too).
 echo "== QP regression tests under ASan + UBSan"
 cmake -S . -B build/host -DSAILOPT_QP_SANITIZE=ON >/dev/null
 cmake --build build/host --target sailopt_qp_tests_sanitized -j"$(nproc)"
 ctest --test-dir build/host --output-on-failure -R '^qp_sanitized$'
+echo "== fuzz targets (QP, SQP), 60 s each"
+tests/fuzz/run.sh 60
+# ---- end: reliability (issue 17) ---------------------------------------

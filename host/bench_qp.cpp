@@ -1,12 +1,20 @@
-// Benchmark of the dense QP (lib/include/sailopt/qp.hpp) on random problems
-// of the sizes the SQP uses: median solve time and iterations, cold and
-// warm-started. No pass/fail.
+// Benchmark of the dense QP (lib/include/sailopt/core/qp.hpp) on random
+// problems of the sizes the SQP uses: median solve time and iterations, cold
+// and warm-started, for each kind of H the QP solves. No pass/fail; the last
+// column counts results that were not `optimal` (expected: 0).
 //
 // Problems are built from chosen KKT data (x*, an active set, multipliers),
-// H = Q diag(lambda) Q' with cond(H) = 1e4. "warm" solves a perturbed copy
-// (g, b, row bounds moved by ~1e-3, as between SQP iterations) from the
-// working set of the unperturbed optimum; "cold" solves the same perturbed
-// copy from scratch.
+// H = Q diag(lambda) Q' with
+//   definite      lambda from 1 down to 1e-4 (cond 1e4), a third of the
+//                 rows and bounds active: Goldfarb-Idnani alone;
+//   semidefinite  the same with the last n/2 eigenvalues 0: rank n/2, which
+//                 generically leaves the reduced Hessian on the active set's
+//                 null space definite, so x* is unique; proximal iterations;
+//   LP            H = 0, n - me rows and bounds active (a vertex) with
+//                 nonzero multipliers, so x* is the unique optimum.
+// "warm" solves a perturbed copy (g, b, row bounds moved by ~1e-3, as
+// between SQP iterations) from the working set of the unperturbed optimum;
+// "cold" solves the same perturbed copy from scratch.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,8 +32,28 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+enum class Curvature { kDefinite, kSemidefinite, kLinear };
+
+const char* name(Curvature c) {
+  switch (c) {
+    case Curvature::kDefinite: return "definite";
+    case Curvature::kSemidefinite: return "semidefinite";
+    case Curvature::kLinear: return "LP";
+  }
+  return "";
+}
+
+// Eigenvalues of H for each kind (see the header).
+Eigen::VectorXd eigenvalues(int n, Curvature c) {
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(n);
+  if (c == Curvature::kLinear) return lambda;
+  for (int i = 0; i < n; ++i) lambda[i] = std::pow(1e4, -double(i) / std::max(1, n - 1));
+  if (c == Curvature::kSemidefinite) lambda.tail(n / 2).setZero();
+  return lambda;
+}
+
 template <int kVars, int kEq, int kIneq>
-void make_problem(std::mt19937& rng, sailopt::QpProblem<kVars, kEq, kIneq>& qp) {
+void make_problem(std::mt19937& rng, Curvature curvature, sailopt::QpProblem<kVars, kEq, kIneq>& qp) {
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const int n = kVars;
@@ -38,9 +66,7 @@ void make_problem(std::mt19937& rng, sailopt::QpProblem<kVars, kEq, kIneq>& qp) 
       for (int k = 0; k < j; ++k) Q.col(j) -= Q.col(k).dot(Q.col(j)) * Q.col(k);
     Q.col(j).normalize();
   }
-  Eigen::VectorXd lambda(n);
-  for (int i = 0; i < n; ++i) lambda[i] = std::pow(1e4, -double(i) / std::max(1, n - 1));
-  const Eigen::MatrixXd H = Q * lambda.asDiagonal() * Q.transpose();
+  const Eigen::MatrixXd H = Q * eigenvalues(n, curvature).asDiagonal() * Q.transpose();
   qp.H = 0.5 * (H + H.transpose());
   Eigen::VectorXd x(n);
   for (int i = 0; i < n; ++i) x[i] = 2 * unit(rng) - 1;
@@ -51,11 +77,12 @@ void make_problem(std::mt19937& rng, sailopt::QpProblem<kVars, kEq, kIneq>& qp) 
     for (int j = 0; j < n; ++j) C(i, j) = normal(rng);
   Eigen::VectorXd ye(kEq), yi = Eigen::VectorXd::Zero(kIneq), yb = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < kEq; ++i) ye[i] = normal(rng);
-  // About a third of the rows and bounds active (at most n - kEq in all).
+  // About a third of the rows and bounds active (at most n - kEq in all), or
+  // a vertex for an LP.
   std::vector<int> order(static_cast<std::size_t>(kIneq + n));
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), rng);
-  const int n_active = std::min(n - kEq, (kIneq + n) / 3);
+  const int n_active = curvature == Curvature::kLinear ? n - kEq : std::min(n - kEq, (kIneq + n) / 3);
   std::vector<char> active(order.size(), 0);
   for (int k = 0; k < n_active; ++k) active[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = 1;
   const Eigen::VectorXd cx = C * x;
@@ -99,7 +126,7 @@ double median(std::vector<double> v) {
 }
 
 template <int kVars, int kEq, int kIneq>
-void bench(int problems, int repeats) {
+void bench(Curvature curvature, int problems, int repeats) {
   using Solver = sailopt::QpSolver<kVars, kEq, kIneq>;
   static Solver solver;
   static sailopt::QpProblem<kVars, kEq, kIneq> base, qp;
@@ -107,7 +134,7 @@ void bench(int problems, int repeats) {
   std::vector<double> t_cold, t_warm, it_cold, it_warm;
   int failures = 0;
   for (int p = 0; p < problems; ++p) {
-    make_problem(rng, base);
+    make_problem(rng, curvature, base);
     const auto& r0 = solver.solve(base);
     if (r0.status != sailopt::QpStatus::kOptimal) ++failures;
     const sailopt::QpWorkingSet<kVars, kIneq> ws = r0.working_set;
@@ -136,20 +163,22 @@ void bench(int problems, int repeats) {
     t_warm.push_back(median(tw));
   }
   auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); };
-  std::printf("| <%2d,%d,%2d> | %8.2f | %6.1f | %8.2f | %6.1f | %7zu | %d |\n", kVars, kEq, kIneq, median(t_cold),
-              mean(it_cold), median(t_warm), mean(it_warm), sizeof(Solver), failures);
+  std::printf("| <%2d,%d,%2d> | %-12s | %8.2f | %6.1f | %8.2f | %6.1f | %7zu | %d |\n", kVars, kEq, kIneq,
+              name(curvature), median(t_cold), mean(it_cold), median(t_warm), mean(it_warm), sizeof(Solver), failures);
 }
 
 }  // namespace
 
 int main() {
   const int problems = 50, repeats = 200;
-  std::printf("QP benchmark: %d random problems per size, median over %d repeats each, then over problems\n",
+  std::printf("QP benchmark: %d random problems per size and kind of H, median over %d repeats each, then over problems\n",
               problems, repeats);
-  std::printf("| size       | cold us  | iters  | warm us  | iters  | sizeof  | non-optimal |\n");
-  std::printf("|------------|----------|--------|----------|--------|---------|-------------|\n");
-  bench<8, 3, 0>(problems, repeats);
-  bench<20, 4, 7>(problems, repeats);
-  bench<26, 4, 10>(problems, repeats);
+  std::printf("| size       | H            | cold us  | iters  | warm us  | iters  | sizeof  | non-optimal |\n");
+  std::printf("|------------|--------------|----------|--------|----------|--------|---------|-------------|\n");
+  for (const Curvature c : {Curvature::kDefinite, Curvature::kSemidefinite, Curvature::kLinear}) {
+    bench<8, 3, 0>(c, problems, repeats);
+    bench<20, 4, 7>(c, problems, repeats);
+    bench<26, 4, 10>(c, problems, repeats);
+  }
   return 0;
 }

@@ -12,6 +12,7 @@ add_executable(sailopt_tests
   test_ocp.cpp
   test_sqp.cpp
   test_hs.cpp
+  test_params.cpp
 )
 target_compile_definitions(sailopt_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_include_directories(sailopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -35,7 +35,9 @@ bool independent_kkt(const QpProblem<N, ME, MI>& qp, const R& r) {
     stat = std::max(stat, std::fabs(s));
     scale = std::max(scale, a);
   }
-  bool ok = stat <= 1e-7 * scale;
+  // + the smallest normal double: products below the normal range underflow
+  // and lose their relative accuracy (the last reproducer below).
+  bool ok = stat <= 1e-7 * scale + std::numeric_limits<double>::min();
   auto side = [&](double v, double av, double lo, double up) {
     if (lo > -kInf) ok = ok && lo - v <= 1e-7 * (av + std::fabs(lo));
     if (up < kInf) ok = ok && v - up <= 1e-7 * (av + std::fabs(up));
@@ -607,6 +609,78 @@ TEST_CASE("qp regression: cold_false_infeasible_tiny_rows", "[qp]") {
     check_honest(qp, own);
     CHECK(own.status == QpStatus::kOptimal);  // the optimal working set is a good start
   }
+}
+
+// ---- The QP fuzz target's findings (tests/fuzz/fuzz_qp.cpp, <2,1,3>). In
+// each the QP was right and the fuzzer's oracle was wrong; the tests keep
+// the QP's answers, checked here from the mathematics of each problem.
+
+// Found as "infeasible, but a vertex of the feasible set exists": the
+// equality is x1 + x2 = 1 (-1812500 (x1 + x2) = -1812500) and the fixed row
+// 2 is x1 + x2 = -1812500 / 15335424 = -0.1182, so no point is feasible.
+// The oracle accepted a vertex at |x| ~ 1e6 because its tolerance, relative
+// to |row||x| ~ 3e13, admitted a violation of O(1); it is exact now (GMP).
+TEST_CASE("qp regression: fuzz, parallel equalities that contradict are infeasible", "[qp]") {
+  static QpProblem<2, 1, 3> qp;
+  static QpSolver<2, 1, 3> solver;
+  qp.H << 6570312500000, 6570312500000, 6570312500000, 6570312500000;  // rank 1, PSD
+  qp.g << -1812500, 0;
+  qp.A << -1812500, -1812500;
+  qp.b << -1812500;
+  qp.C << 15335424, 15335424, 3.3125, 7.25, 15335424, 15335424;
+  qp.cl << 15335424, -8, -1812500;
+  qp.cu << 15335424, 15335424, -1812500;
+  qp.xl << -1812500, 0;
+  qp.xu << 1625000, 1250000;
+  const auto& r = solver.solve(qp);
+  CHECK(r.status == QpStatus::kInfeasible);
+  CHECK(std::isnan(r.x[0]));
+}
+
+// Found as the same claim: row 1 has cl = cu = -inf (its upper side -inf
+// excludes every point); the exact oracle had read an infinite side as
+// "no bound" on both sides.
+TEST_CASE("qp regression: fuzz, a row whose upper side is -inf is infeasible", "[qp]") {
+  static QpProblem<2, 1, 3> qp;
+  static QpSolver<2, 1, 3> solver;
+  qp.H << 1128906250004, -2125000.0053750002, -2125000.0053750002, 4.00000722265625;
+  qp.g << -0.0044375000000000005, -0.0050625000000000002;
+  qp.A << -7.9375000000000008e-10, 0;
+  qp.b << 0;
+  qp.C << 0, 3.5625000000000004e-10, 5.7499999999999998e-10, 7.6875, 0, 0;
+  qp.cl << -kInf, -kInf, 0;
+  qp.cu << 6.866455078125e-05, -kInf, 0;
+  qp.xl << 0, 0;
+  qp.xu << 0, 0;
+  QpSettings set;
+  set.max_iterations = 1;
+  const auto& r = solver.solve(qp, set);
+  CHECK(r.status == QpStatus::kInfeasible);
+}
+
+// Found as "optimal at a point failing the independent KKT check": g = 0 and
+// H = diag(0, 2.9e-19), so every feasible point is optimal (objective ~0);
+// at the returned point H x underflows below the normal range, where the
+// oracle's purely relative test (residual <= 1e-7 * 0) could not pass.
+TEST_CASE("qp regression: fuzz, curvature that underflows is still optimal", "[qp]") {
+  static QpProblem<2, 1, 3> qp;
+  static QpSolver<2, 1, 3> solver;
+  qp.H << 0, 0, 0, 2.8890625000000004e-19;
+  qp.g << 0, 0;
+  qp.A << 0, 0;
+  qp.b << 0;
+  qp.C << 1.4374999999999999e-10, 0, -0.0080000000000000002, 2, -0.0062500000000000003, 0.0013749999999999999;
+  qp.cl << -3, -0.0, 2;
+  qp.cu << 12.125, 7, kInf;
+  qp.xl << -5062500, 0;
+  qp.xu << 6, 49.5;
+  QpWorkingSet<2, 3> ws;
+  ws.rows = {1, -1, -1};
+  ws.bounds = {-1, 0};
+  const auto& r = solver.solve(qp, {}, &ws);
+  REQUIRE(r.status == QpStatus::kOptimal);
+  CHECK(independent_kkt(qp, r));
+  CHECK(std::fabs(r.objective) <= 1e-12);  // 1/2 x'Hx with |x2| <= 49.5: at most 3.5e-16
 }
 
 }  // namespace

@@ -18,6 +18,9 @@ using sailopt::QpProblem;
 using sailopt::QpSettings;
 using sailopt::QpSolver;
 using sailopt::QpStatus;
+using sailopt::InputError;
+using sailopt::check_settings;
+using sailopt::to_string;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -401,7 +404,7 @@ TEST_CASE("qp: a 150-variable 200-row QP in static storage compiles and solves",
 }
 
 // ---- settings validation (issue 17)
-TEST_CASE("qp: invalid settings are refused", "[qp]") {
+TEST_CASE("qp: invalid settings are refused, exactly those check_settings names", "[qp]") {
   static QpProblem<2, 0, 0> qp;
   static QpSolver<2, 0, 0> s;
   clear(qp);
@@ -423,6 +426,29 @@ TEST_CASE("qp: invalid settings are refused", "[qp]") {
   CHECK(std::string(sailopt::to_string(QpStatus::kInvalidSettings)) == "invalid_settings");
   CHECK(std::string(sailopt::to_string(QpStatus::kUnbounded)) == "unbounded");
   CHECK(s.solve(qp).status == QpStatus::kOptimal);  // the defaults are valid
+  // Found by the SQP fuzz target: the SQP's check_settings(QpSettings) did
+  // not test certify_tol, semidefinite_tol, proximal_weight and ray_tol and
+  // allowed multiplier_tol = 0, so the SQP accepted settings its QP then
+  // refused (qp_failure, invalid_settings). The QP's test is that check now.
+  struct Case {
+    void (*set)(QpSettings&);
+    InputError field;
+  };
+  const Case cases[] = {
+      {[](QpSettings& q) { q.multiplier_tol = 0.0; }, InputError::kQpMultiplierTol},
+      {[](QpSettings& q) { q.refinement_sign_tol = 1.0; }, InputError::kQpRefinementSignTol},
+      {[](QpSettings& q) { q.certify_tol = std::numeric_limits<double>::quiet_NaN(); }, InputError::kQpCertifyTol},
+      {[](QpSettings& q) { q.semidefinite_tol = 0.0; }, InputError::kQpSemidefiniteTol},
+      {[](QpSettings& q) { q.proximal_weight = 1.0; }, InputError::kQpProximalWeight},
+      {[](QpSettings& q) { q.ray_tol = -1e-9; }, InputError::kQpRayTol},
+  };
+  for (const Case& c : cases) {
+    QpSettings q;
+    c.set(q);
+    INFO(to_string(c.field));
+    CHECK(check_settings(q) == c.field);
+    CHECK(s.solve(qp, q).status == QpStatus::kInvalidSettings);
+  }
 }
 
 TEST_CASE("qp: NaN in the unread upper triangle of H is ignored", "[qp]") {

@@ -1,71 +1,66 @@
 // libFuzzer target for the dense QP (qp.hpp). Build and run: tests/fuzz/run.sh.
 //
-// The input bytes become one QP of size <2,1,3> (checked for feasibility by
-// vertex enumeration) or <5,2,4>, a settings choice and a warm-start working
-// set. Asserted, on every input:
+// The input bytes become one QP of size <2,1,3> (with a finite box, so that
+// its feasibility is decided exactly) or <5,2,4>, a settings choice and a
+// warm-start working set. Asserted, on every input:
 //  - the solve returns (libFuzzer's -timeout catches a hang);
 //  - kOptimal only at a point that passes an independent scaled KKT check;
-//  - kInfeasible on <2,1,3> only if no vertex of the (boxed) feasible set
-//    exists, to a tolerance;
+//  - kInfeasible on <2,1,3> only if the problem is infeasible in exact
+//    rational arithmetic (no vertex of the boxed feasible set exists);
 //  - every non-optimal status returns NaN for x (the documented contract).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <limits>
 
+#include <gmpxx.h>
+
 #include "sailopt/core/qp.hpp"
+#include "bytes.hpp"
 
 namespace {
 
 using namespace sailopt;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-struct Bytes {
-  const std::uint8_t* p;
-  std::size_t n;
-  std::uint8_t byte() {
-    if (n == 0) return 0;
-    --n;
-    return *p++;
+using fuzz::Bytes;
+
+// A value from a small alphabet that reaches the edge cases (0, tiny, huge,
+// integers, +-inf for bounds) more often than raw doubles would.
+double value(Bytes& in, bool bound) {
+  const std::uint8_t k = in.byte(), m = in.byte();
+  const double small = (int(m) - 128) / 16.0;
+  switch (k % 8) {
+    case 0: return 0.0;
+    case 1: return small;
+    case 2: return small * 1e-10;
+    case 3: return small * 1e6;
+    case 4: return bound ? (m & 1 ? kInf : -kInf) : small * 1e-3;
+    case 5: return std::ldexp(small, int(m % 64) - 32);
+    default: return std::round(small);
   }
-  // A value from a small alphabet that reaches the edge cases (0, tiny,
-  // huge, integers, +-inf for bounds) more often than raw doubles would.
-  double value(bool bound) {
-    const std::uint8_t k = byte(), m = byte();
-    const double small = (int(m) - 128) / 16.0;
-    switch (k % 8) {
-      case 0: return 0.0;
-      case 1: return small;
-      case 2: return small * 1e-10;
-      case 3: return small * 1e6;
-      case 4: return bound ? (m & 1 ? kInf : -kInf) : small * 1e-3;
-      case 5: return std::ldexp(small, int(m % 64) - 32);
-      default: return std::round(small);
-    }
-  }
-};
+}
 
 template <int N, int ME, int MI>
 void decode(Bytes& in, QpProblem<N, ME, MI>& qp, bool box) {
   for (int j = 0; j < N; ++j)
-    for (int i = j; i < N; ++i) qp.H(i, j) = qp.H(j, i) = in.value(false);
+    for (int i = j; i < N; ++i) qp.H(i, j) = qp.H(j, i) = value(in, false);
   if (in.byte() % 2) qp.H = (qp.H * qp.H.transpose()).eval();  // often PSD (or definite)
-  for (int j = 0; j < N; ++j) qp.g[j] = in.value(false);
+  for (int j = 0; j < N; ++j) qp.g[j] = value(in, false);
   for (int i = 0; i < ME; ++i) {
-    for (int j = 0; j < N; ++j) qp.A(i, j) = in.value(false);
-    qp.b[i] = in.value(false);
+    for (int j = 0; j < N; ++j) qp.A(i, j) = value(in, false);
+    qp.b[i] = value(in, false);
   }
   for (int i = 0; i < MI; ++i) {
-    for (int j = 0; j < N; ++j) qp.C(i, j) = in.value(false);
-    const double a = in.value(true), b = in.value(true);
+    for (int j = 0; j < N; ++j) qp.C(i, j) = value(in, false);
+    const double a = value(in, true), b = value(in, true);
     qp.cl[i] = std::fmin(a, b);
     qp.cu[i] = in.byte() % 4 == 0 ? qp.cl[i] : std::fmax(a, b);
   }
   for (int j = 0; j < N; ++j) {
-    double a = in.value(true), b = in.value(true);
+    double a = value(in, true), b = value(in, true);
     if (box) {  // finite box: the feasible set is a polytope, checked by its vertices
       a = std::isfinite(a) ? a : -100.0;
       b = std::isfinite(b) ? b : 100.0;
@@ -93,7 +88,9 @@ bool kkt_ok(const QpProblem<N, ME, MI>& qp, const R& r) {
     res = std::fmax(res, std::fabs(double(s)));
     scale = std::fmax(scale, a);
   }
-  if (!(res <= tol * scale)) {
+  // Products below the normal range lose their relative accuracy (the terms
+  // themselves underflow): the smallest normal double is the floor.
+  if (!(res <= tol * scale + std::numeric_limits<double>::min())) {
     std::fprintf(stderr, "stationarity %g vs terms %g\n", res, scale);
     return false;
   }
@@ -117,39 +114,57 @@ bool kkt_ok(const QpProblem<N, ME, MI>& qp, const R& r) {
   return true;
 }
 
-// Feasibility of <2,1,3> with a finite box by vertex enumeration: a nonempty
-// polytope has a vertex, the intersection of two of its boundary lines.
+// Exact feasibility of <2,1,3> with a finite box, in rational arithmetic
+// (GMP): every double is a rational, so the answer has no tolerance. A
+// nonempty polytope has a vertex, the intersection of two of its boundary
+// lines; the problem is feasible iff one such intersection satisfies every
+// constraint exactly. (A floating-point check with a relative tolerance is
+// not an oracle: with cancelling terms it accepts points that miss a
+// constraint by O(1): test "qp regression: fuzz, parallel equalities ...".)
+// A side at infinity bounds nothing; lo = +inf or up = -inf excludes everything.
+struct ExactRow {
+  mpq_class a0, a1, lo, up;
+  bool has_lo, has_up, empty;
+};
+
+bool satisfies(const ExactRow& r, const mpq_class& x, const mpq_class& y) {
+  const mpq_class v = r.a0 * x + r.a1 * y;
+  return !r.empty && (!r.has_lo || v >= r.lo) && (!r.has_up || v <= r.up);
+}
+
+void exact_rows(const QpProblem<2, 1, 3>& qp, ExactRow (&rows)[6]) {
+  auto set = [](ExactRow& r, double a0, double a1, double lo, double up) {
+    r = {mpq_class(a0), mpq_class(a1), mpq_class(std::isfinite(lo) ? lo : 0.0), mpq_class(std::isfinite(up) ? up : 0.0),
+         std::isfinite(lo), std::isfinite(up), lo == kInf || up == -kInf};
+  };
+  set(rows[0], qp.A(0, 0), qp.A(0, 1), qp.b[0], qp.b[0]);
+  for (int i = 0; i < 3; ++i) set(rows[1 + i], qp.C(i, 0), qp.C(i, 1), qp.cl[i], qp.cu[i]);
+  set(rows[4], 1.0, 0.0, qp.xl[0], qp.xu[0]);
+  set(rows[5], 0.0, 1.0, qp.xl[1], qp.xu[1]);
+}
+
 bool feasible_2d(const QpProblem<2, 1, 3>& qp) {
-  double a[11][2], c[11];  // 1 equality, 3 two-sided rows, 2 two-sided bounds
-  int m = 0;
-  auto line = [&](double u, double v, double w) {
-    if (std::isfinite(w) && (u != 0 || v != 0)) a[m][0] = u, a[m][1] = v, c[m++] = w;
+  ExactRow rows[6];
+  exact_rows(qp, rows);
+  struct Line {
+    const mpq_class *a0, *a1, *c;
   };
-  line(qp.A(0, 0), qp.A(0, 1), qp.b[0]);
-  for (int i = 0; i < 3; ++i) {
-    line(qp.C(i, 0), qp.C(i, 1), qp.cl[i]);
-    line(qp.C(i, 0), qp.C(i, 1), qp.cu[i]);
+  Line lines[12];
+  int k = 0;
+  for (int i = 0; i < 6; ++i) {
+    if (rows[i].a0 == 0 && rows[i].a1 == 0) continue;
+    if (rows[i].has_lo) lines[k++] = {&rows[i].a0, &rows[i].a1, &rows[i].lo};
+    if (rows[i].has_up) lines[k++] = {&rows[i].a0, &rows[i].a1, &rows[i].up};
   }
-  for (int j = 0; j < 2; ++j) {
-    line(j == 0, j == 1, qp.xl[j]);
-    line(j == 0, j == 1, qp.xu[j]);
-  }
-  auto ok = [&](double x, double y) {  // relative 1e-6, 1e3 x looser than the certificate
-    const double t = 1e-6;
-    auto in = [&](double v, double s, double lo, double up) {
-      return (lo == -kInf || v >= lo - t * (s + std::fabs(lo))) && (up == kInf || v <= up + t * (s + std::fabs(up)));
-    };
-    bool f = in(qp.A(0, 0) * x + qp.A(0, 1) * y, std::fabs(qp.A(0, 0) * x) + std::fabs(qp.A(0, 1) * y), qp.b[0], qp.b[0]);
-    for (int i = 0; i < 3; ++i)
-      f = f && in(qp.C(i, 0) * x + qp.C(i, 1) * y, std::fabs(qp.C(i, 0) * x) + std::fabs(qp.C(i, 1) * y), qp.cl[i], qp.cu[i]);
-    return f && in(x, std::fabs(x), qp.xl[0], qp.xu[0]) && in(y, std::fabs(y), qp.xl[1], qp.xu[1]);
-  };
-  for (int i = 0; i < m; ++i)
-    for (int j = i + 1; j < m; ++j) {
-      const double det = a[i][0] * a[j][1] - a[i][1] * a[j][0];
+  for (int i = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j) {
+      const Line &p = lines[i], &q = lines[j];
+      const mpq_class det = *p.a0 * *q.a1 - *p.a1 * *q.a0;
       if (det == 0) continue;
-      const double x = (c[i] * a[j][1] - a[i][1] * c[j]) / det, y = (a[i][0] * c[j] - c[i] * a[j][0]) / det;
-      if (ok(x, y)) return true;
+      const mpq_class x = (*p.c * *q.a1 - *p.a1 * *q.c) / det, y = (*p.a0 * *q.c - *p.c * *q.a0) / det;
+      bool all = true;
+      for (int r = 0; r < 6 && all; ++r) all = satisfies(rows[r], x, y);
+      if (all) return true;
     }
   return false;
 }

@@ -71,17 +71,6 @@ struct QpSettings {
   bool definite_only = false;
 };
 
-// Valid QP settings: every tolerance in (0, 1) (NaN fails), at most 100
-// refinement steps; max_iterations <= 0 selects the automatic limit.
-constexpr bool qp_settings_valid(const QpSettings& s) {
-  const double tols[] = {s.feasibility_tol, s.multiplier_tol, s.dependency_tol, s.hessian_pivot_tol,
-                         s.refinement_sign_tol, s.certify_tol, s.semidefinite_tol, s.proximal_weight,
-                         s.ray_tol};
-  for (double t : tols)
-    if (!(t > 0.0 && t < 1.0)) return false;
-  return s.refinement_steps >= 0 && s.refinement_steps <= 100;
-}
-
 }  // namespace sailopt
 
 namespace sailopt {
@@ -128,7 +117,7 @@ enum class InputError : unsigned char {
   kBacktrack, kMinStep, kMaxStepTrials, kRegularisationStart, kRegularisationGrowth,
   kRegularisationMax, kMaxConvexifyAttempts, kElasticWeight, kInfeasibleXi,
   kQpFeasibilityTol, kQpMultiplierTol, kQpDependencyTol, kQpHessianPivotTol, kQpRefinementSteps,
-  kQpRefinementSignTol,
+  kQpRefinementSignTol, kQpCertifyTol, kQpSemidefiniteTol, kQpProximalWeight, kQpRayTol,
   kProblemData,    // the problem's own check() refused its data (its status says why)
   kInitialGuess,   // x0 or the warm-start multipliers not finite
   kBounds,         // a lower bound above its upper bound, or NaN
@@ -158,6 +147,10 @@ constexpr const char* to_string(InputError e) {
     case InputError::kQpHessianPivotTol: return "qp.hessian_pivot_tol";
     case InputError::kQpRefinementSteps: return "qp.refinement_steps";
     case InputError::kQpRefinementSignTol: return "qp.refinement_sign_tol";
+    case InputError::kQpCertifyTol: return "qp.certify_tol";
+    case InputError::kQpSemidefiniteTol: return "qp.semidefinite_tol";
+    case InputError::kQpProximalWeight: return "qp.proximal_weight";
+    case InputError::kQpRayTol: return "qp.ray_tol";
     case InputError::kProblemData: return "problem_data";
     case InputError::kInitialGuess: return "initial_guess";
     case InputError::kBounds: return "bounds";
@@ -172,18 +165,26 @@ constexpr bool in_closed(double v, double lo, double hi) { return v >= lo && v <
 constexpr double kHuge = 1.7976931348623157e308;  // largest finite double
 }  // namespace detail
 
-// The first setting out of its documented range, or kNone. QpSettings'
-// max_iterations takes every value (<= 0: automatic).
+// The first QP setting out of its range, or kNone: every tolerance in
+// (0, 1) (NaN fails), at most 100 refinement steps; max_iterations takes
+// every value (<= 0: automatic).
 constexpr InputError check_settings(const QpSettings& q) {
-  using detail::in_closed, detail::in_open;
+  using detail::in_open;
   if (!in_open(q.feasibility_tol, 0.0, 1.0)) return InputError::kQpFeasibilityTol;
-  if (!in_closed(q.multiplier_tol, 0.0, 1.0)) return InputError::kQpMultiplierTol;
+  if (!in_open(q.multiplier_tol, 0.0, 1.0)) return InputError::kQpMultiplierTol;
   if (!in_open(q.dependency_tol, 0.0, 1.0)) return InputError::kQpDependencyTol;
   if (!in_open(q.hessian_pivot_tol, 0.0, 1.0)) return InputError::kQpHessianPivotTol;
   if (!(q.refinement_steps >= 0 && q.refinement_steps <= 100)) return InputError::kQpRefinementSteps;
-  if (!in_closed(q.refinement_sign_tol, 0.0, 1.0)) return InputError::kQpRefinementSignTol;
+  if (!in_open(q.refinement_sign_tol, 0.0, 1.0)) return InputError::kQpRefinementSignTol;
+  if (!in_open(q.certify_tol, 0.0, 1.0)) return InputError::kQpCertifyTol;
+  if (!in_open(q.semidefinite_tol, 0.0, 1.0)) return InputError::kQpSemidefiniteTol;
+  if (!in_open(q.proximal_weight, 0.0, 1.0)) return InputError::kQpProximalWeight;
+  if (!in_open(q.ray_tol, 0.0, 1.0)) return InputError::kQpRayTol;
   return InputError::kNone;
 }
+// QpSolver::solve's test (else kInvalidSettings): the same one, so that the
+// QP never refuses settings the SQP accepted.
+constexpr bool qp_settings_valid(const QpSettings& s) { return check_settings(s) == InputError::kNone; }
 
 constexpr InputError check_settings(const SqpSettings& s) {
   using detail::in_closed, detail::in_open, detail::kHuge;

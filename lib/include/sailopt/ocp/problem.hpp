@@ -87,6 +87,9 @@ concept StepFor = (P::kIntegrator == Integrator::kRk4 && ContinuousFor<P, T>) ||
 //   void path_constraints(i, x, u, p, g)  (g has kNg entries; may be empty);
 //   void defaults(OcpData<P>&): dt, bounds, parameters, x0, coupling rhs;
 //   void initial_guess(x0, controls): the guess the NLP simulates forward.
+// Optional: S check() const, the problem's own constants (a model's
+//   parameters); a value-initialised S means valid, any other value names
+//   what is not, and ShootingNlp::check() then returns kBadModel.
 template <class P>
 concept OcpProblem =
     requires {
@@ -137,6 +140,7 @@ enum class OcpDataStatus : unsigned char {
   kBadBound,          // NaN bound, lower > upper, or lower = +inf / upper = -inf
   kUnmaskedBound,     // a finite bound at nodes 1..N on a state outside kBoundedStates
   kBadCoupling,       // coupling right-hand side not finite
+  kBadModel,          // the problem's own check() refused its constants (problem().check() says which)
 };
 
 constexpr const char* to_string(OcpDataStatus s) {
@@ -147,6 +151,7 @@ constexpr const char* to_string(OcpDataStatus s) {
     case OcpDataStatus::kBadBound: return "bad_bound";
     case OcpDataStatus::kUnmaskedBound: return "unmasked_bound";
     case OcpDataStatus::kBadCoupling: return "bad_coupling";
+    case OcpDataStatus::kBadModel: return "bad_model";
   }
   return "unknown";
 }

@@ -219,6 +219,9 @@ class ShootingNlp {
 
 template <OcpProblem P>
 OcpDataStatus ShootingNlp<P>::check() const {
+  if constexpr (requires { problem_.check(); }) {
+    if (problem_.check() != decltype(problem_.check()){}) return OcpDataStatus::kBadModel;
+  }
   const Data& d = data_;
   if (!(std::isfinite(d.dt) && d.dt > 0.0)) return OcpDataStatus::kBadStep;
   for (double p : d.parameters)

@@ -106,6 +106,9 @@ struct ChannelBeat {
   ChannelBeatSettings task{};
   ModelParams params = kPaperParams;
 
+  // The model's constants (ShootingNlp::check() calls it first).
+  ParamsStatus check() const { return check_params(params); }
+
   // One interval: RK4 (one step, as the paper's NLP) of the paper's model in
   // the wind p, and the sail angle remembered.
   template <class T>

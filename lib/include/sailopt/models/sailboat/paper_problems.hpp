@@ -69,6 +69,9 @@ struct PaperProblem {
                const ModelParams& p = kPaperParams)
       : dt(step), params(p) {}
 
+  // The model's constants (ShootingNlp::check() calls it first).
+  ParamsStatus check() const { return check_params(params); }
+
   template <class T>
   Status dynamics(const State<T>& x, const Control<T>& u, const Values<double, kNp>& wind,
                   State<T>& xdot) const {

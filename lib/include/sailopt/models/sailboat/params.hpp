@@ -1,6 +1,7 @@
 // Model parameters of paper section II-D, eqs. (21)-(28), SI units.
 #pragma once
 
+#include <cmath>
 #include <numbers>
 
 namespace sailopt {
@@ -26,5 +27,55 @@ struct ModelParams {
 };
 
 inline constexpr ModelParams kPaperParams{};
+
+// The first ModelParams field out of its range (check_params), or kOk.
+enum class ParamsStatus : unsigned char {
+  kOk,
+  kRhoAir, kRhoWater, kMass, kSailArea, kLateralArea,  // finite and > 0
+  kWind,                                               // both components finite
+  kLiftThreshold,                                      // finite and > 0
+  kAngleLimit, kTurnRateLimit,                         // >= 0, +inf allowed (no bound)
+  kMinBoatSpeed, kMinApparentWind,                     // finite and > 0
+};
+
+constexpr const char* to_string(ParamsStatus s) {
+  switch (s) {
+    case ParamsStatus::kOk: return "ok";
+    case ParamsStatus::kRhoAir: return "rho_air";
+    case ParamsStatus::kRhoWater: return "rho_water";
+    case ParamsStatus::kMass: return "mass";
+    case ParamsStatus::kSailArea: return "sail_area";
+    case ParamsStatus::kLateralArea: return "lateral_area";
+    case ParamsStatus::kWind: return "wind";
+    case ParamsStatus::kLiftThreshold: return "lift_threshold";
+    case ParamsStatus::kAngleLimit: return "angle_limit";
+    case ParamsStatus::kTurnRateLimit: return "turn_rate_limit";
+    case ParamsStatus::kMinBoatSpeed: return "min_boat_speed";
+    case ParamsStatus::kMinApparentWind: return "min_apparent_wind";
+  }
+  return "unknown";
+}
+
+// Why these ranges: the densities, the mass and the areas scale the forces
+// (7)-(10), (16), (17), and 1/mass is taken, so only positive finite values
+// are a boat (a negative mass "solves" to a meaningless optimum); phi_t is the
+// stall angle of (14); the limits are the bounds (33), (47), where +inf means
+// none and a negative one would cross them; the two speeds keep (11), (12),
+// (18), (19) away from their singularity, which 0 or NaN would not.
+inline ParamsStatus check_params(const ModelParams& p) {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(p.rho_air)) return ParamsStatus::kRhoAir;
+  if (!positive(p.rho_water)) return ParamsStatus::kRhoWater;
+  if (!positive(p.mass)) return ParamsStatus::kMass;
+  if (!positive(p.sail_area)) return ParamsStatus::kSailArea;
+  if (!positive(p.lateral_area)) return ParamsStatus::kLateralArea;
+  if (!std::isfinite(p.wind_x) || !std::isfinite(p.wind_y)) return ParamsStatus::kWind;
+  if (!positive(p.lift_threshold)) return ParamsStatus::kLiftThreshold;
+  if (!(p.angle_limit >= 0.0)) return ParamsStatus::kAngleLimit;
+  if (!(p.turn_rate_limit >= 0.0)) return ParamsStatus::kTurnRateLimit;
+  if (!positive(p.min_boat_speed)) return ParamsStatus::kMinBoatSpeed;
+  if (!positive(p.min_apparent_wind)) return ParamsStatus::kMinApparentWind;
+  return ParamsStatus::kOk;
+}
 
 }  // namespace sailopt
