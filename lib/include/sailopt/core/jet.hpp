@@ -16,7 +16,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
-#include <type_traits>
+#include <concepts>
 
 namespace sailopt {
 
@@ -30,7 +30,10 @@ struct Jet {
   Gradient g;
   [[no_unique_address]] std::array<double, kPacked> hp;  // packed upper triangle of the Hessian
 
-  Jet() : Jet(0.0) {}
+  // Like a double, a default-initialised jet is left unset (`Jet j;`: for
+  // storage that is written before it is read) and a value-initialised one
+  // is zero (`Jet{}`, `Jet j{}`, `std::array<Jet, n> a{}`).
+  Jet() = default;
   Jet(double value) : v(value), g(Gradient::Zero()), hp{} {}  // NOLINT: constants promote implicitly
   // For the operations below, which write every derivative entry: leaves
   // them unset rather than zeroing them first.
@@ -58,15 +61,19 @@ struct Jet {
 template <int kDim, bool kSo>
 Jet<kDim, kSo> chain(const Jet<kDim, kSo>& a, double f, double d1, double d2) {
   double ag[kDim];
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) ag[i] = a.g[i];
   Jet<kDim, kSo> r(f, typename Jet<kDim, kSo>::Unset{});
   if constexpr (kSo) {
     int k = 0;
+    #pragma GCC unroll 32
     for (int i = 0; i < kDim; ++i) {
       const double d2gi = d2 * ag[i];
+      #pragma GCC unroll 32
       for (int j = i; j < kDim; ++j, ++k) r.hp[k] = d1 * a.hp[k] + d2gi * ag[j];
     }
   }
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) r.g[i] = d1 * ag[i];
   return r;
 }
@@ -74,43 +81,71 @@ Jet<kDim, kSo> chain(const Jet<kDim, kSo>& a, double f, double d1, double d2) {
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator+(const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
   Jet<kDim, kSo> r(a.v + b.v, typename Jet<kDim, kSo>::Unset{});
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) r.g[i] = a.g[i] + b.g[i];
+  #pragma GCC unroll 32
   for (int k = 0; k < r.kPacked; ++k) r.hp[k] = a.hp[k] + b.hp[k];
   return r;
 }
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator-(const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
   Jet<kDim, kSo> r(a.v - b.v, typename Jet<kDim, kSo>::Unset{});
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) r.g[i] = a.g[i] - b.g[i];
+  #pragma GCC unroll 32
   for (int k = 0; k < r.kPacked; ++k) r.hp[k] = a.hp[k] - b.hp[k];
   return r;
 }
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator-(const Jet<kDim, kSo>& a) {
   Jet<kDim, kSo> r(-a.v, typename Jet<kDim, kSo>::Unset{});
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) r.g[i] = -a.g[i];
+  #pragma GCC unroll 32
   for (int k = 0; k < r.kPacked; ++k) r.hp[k] = -a.hp[k];
   return r;
 }
 // Product rule: grad = a grad b + b grad a, Hess = a Hess b + b Hess a + ga gb' + gb ga'.
-// The inputs are read into locals first: the result may not alias them, but
-// the compiler cannot know, and would reload them after every store.
-template <int kDim, bool kSo>
-Jet<kDim, kSo> operator*(const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
+// Each entry of the product is formed once and stored into y (kMode 0), or
+// added to (+1) or subtracted from (-1) y's: y += a * b without the temporary
+// jet and its second pass, to the same last bit. The inputs are read into
+// locals first: y may not alias them, but the compiler cannot know, and would
+// reload them after every store.
+template <int kMode, int kDim, bool kSo>
+void product_into(Jet<kDim, kSo>& y, const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
+  static_assert(kMode == 0 || kMode == 1 || kMode == -1, "product_into stores, adds or subtracts");
   const double av = a.v, bv = b.v;
   double ag[kDim], bg[kDim];
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) {
     ag[i] = a.g[i];
     bg[i] = b.g[i];
   }
-  Jet<kDim, kSo> r(av * bv, typename Jet<kDim, kSo>::Unset{});
+  const auto put = [](double& to, double term) {
+    if constexpr (kMode == 0) {
+      to = term;
+    } else if constexpr (kMode > 0) {
+      to += term;
+    } else {
+      to -= term;
+    }
+  };
+  put(y.v, av * bv);
   if constexpr (kSo) {
     int k = 0;
+    #pragma GCC unroll 32
     for (int i = 0; i < kDim; ++i) {
-      for (int j = i; j < kDim; ++j, ++k) r.hp[k] = av * b.hp[k] + bv * a.hp[k] + (ag[i] * bg[j] + ag[j] * bg[i]);
+      #pragma GCC unroll 32
+      for (int j = i; j < kDim; ++j, ++k) put(y.hp[k], av * b.hp[k] + bv * a.hp[k] + (ag[i] * bg[j] + ag[j] * bg[i]));
     }
   }
-  for (int i = 0; i < kDim; ++i) r.g[i] = av * bg[i] + bv * ag[i];
+  #pragma GCC unroll 32
+  for (int i = 0; i < kDim; ++i) put(y.g[i], av * bg[i] + bv * ag[i]);
+}
+template <int kDim, bool kSo>
+Jet<kDim, kSo> operator*(const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
+  Jet<kDim, kSo> r(0.0, typename Jet<kDim, kSo>::Unset{});
+  product_into<0>(r, a, b);
   return r;
 }
 // a^2, cheaper than a * a: grad = 2 a grad a, Hess = 2 a Hess a + 2 ga ga'.
@@ -118,18 +153,31 @@ template <int kDim, bool kSo>
 Jet<kDim, kSo> square(const Jet<kDim, kSo>& a) {
   const double av = a.v, twice = 2.0 * av;
   double ag[kDim];
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) ag[i] = a.g[i];
   Jet<kDim, kSo> r(av * av, typename Jet<kDim, kSo>::Unset{});
   if constexpr (kSo) {
     int k = 0;
+    #pragma GCC unroll 32
     for (int i = 0; i < kDim; ++i) {
       const double gi = 2.0 * ag[i];
+      #pragma GCC unroll 32
       for (int j = i; j < kDim; ++j, ++k) r.hp[k] = twice * a.hp[k] + gi * ag[j];
     }
   }
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) r.g[i] = twice * ag[i];
   return r;
 }
+template <int kDim, bool kSo>
+void add_product(Jet<kDim, kSo>& y, const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
+  product_into<1>(y, a, b);
+}
+template <int kDim, bool kSo>
+void subtract_product(Jet<kDim, kSo>& y, const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
+  product_into<-1>(y, a, b);
+}
+
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator/(const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
   const double inv = 1.0 / b.v;
@@ -140,14 +188,18 @@ Jet<kDim, kSo> operator/(const Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
 template <int kDim, bool kSo>
 Jet<kDim, kSo>& operator+=(Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
   a.v += b.v;
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) a.g[i] += b.g[i];
+  #pragma GCC unroll 32
   for (int k = 0; k < a.kPacked; ++k) a.hp[k] += b.hp[k];
   return a;
 }
 template <int kDim, bool kSo>
 Jet<kDim, kSo>& operator-=(Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
   a.v -= b.v;
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) a.g[i] -= b.g[i];
+  #pragma GCC unroll 32
   for (int k = 0; k < a.kPacked; ++k) a.hp[k] -= b.hp[k];
   return a;
 }
@@ -155,13 +207,26 @@ Jet<kDim, kSo>& operator-=(Jet<kDim, kSo>& a, const Jet<kDim, kSo>& b) {
 template <int kDim, bool kSo>
 void add_scaled(Jet<kDim, kSo>& y, double s, const Jet<kDim, kSo>& x) {
   y.v += s * x.v;
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) y.g[i] += s * x.g[i];
+  #pragma GCC unroll 32
   for (int k = 0; k < y.kPacked; ++k) y.hp[k] += s * x.hp[k];
+}
+// y = a + s x, y not aliasing a or x: the same as y = a; add_scaled(y, s, x), in one pass.
+template <int kDim, bool kSo>
+void assign_scaled_sum(Jet<kDim, kSo>& y, const Jet<kDim, kSo>& a, double s, const Jet<kDim, kSo>& x) {
+  y.v = a.v + s * x.v;
+#pragma GCC unroll 32
+  for (int i = 0; i < kDim; ++i) y.g[i] = a.g[i] + s * x.g[i];
+#pragma GCC unroll 32
+  for (int k = 0; k < y.kPacked; ++k) y.hp[k] = a.hp[k] + s * x.hp[k];
 }
 template <int kDim, bool kSo>
 Jet<kDim, kSo>& operator*=(Jet<kDim, kSo>& a, double s) {
   a.v *= s;
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) a.g[i] *= s;
+  #pragma GCC unroll 32
   for (int k = 0; k < a.kPacked; ++k) a.hp[k] *= s;
   return a;
 }
@@ -170,7 +235,9 @@ Jet<kDim, kSo>& operator*=(Jet<kDim, kSo>& a, double s) {
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator*(double s, const Jet<kDim, kSo>& a) {
   Jet<kDim, kSo> r(s * a.v, typename Jet<kDim, kSo>::Unset{});
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) r.g[i] = s * a.g[i];
+  #pragma GCC unroll 32
   for (int k = 0; k < r.kPacked; ++k) r.hp[k] = s * a.hp[k];
   return r;
 }
@@ -189,7 +256,9 @@ Jet<kDim, kSo> operator-(const Jet<kDim, kSo>& a, double s) { return a + (-s); }
 template <int kDim, bool kSo>
 Jet<kDim, kSo> operator-(double s, const Jet<kDim, kSo>& a) {
   Jet<kDim, kSo> r(s - a.v, typename Jet<kDim, kSo>::Unset{});
+  #pragma GCC unroll 32
   for (int i = 0; i < kDim; ++i) r.g[i] = -a.g[i];
+  #pragma GCC unroll 32
   for (int k = 0; k < r.kPacked; ++k) r.hp[k] = -a.hp[k];
   return r;
 }
@@ -226,11 +295,10 @@ inline constexpr bool kIsJet<Jet<kDim, kSo>> = true;
 // The same for plain scalars, so that model code can call them for any T.
 inline double square(double x) { return x * x; }
 inline float square(float x) { return x * x; }
-template <typename T>
-  requires std::is_floating_point_v<T>
-void add_scaled(T& y, double s, T x) {
-  y += s * x;
-}
+template <std::floating_point T> void add_scaled(T& y, double s, T x) { y += s * x; }
+template <std::floating_point T> void assign_scaled_sum(T& y, T a, double s, T x) { y = a + s * x; }
+template <std::floating_point T> void add_product(T& y, T a, T b) { y += a * b; }
+template <std::floating_point T> void subtract_product(T& y, T a, T b) { y -= a * b; }
 
 // The value of a plain scalar or of a jet, for tests on the value alone.
 inline double value_of(double x) { return x; }

@@ -143,17 +143,31 @@ void seed(const double* v, const std::array<int, kDim>& which, std::array<J, kIn
   for (std::size_t k = 0; k < kIn; ++k) out[k] = J(v[k]);
   for (std::size_t a = 0; a < kDim; ++a) out[which[a]] = J::variable(v[which[a]], static_cast<int>(a));
 }
-template <class J, int kNx, int kNu>
-void split(const Values<J, kNx + kNu>& v, Values<J, kNx>& x, Values<J, kNu>& u) {
-  for (int k = 0; k < kNx; ++k) x[k] = v[k];
-  for (int k = 0; k < kNu; ++k) u[k] = v[kNx + k];
+// The same for a stage's inputs v = (x, u), written straight into x and u.
+template <class J, std::size_t kDim, std::size_t kNx, std::size_t kNu>
+void seed(const double* v, const std::array<int, kDim>& which, std::array<J, kNx>& x, std::array<J, kNu>& u) {
+  const auto input = [&x, &u](std::size_t k) -> J& { return k < kNx ? x[k] : u[k - kNx]; };
+  for (std::size_t k = 0; k < kNx + kNu; ++k) input(k) = J(v[k]);
+  for (std::size_t a = 0; a < kDim; ++a) {
+    const auto k = static_cast<std::size_t>(which[a]);
+    input(k) = J::variable(v[k], static_cast<int>(a));
+  }
 }
-// m += w * the jet's Hessian, both triangles.
-template <class J, class Matrix>
-void add_hessian(const J& jet, double w, Matrix& m) {
-  if (w == 0.0) return;
+// m = cost_weight l'' + sum_k w_k F_k'' + sum_j mu_j g_j'', summed in that
+// order over the jets' packed upper triangles, then written to both triangles.
+template <class J, class Values, class W, class Mu, class Matrix>
+void weighted_hessian(const Values& s, double cost_weight, const W& w, const Mu& mu, Matrix& m) {
+  std::array<double, J::kPacked> sum{};
+  const auto add = [&sum](const J& jet, double weight) {
+    if (weight == 0.0) return;
+    for (int k = 0; k < J::kPacked; ++k) sum[k] += weight * jet.hp[k];
+  };
+  add(s.cost, cost_weight);
+  for (int k = 0; k < w.size(); ++k) add(s.next[k], w[k]);
+  for (int j = 0; j < mu.size(); ++j) add(s.g[j], mu[j]);
+  int k = 0;
   for (int a = 0; a < m.rows(); ++a)
-    for (int b = 0; b < m.cols(); ++b) m(a, b) += w * jet.h(a, b);
+    for (int b = a; b < m.cols(); ++b, ++k) m(a, b) = m(b, a) = sum[k];
 }
 template <class J, std::size_t kDim, class Row>
 void put_gradient(const J& jet, const std::array<int, kDim>& which, Row&& row) {
@@ -169,11 +183,9 @@ template <class J, std::size_t kDim, OcpProblem P>
                                           const std::array<int, kDim>& which,
                                           const Values<double, P::kNp>& par, double dt,
                                           StageValues<P, J>& s, StageDerivatives<P>& out) {
-  Values<J, StageLayout<P>::kIn> in;
-  seed(v, which, in);
   Values<J, P::kNx> x;
   Values<J, P::kNu> u;
-  split<J, P::kNx, P::kNu>(in, x, u);
+  seed(v, which, x, u);
   if (const auto st = evaluate_stage(problem, i, x, u, par, dt, s); st != P::Status::kOk) return st;
   out.cost = s.cost.v;
   put_gradient(s.cost, which, out.cost_gradient);
@@ -203,19 +215,15 @@ template <bool kHessian, OcpProblem P>
                                                    StageDerivatives<P>& out) {
   using L = StageLayout<P>;
   using Status = typename P::Status;
-  out.hessian.setZero();
-  out.jacobian.setZero();
-  out.cost_gradient.setZero();
-  out.g_jacobian.setZero();
+  // The two passes write every derivative column (seeded and linear inputs
+  // together are all of them), so only the Hessian starts from zero.
+  if constexpr (!kHessian || L::kSeeds == 0) out.hessian.setZero();
   if constexpr (L::kSeeds > 0) {
-    StageValues<P, Jet<L::kSeeds, kHessian>> s;
+    using J = Jet<L::kSeeds, kHessian>;
+    StageValues<P, J> s;
     const Status st = detail::jet_pass(problem, i, v.data(), L::seeded(), par, dt, s, out);
     if (st != Status::kOk) return st;
-    if constexpr (kHessian) {
-      detail::add_hessian(s.cost, cost_weight, out.hessian);
-      for (int k = 0; k < P::kNx; ++k) detail::add_hessian(s.next[k], w[k], out.hessian);
-      for (int j = 0; j < P::kNg; ++j) detail::add_hessian(s.g[j], mu[j], out.hessian);
-    }
+    if constexpr (kHessian) detail::weighted_hessian<J>(s, cost_weight, w, mu, out.hessian);
   }
   if constexpr (L::kLinear > 0) {
     StageValues<P, Jet<L::kLinear, false>> s;

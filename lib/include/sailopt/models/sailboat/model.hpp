@@ -181,19 +181,19 @@ template <typename T>
     // forming the eight components.
     const T& vx = x[kVx];
     const T& vy = x[kVy];
-    // Accumulated in place: one temporary product at a time.
+    // Accumulated in place, without temporary products.
     const double inv_mass = 1.0 / p.mass;
     T& ax = xdot[kVx];
     ax = a.sail_lift * a.sy;
-    ax += a.sail_drag * a.sx;
-    ax -= a.keel_lift * vy;
-    ax -= a.keel_drag * vx;
+    add_product(ax, a.sail_drag, a.sx);
+    subtract_product(ax, a.keel_lift, vy);
+    subtract_product(ax, a.keel_drag, vx);
     ax *= inv_mass;
     T& ay = xdot[kVy];
     ay = a.sail_drag * a.sy;
-    ay -= a.sail_lift * a.sx;
-    ay += a.keel_lift * vx;
-    ay -= a.keel_drag * vy;
+    subtract_product(ay, a.sail_lift, a.sx);
+    add_product(ay, a.keel_lift, vx);
+    subtract_product(ay, a.keel_drag, vy);
     ay *= inv_mass;
   }
   if (!detail::finite(u[kOmega])) return ModelStatus::kNonFinite;
