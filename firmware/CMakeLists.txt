@@ -8,10 +8,21 @@ if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   message(FATAL_ERROR "The firmware builds as Release or RelWithDebInfo (-O2), not Debug.")
 endif()
 
-# The RAM budget of the target and the part of it reserved for the stack. The
-# link fails if stack + .data + .bss exceed the budget (mps2-an500.ld).
-set(SAILOPT_FW_STACK_BYTES 65536 CACHE STRING "Stack reserved for the firmware, bytes")
-set(SAILOPT_FW_RAM_BUDGET_BYTES 81920 CACHE STRING "RAM the firmware may use: stack + .data + .bss, bytes")
+# The budgets of the paper image sailopt_fw, checked when it links (stack
+# reserved + .data + .bss against the RAM budget, its flash against the flash
+# budget: mps2-an500.ld), by the image itself after its solves (static RAM +
+# the measured peak stack against the RAM budget: main.cpp), and by the test
+# firmware_size. They stand where this tree's image fits, not yet at issue 12's
+# 24 KiB of RAM and 96 KiB of flash (README, Firmware).
+set(SAILOPT_FW_STACK_BYTES 51200 CACHE STRING "Stack reserved for sailopt_fw, bytes")
+set(SAILOPT_FW_RAM_BUDGET_BYTES 53248 CACHE STRING "RAM sailopt_fw may use: stack + .data + .bss, bytes")
+set(SAILOPT_FW_FLASH_BUDGET_BYTES 172032 CACHE STRING "Flash sailopt_fw may use: .isr_vector .. .data, bytes")
+# Images without budgets of their own (target properties SAILOPT_STACK_BYTES,
+# SAILOPT_RAM_BUDGET_BYTES, SAILOPT_FLASH_BUDGET_BYTES) reserve 64 KiB of
+# stack within 80 KiB of RAM, and may fill the flash region.
+set(default_stack_bytes 65536)
+set(default_ram_budget_bytes 81920)
+set(default_flash_budget_bytes 4194304)
 
 set(linker_script ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an500.ld)
 
@@ -28,9 +39,9 @@ target_link_options(sailopt_board INTERFACE
   --specs=rdimon.specs    # newlib with semihosting syscalls
   -Wl,--gc-sections
   -Wl,--wrap=_sbrk        # the heap ban, see no_heap.cpp
-  # An image may set its own (target properties SAILOPT_STACK_BYTES, SAILOPT_RAM_BUDGET_BYTES).
-  "-Wl,--defsym=__stack_size=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_STACK_BYTES>>,$<TARGET_PROPERTY:SAILOPT_STACK_BYTES>,${SAILOPT_FW_STACK_BYTES}>"
-  "-Wl,--defsym=__ram_budget=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_RAM_BUDGET_BYTES>>,$<TARGET_PROPERTY:SAILOPT_RAM_BUDGET_BYTES>,${SAILOPT_FW_RAM_BUDGET_BYTES}>")
+  "-Wl,--defsym=__stack_size=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_STACK_BYTES>>,$<TARGET_PROPERTY:SAILOPT_STACK_BYTES>,${default_stack_bytes}>"
+  "-Wl,--defsym=__ram_budget=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_RAM_BUDGET_BYTES>>,$<TARGET_PROPERTY:SAILOPT_RAM_BUDGET_BYTES>,${default_ram_budget_bytes}>"
+  "-Wl,--defsym=__flash_budget=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_FLASH_BUDGET_BYTES>>,$<TARGET_PROPERTY:SAILOPT_FLASH_BUDGET_BYTES>,${default_flash_budget_bytes}>")
 
 # sailopt_firmware_image(<name> <source>...): an ELF image with a link map.
 function(sailopt_firmware_image name)
@@ -42,6 +53,18 @@ endfunction()
 
 sailopt_firmware_image(sailopt_fw main.cpp)
 target_link_libraries(sailopt_fw PRIVATE sailopt::sailopt)
+set_target_properties(sailopt_fw PROPERTIES SAILOPT_STACK_BYTES ${SAILOPT_FW_STACK_BYTES}
+                                            SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_FW_RAM_BUDGET_BYTES}
+                                            SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_FW_FLASH_BUDGET_BYTES})
+
+# The same solves with instructions counted per phase (phase_profile.hpp), in
+# an image of its own, so that sailopt_fw's figures carry no counter reads.
+option(SAILOPT_PHASE_PROFILE "Build sailopt_profile_fw: instructions per SQP phase" ON)
+if(SAILOPT_PHASE_PROFILE)
+  sailopt_firmware_image(sailopt_profile_fw main.cpp)
+  target_link_libraries(sailopt_profile_fw PRIVATE sailopt::sailopt)
+  target_compile_definitions(sailopt_profile_fw PRIVATE SAILOPT_PHASE_PROFILE=1)
+endif()
 
 # The controller's closed loop (issue 11), full SQP and real-time iteration.
 # Its controller lives in .bss (56 KB), so it reserves less stack than the
@@ -96,7 +119,10 @@ if(SAILOPT_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_mpc_fw>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 
+  # The budgets once more from the linked image; firmware_runs checks the RAM
+  # used (static + the measured peak stack) against the same budget.
   add_test(NAME firmware_size
     COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_fw>
+            -DFLASH_BUDGET=${SAILOPT_FW_FLASH_BUDGET_BYTES} -DRAM_BUDGET=${SAILOPT_FW_RAM_BUDGET_BYTES}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 endif()

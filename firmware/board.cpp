@@ -83,6 +83,12 @@ std::size_t stack_size_bytes() {
   return static_cast<std::size_t>(__stack_top - __stack_bottom) * sizeof(std::uint32_t);
 }
 
+std::size_t static_ram_bytes() {
+  return static_cast<std::size_t>(__data_end - __data_start + (__bss_end - __bss_start)) * sizeof(std::uint32_t);
+}
+
+std::size_t ram_budget_bytes() { return reinterpret_cast<std::uintptr_t>(__ram_budget); }
+
 void write(const char* text) {
   const std::uint32_t args[3] = {console(), reinterpret_cast<std::uint32_t>(text), std::strlen(text)};
   semihost_call(kSemihostWrite, args);

@@ -27,6 +27,10 @@ std::size_t stack_peak_bytes();
 // Size of the stack reserved by the linker script. A peak equal to it means
 // the stack overflowed.
 std::size_t stack_size_bytes();
+// Static RAM of the image: .data + .bss, bytes.
+std::size_t static_ram_bytes();
+// The RAM budget the image was linked with (static RAM + stack), bytes.
+std::size_t ram_budget_bytes();
 
 // Writes a NUL-terminated string to QEMU's standard output (semihosting).
 void write(const char* text);

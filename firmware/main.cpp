@@ -1,15 +1,30 @@
 // The firmware: solves the paper's three problems with lib's SQP from the
 // paper's initial guesses (SPEC.md), one JSON line each, measured by the
 // board's instruction counter and painted stack, then DONE and PASS or FAIL.
+// Built with SAILOPT_PHASE_PROFILE=1 (image sailopt_profile_fw) each line
+// also has "phases": the instructions per phase (phase_profile.hpp).
 #include <cstdint>
+#include <type_traits>
 
 #include "board.hpp"
 #include "json_line.hpp"
+#include "phase_profile.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
+
+#ifndef SAILOPT_PHASE_PROFILE
+#define SAILOPT_PHASE_PROFILE 0
+#endif
 
 namespace {
 
 using namespace sailopt;
+
+constexpr bool kPhaseProfile = SAILOPT_PHASE_PROFILE != 0;
+// The NLP and the solver of a scenario, wrapped for the profile if it is on.
+template <class Ocp>
+using Nlp = std::conditional_t<kPhaseProfile, profile::ProfiledNlp<Ocp>, Ocp>;
+template <class Ocp>
+using Solver = std::conditional_t<kPhaseProfile, Sqp<Nlp<Ocp>, profile::ProfiledSubproblem<Nlp<Ocp>>>, OcpSqp<Ocp>>;
 
 struct Outcome {
   SqpStatus status;
@@ -24,23 +39,40 @@ struct Outcome {
 // noinline keeps the whole solve between the two counter reads.
 template <class Ocp>
 [[gnu::noinline]] Outcome solve(const Scenario& s) {
-  Ocp ocp(s.dt);
+  Nlp<Ocp> ocp(s.dt);
   typename Ocp::Vector x0;
   if (!ocp.initial_guess(x0)) {
     return {SqpStatus::kEvaluationFailure, ocp.last_eval_status(), 0, 0.0, 0.0, {}};
   }
-  OcpSqp<Ocp> sqp;
+  Solver<Ocp> sqp;
   const auto& r = sqp.solve(ocp, x0);
   return {r.status, ocp.last_eval_status(), r.iterations, r.objective, vmg(ocp, r.x), r.kkt};
 }
 
+// "phases": instructions per phase, the rest of the solve, the QP attempts.
+void write_phases(JsonLine& line, std::uint64_t total) {
+  line.begin("phases");
+  std::uint64_t rest = total;
+  for (int p = 0; p < profile::kPhases; ++p) {
+    line.integer(profile::kPhaseNames[p], static_cast<std::int64_t>(profile::counts.instructions[p]));
+    rest -= profile::counts.instructions[p];
+  }
+  line.integer("rest", static_cast<std::int64_t>(rest))
+      .integer("qp_calls", profile::counts.qp_calls)
+      .integer("qp_non_convex", profile::counts.qp_non_convex)
+      .integer("qp_non_convex_instructions", static_cast<std::int64_t>(profile::counts.qp_non_convex_instructions))
+      .end();
+}
+
+// One solve's line; stack_peak gets the solve's peak stack.
 template <class Ocp>
-bool run(const Scenario& s) {
+bool run(const Scenario& s, std::size_t& stack_peak) {
   board::stack_paint();
+  if constexpr (kPhaseProfile) profile::reset();
   board::instruction_counter_start();
   const Outcome out = solve<Ocp>(s);
   const std::uint64_t instructions = board::instruction_counter_read();
-  const std::size_t stack_peak = board::stack_peak_bytes();
+  stack_peak = board::stack_peak_bytes();
 
   JsonLine line;
   line.text("scenario", s.name)
@@ -59,7 +91,8 @@ bool run(const Scenario& s) {
       .end()
       .integer("instructions", static_cast<std::int64_t>(instructions))
       .integer("stack_peak_bytes", static_cast<std::int64_t>(stack_peak))
-      .integer("solver_bytes", static_cast<std::int64_t>(sizeof(OcpSqp<Ocp>)));
+      .integer("solver_bytes", static_cast<std::int64_t>(sizeof(Solver<Ocp>)));
+  if constexpr (kPhaseProfile) write_phases(line, instructions);
   line.finish();
 
   const bool stack_ok = stack_peak < board::stack_size_bytes();
@@ -67,11 +100,33 @@ bool run(const Scenario& s) {
   return out.status == SqpStatus::kSolved && stack_ok;
 }
 
+// The RAM the image needs, static + the deepest solve's stack, against the
+// budget it was linked with (the link itself checked static + reserved stack).
+bool ram_within_budget(std::size_t stack_peak) {
+  const std::size_t ram = board::static_ram_bytes() + stack_peak;
+  const bool ok = ram <= board::ram_budget_bytes();
+  JsonLine line;
+  line.text("summary", "footprint")
+      .integer("static_ram_bytes", static_cast<std::int64_t>(board::static_ram_bytes()))
+      .integer("stack_peak_bytes", static_cast<std::int64_t>(stack_peak))
+      .integer("ram_bytes", static_cast<std::int64_t>(ram))
+      .integer("ram_budget_bytes", static_cast<std::int64_t>(board::ram_budget_bytes()));
+  line.finish();
+  if (!ok) board::write("RAM budget exceeded\n");
+  return ok;
+}
+
 }  // namespace
 
 int main() {
   bool ok = true;
-  for_each_scenario([&]<class Ocp>(const Scenario& s) { ok = run<Ocp>(s) && ok; });
+  std::size_t deepest = 0;
+  for_each_scenario([&]<class Ocp>(const Scenario& s) {
+    std::size_t stack_peak = 0;
+    ok = run<Ocp>(s, stack_peak) && ok;
+    deepest = stack_peak > deepest ? stack_peak : deepest;
+  });
+  ok = ram_within_budget(deepest) && ok;
   board::write(ok ? "DONE\nPASS\n" : "DONE\nFAIL\n");
   return ok ? 0 : 1;
 }

@@ -10,6 +10,8 @@ extern uint32_t __data_start[], __data_end[];
 extern const uint32_t __data_load[];
 extern uint32_t __bss_start[], __bss_end[];
 extern uint32_t __stack_bottom[], __stack_top[];
+/* Absolute symbols (--defsym): their addresses are the values, in bytes. */
+extern const char __ram_budget[];
 #ifdef __cplusplus
 }
 #endif

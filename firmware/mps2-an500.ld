@@ -3,8 +3,9 @@
  *
  * The stack comes first in RAM, so an overflow runs off the bottom of RAM and
  * faults instead of corrupting .data/.bss. firmware/CMakeLists.txt passes
- * __stack_size and __ram_budget with --defsym; the link fails if stack, .data
- * and .bss together exceed the budget. */
+ * __stack_size, __ram_budget and __flash_budget with --defsym; the link fails
+ * if stack, .data and .bss together exceed the RAM budget, or the image's
+ * flash (everything up to the end of .data's load image) the flash budget. */
 MEMORY
 {
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
@@ -78,4 +79,6 @@ SECTIONS
 
   ASSERT(__bss_end - ORIGIN(RAM) <= __ram_budget,
          "RAM budget exceeded: stack + .data + .bss > __ram_budget")
+  ASSERT(__data_load + SIZEOF(.data) - ORIGIN(FLASH) <= __flash_budget,
+         "flash budget exceeded: .isr_vector .. .data > __flash_budget")
 }

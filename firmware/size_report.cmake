@@ -1,5 +1,7 @@
-# cmake -DSIZE=arm-none-eabi-size -DELF=<image> -P size_report.cmake
-# Prints flash and RAM use of an image from its sections (mps2-an500.ld).
+# cmake -DSIZE=arm-none-eabi-size -DELF=<image> [-DFLASH_BUDGET=<bytes>]
+#       [-DRAM_BUDGET=<bytes>] -P size_report.cmake
+# Prints flash and RAM use of an image from its sections (mps2-an500.ld), and
+# fails if a given budget is exceeded (RAM: static + the reserved stack).
 cmake_minimum_required(VERSION 3.25)
 execute_process(COMMAND ${SIZE} -A ${ELF} OUTPUT_VARIABLE table RESULT_VARIABLE status)
 if(NOT status EQUAL 0)
@@ -31,3 +33,9 @@ message(STATUS "flash (.text .rodata .data ...): ${flash} bytes")
 message(STATUS "static RAM (.data + .bss): ${static_ram} bytes")
 message(STATUS "stack reserved: ${stack} bytes")
 message(STATUS "RAM total (static + stack): ${ram} bytes")
+foreach(kind flash ram)
+  string(TOUPPER ${kind} name)
+  if(DEFINED ${name}_BUDGET AND ${${kind}} GREATER ${${name}_BUDGET})
+    message(FATAL_ERROR "${kind} ${${kind}} bytes exceeds its budget of ${${name}_BUDGET} bytes")
+  endif()
+endforeach()

@@ -8,7 +8,10 @@ usage: run_benchmark.py HOST_BUILD_DIR FIRMWARE_ELF|none [OUTPUT_DIR]
        [--sqp-repeats N] [--peer-repeats N] [--starts N]
        run_benchmark.py --render BENCHMARK_JSON [OUTPUT_DIR]   (markdown of an earlier run)
 
-FIRMWARE_ELF "none" leaves the firmware columns out.
+FIRMWARE_ELF "none" leaves the firmware columns out. If the phase-profile
+image sailopt_profile_fw.elf (firmware option SAILOPT_PHASE_PROFILE) lies
+beside FIRMWARE_ELF, it is run too, and the report shows its instructions
+per SQP phase for each scenario.
 
 HOST_BUILD_DIR is the CMake build of the host (it holds host/sailopt_bench:
 `cmake --build HOST_BUILD_DIR --target sailopt_bench`). OUTPUT_DIR defaults
@@ -84,6 +87,40 @@ def machine(host_build):
 
 def json_lines(text):
     return [json.loads(line) for line in text.splitlines() if line.startswith("{")]
+
+
+def scenario_lines(text):
+    """The firmware's per-scenario lines by scenario (not its summary lines)."""
+    return {r["scenario"]: r for r in json_lines(text) if "scenario" in r}
+
+
+PHASES = (("derivatives", "derivatives (AD of every stage)"), ("condensing", "condensing"),
+          ("qp", "QP solves, every attempt"), ("line_search", "line search: NLP evaluations"),
+          ("rest", "rest: QP preparation, multipliers, merit, KKT check"))
+
+
+def phase_table(report):
+    """Instructions per SQP phase on the target, one column per scenario."""
+    profile = report.get("firmware_phases")
+    if not profile:
+        return []
+    names = [r["scenario"] for r in report["scenarios"] if r["scenario"] in profile]
+    out = ["", "Instructions per phase (image sailopt_profile_fw, the same solves with the counter read "
+           "around each phase; firmware/phase_profile.hpp):", "",
+           "| phase | " + " | ".join(names) + " |", "|---|" + "--:|" * len(names)]
+    for key, label in PHASES:
+        cells = []
+        for n in names:
+            total = profile[n]["instructions"]
+            v = profile[n]["phases"][key]
+            cells.append(f"{v:,} ({100.0 * v / total:.1f}%)")
+        out.append(f"| {label} | " + " | ".join(cells) + " |")
+    out.append("| total | " + " | ".join(f"{profile[n]['instructions']:,}" for n in names) + " |")
+    out.append("| QP attempts (of them non-convex, repeated) | " + " | ".join(
+        f"{profile[n]['phases']['qp_calls']} ({profile[n]['phases']['qp_non_convex']})" for n in names) + " |")
+    out.append("| QP instructions in the non-convex attempts | " + " | ".join(
+        f"{profile[n]['phases']['qp_non_convex_instructions']:,}" for n in names) + " |")
+    return out
 
 
 def image_size(elf, commands):
@@ -175,7 +212,7 @@ def firmware_table(report):
             f".init_array .fini_array .data ...), static RAM {img['static_ram_bytes']:,} B (.data + .bss), "
             f"stack reserved {img['stack_reserved_bytes']:,} B. QEMU run ended with "
             f"{report['firmware_verdict']}. Instructions (QEMU -icount), not cycles."]
-    return out
+    return out + phase_table(report)
 
 
 def markdown(report):
@@ -272,12 +309,16 @@ def main():
     report["robustness"] = json_lines(run([bench, "--robustness", str(a.starts)], commands))
     if a.elf != "none":
         fw_out = run([os.path.join(REPO, "cross", "qemu-run.sh"), a.elf], commands)
-        firmware = {r["scenario"]: r for r in json_lines(fw_out)}
+        firmware = scenario_lines(fw_out)
         tail = [line.strip() for line in fw_out.splitlines() if line.strip() in ("DONE", "PASS", "FAIL")]
         report["firmware_verdict"] = " ".join(tail) or "no DONE line"
         report["firmware_image"] = image_size(a.elf, commands)
         for r in host:
             r["firmware"] = firmware.get(r["scenario"])
+        profile_elf = os.path.join(os.path.dirname(a.elf), "sailopt_profile_fw.elf")
+        if os.path.exists(profile_elf):
+            report["firmware_phases"] = scenario_lines(
+                run([os.path.join(REPO, "cross", "qemu-run.sh"), profile_elf], commands))
     report["scenarios"] = host
     report["load_average_at_end_1_5_15"] = [round(x, 2) for x in os.getloadavg()]
 
