@@ -2,8 +2,11 @@
 // seeded random perturbations of its controls, each turned into a consistent
 // multiple-shooting guess by forward RK4 simulation from the guess's z0 (as
 // appendix A/B build theirs, (58), (64)), each solved by a caller-supplied
-// solver. The tack problems have many local optima (SPEC.md): this is how we
-// look for better ones, not a proof that none exists.
+// solver; sqp_multistart solves them with sailopt's SQP (the faster solver,
+// robust from such starts: issue 13), each solution checked on the dense NLP,
+// with Ipopt as the caller's cross-check of the best. The tack problems have
+// many local optima (SPEC.md): this is how we look for better ones, not a
+// proof that none exists.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,10 +14,13 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <random>
 #include <vector>
 
+#include "kkt.hpp"
 #include "sailopt/models/sailboat/model.hpp"
+#include "sailopt/models/sailboat/paper_problems.hpp"
 
 namespace sailopt {
 
@@ -91,30 +97,6 @@ double halving_defect(const Ocp& ocp, const typename Ocp::Vector& x) {
   return defect;
 }
 
-<<<<<<< HEAD
-// [-1, 1) from the top 53 bits of a std::mt19937_64 draw: the same numbers
-// on every platform (std::uniform_real_distribution is not specified exactly).
-inline double uniform_pm1(std::mt19937_64& rng) {
-  return 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
-}
-
-// guess with each control moved by up to +-spread times its bound's
-// half-width, uniformly, clamped to the bounds; states unchanged.
-template <class Ocp>
-typename Ocp::Vector perturb_controls(const typename Ocp::Vector& guess, const typename Ocp::Vector& lower,
-                                      const typename Ocp::Vector& upper, double spread,
-                                      std::mt19937_64& rng) {
-  typename Ocp::Vector x = guess;
-  for (int i = 0; i < Ocp::kN; ++i) {
-    for (int k = 0; k < kControlDim; ++k) {
-      const int j = Ocp::control_index(i, k);
-      const double half_width = 0.5 * (upper[j] - lower[j]);
-      x[j] = std::clamp(guess[j] + spread * half_width * uniform_pm1(rng), lower[j], upper[j]);
-    }
-  }
-  return x;
-}
-=======
 // The seeded start generator: uniform() in [-1, 1) from the top 53 bits of a
 // std::mt19937_64, so every platform draws the same starts.
 class StartGenerator {
@@ -150,7 +132,20 @@ class StartGenerator {
  private:
   std::mt19937_64 rng_;
 };
->>>>>>> sqp
+
+// The starts of issue 13's robustness sets: the paper's controls moved by
+// up to +-50% of each bound's half-width, the states re-simulated
+// ("consistent"); with infeasible_start, z0's velocities also scaled by
+// 1 +- 30% and not re-simulated. The same seed gives both kinds the same
+// controls.
+inline MultistartOptions robustness_options(bool infeasible_start, int starts, std::uint64_t seed) {
+  MultistartOptions o;
+  o.starts = starts;
+  o.seed = seed;
+  o.spread = 0.5;
+  o.velocity_spread = infeasible_start ? 0.3 : 0.0;
+  return o;
+}
 
 // solve(ocp, x0, x) -> bool: solves from x0, writes its point to x, and
 // returns true when that point is a KKT point.
@@ -160,15 +155,6 @@ MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOption
   MultistartResult<Ocp> result;
   Vector guess;
   if (!ocp.initial_guess(guess)) return result;
-<<<<<<< HEAD
-  ocp.bounds(lower, upper);
-  std::mt19937_64 rng(options.seed);
-  for (int start = 0; start <= options.starts; ++start) {
-    MultistartTrial<Ocp> trial;
-    trial.start = start;
-    trial.x0 = start > 0 ? perturb_controls<Ocp>(guess, lower, upper, options.spread, rng) : guess;
-    trial.simulated = simulate_forward(ocp, trial.x0) == ModelStatus::kOk;
-=======
   StartGenerator generator(options.seed);
   for (int start = 0; start <= options.starts; ++start) {
     MultistartTrial<Ocp> trial;
@@ -176,7 +162,6 @@ MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOption
     trial.x0 = guess;
     trial.simulated = start > 0 ? generator.perturb(ocp, guess, options, trial.x0)
                                 : simulate_forward(ocp, trial.x0) == ModelStatus::kOk;
->>>>>>> sqp
     trial.x = trial.x0;
     if (trial.simulated) {
       trial.solved = solve(ocp, static_cast<const Vector&>(trial.x0), trial.x);
@@ -193,6 +178,23 @@ MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOption
     }
   }
   return result;
+}
+
+// The multistart with sailopt's SQP: a trial is solved when the SQP reports
+// a KKT point and the independent check on the dense NLP (kkt.hpp) finds
+// every residual within the SQP's tolerances.
+template <class Ocp>
+MultistartResult<Ocp> sqp_multistart(Ocp& ocp, const MultistartOptions& options = {},
+                                     const SqpSettings& settings = {}) {
+  auto sqp = std::make_unique<OcpSqp<Ocp>>(settings);  // large workspace: not on the stack
+  const auto solve = [&sqp, &settings](Ocp& o, const typename Ocp::Vector& x0, typename Ocp::Vector& x) {
+    const auto& r = sqp->solve(o, x0);
+    x = r.x;
+    const NlpKkt k = kkt_residuals(o, r.x, r.y, r.y_bound);
+    return r.solved() && k.stationarity <= settings.stationarity_tol &&
+           k.feasibility <= settings.feasibility_tol && k.complementarity <= settings.complementarity_tol;
+  };
+  return multistart(ocp, solve, options);
 }
 
 }  // namespace sailopt

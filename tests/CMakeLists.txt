@@ -171,4 +171,11 @@ if(TARGET sailopt_ipopt)
   add_executable(sqp_robustness EXCLUDE_FROM_ALL robustness/sqp_robustness.cpp)
   target_link_libraries(sqp_robustness PRIVATE sailopt::ipopt)
   target_compile_options(sqp_robustness PRIVATE -O2 -Wall -Wextra -Wpedantic)
+  # A seeded quarter of the sets and one start per failure class, as CTests
+  # (-O2: about 10 s).
+  add_executable(sailopt_robustness_tests main.cpp robustness/test_robustness.cpp)
+  target_include_directories(sailopt_robustness_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(sailopt_robustness_tests PRIVATE sailopt::ipopt Catch2::Catch2)
+  target_compile_options(sailopt_robustness_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
+  catch_discover_tests(sailopt_robustness_tests)
 endif()

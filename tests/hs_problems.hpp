@@ -400,4 +400,214 @@ struct Hs100 : Dims<7, 0, 4> {
   }
 };
 
+// HS 14: min (x1 - 2)^2 + (x2 - 1)^2  s.t. x1 - 2 x2 + 1 = 0, 1 - x1^2/4 - x2^2 >= 0.
+// Infeasible start: (2, 2) violates both rows.
+struct Hs014 : Dims<2, 1, 1> {
+  // Published optimum: Hock & Schittkowski 1981, problem 14: 9 - 2.875 sqrt(7).
+  static constexpr double kOptimalObjective = 1.3934649806;
+  bool initial_guess(Vector& x) const {
+    x << 2.0, 2.0;
+    return true;
+  }
+  bool evaluate(const Vector& x, double& f, ConVector& c) const {
+    f = (x[0] - 2) * (x[0] - 2) + (x[1] - 1) * (x[1] - 1);
+    c << x[0] - 2 * x[1] + 1, 1 - 0.25 * x[0] * x[0] - x[1] * x[1];
+    return true;
+  }
+  bool gradients(const Vector& x, Vector& g, Jacobian& j) const {
+    g << 2 * (x[0] - 2), 2 * (x[1] - 1);
+    j << 1, -2, -0.5 * x[0], -2 * x[1];
+    return true;
+  }
+  bool lagrangian_hessian(const Vector&, double sigma, const ConVector& y, Hessian& h) const {
+    h << 2 * sigma - 0.5 * y[1], 0.0, 0.0, 2 * sigma - 2 * y[1];
+    return true;
+  }
+};
+
+// HS 18: min x1^2/100 + x2^2  s.t. x1 x2 - 25 >= 0, x1^2 + x2^2 - 25 >= 0,
+// 2 <= x1 <= 50, 0 <= x2 <= 50. Infeasible start: (2, 2) violates both rows.
+struct Hs018 : Dims<2, 0, 2> {
+  // Published optimum: Hock & Schittkowski 1981, problem 18, at (sqrt(250), sqrt(2.5)).
+  static constexpr double kOptimalObjective = 5.0;
+  void bounds(Vector& lower, Vector& upper) const {
+    lower << 2.0, 0.0;
+    upper << 50.0, 50.0;
+  }
+  bool initial_guess(Vector& x) const {
+    x << 2.0, 2.0;
+    return true;
+  }
+  bool evaluate(const Vector& x, double& f, ConVector& c) const {
+    f = 0.01 * x[0] * x[0] + x[1] * x[1];
+    c << x[0] * x[1] - 25, x.squaredNorm() - 25;
+    return true;
+  }
+  bool gradients(const Vector& x, Vector& g, Jacobian& j) const {
+    g << 0.02 * x[0], 2 * x[1];
+    j << x[1], x[0], 2 * x[0], 2 * x[1];
+    return true;
+  }
+  bool lagrangian_hessian(const Vector&, double sigma, const ConVector& y, Hessian& h) const {
+    h << 0.02 * sigma + 2 * y[1], y[0], y[0], 2 * sigma + 2 * y[1];
+    return true;
+  }
+};
+
+// HS 21: min x1^2/100 + x2^2 - 100  s.t. 10 x1 - x2 - 10 >= 0, 2 <= x1 <= 50,
+// -50 <= x2 <= 50. The start (-1, -1) lies outside the bounds and violates the row.
+struct Hs021 : Dims<2, 0, 1> {
+  // Published optimum: Hock & Schittkowski 1981, problem 21, at (2, 0).
+  static constexpr double kOptimalObjective = -99.96;
+  void bounds(Vector& lower, Vector& upper) const {
+    lower << 2.0, -50.0;
+    upper << 50.0, 50.0;
+  }
+  bool initial_guess(Vector& x) const {
+    x << -1.0, -1.0;
+    return true;
+  }
+  bool evaluate(const Vector& x, double& f, ConVector& c) const {
+    f = 0.01 * x[0] * x[0] + x[1] * x[1] - 100;
+    c << 10 * x[0] - x[1] - 10;
+    return true;
+  }
+  bool gradients(const Vector& x, Vector& g, Jacobian& j) const {
+    g << 0.02 * x[0], 2 * x[1];
+    j << 10, -1;
+    return true;
+  }
+  bool lagrangian_hessian(const Vector&, double sigma, const ConVector&, Hessian& h) const {
+    h << 0.02 * sigma, 0.0, 0.0, 2 * sigma;
+    return true;
+  }
+};
+
+// HS 26: min (x1 - x2)^2 + (x2 - x3)^4  s.t. (1 + x2^2) x1 + x3^4 - 3 = 0.
+// Degenerate: the Hessian of the Lagrangian is singular at x* = (1, 1, 1)
+// (the quartic term is flat to third order), so convergence is not quadratic.
+struct Hs026 : Dims<3, 1, 0> {
+  // Published optimum: Hock & Schittkowski 1981, problem 26.
+  static constexpr double kOptimalObjective = 0.0;
+  bool initial_guess(Vector& x) const {
+    x << -2.6, 2.0, 2.0;
+    return true;
+  }
+  bool evaluate(const Vector& x, double& f, ConVector& c) const {
+    f = std::pow(x[0] - x[1], 2) + std::pow(x[1] - x[2], 4);
+    c << (1 + x[1] * x[1]) * x[0] + std::pow(x[2], 4) - 3;
+    return true;
+  }
+  bool gradients(const Vector& x, Vector& g, Jacobian& j) const {
+    const double a = 2 * (x[0] - x[1]), b = 4 * std::pow(x[1] - x[2], 3);
+    g << a, -a + b, -b;
+    j << 1 + x[1] * x[1], 2 * x[0] * x[1], 4 * std::pow(x[2], 3);
+    return true;
+  }
+  bool lagrangian_hessian(const Vector& x, double sigma, const ConVector& y, Hessian& h) const {
+    const double q = 12 * std::pow(x[1] - x[2], 2);
+    h << 2, -2, 0,
+         -2, 2 + q, -q,
+         0, -q, q;
+    h *= sigma;
+    h(0, 1) += 2 * x[1] * y[0];
+    h(1, 0) += 2 * x[1] * y[0];
+    h(1, 1) += 2 * x[0] * y[0];
+    h(2, 2) += 12 * x[2] * x[2] * y[0];
+    return true;
+  }
+};
+
+// HS 28: min (x1 + x2)^2 + (x2 + x3)^2  s.t. x1 + 2 x2 + 3 x3 - 1 = 0. The
+// objective's Hessian is singular (rank 2), positive definite on the row's null space.
+struct Hs028 : Dims<3, 1, 0> {
+  // Published optimum: Hock & Schittkowski 1981, problem 28, at (0.5, -0.5, 0.5).
+  static constexpr double kOptimalObjective = 0.0;
+  bool initial_guess(Vector& x) const {
+    x << -4.0, 1.0, 1.0;
+    return true;
+  }
+  bool evaluate(const Vector& x, double& f, ConVector& c) const {
+    f = std::pow(x[0] + x[1], 2) + std::pow(x[1] + x[2], 2);
+    c << x[0] + 2 * x[1] + 3 * x[2] - 1;
+    return true;
+  }
+  bool gradients(const Vector& x, Vector& g, Jacobian& j) const {
+    g << 2 * (x[0] + x[1]), 2 * (x[0] + 2 * x[1] + x[2]), 2 * (x[1] + x[2]);
+    j << 1, 2, 3;
+    return true;
+  }
+  bool lagrangian_hessian(const Vector&, double sigma, const ConVector&, Hessian& h) const {
+    h << 2, 2, 0, 2, 4, 2, 0, 2, 2;
+    h *= sigma;
+    return true;
+  }
+};
+
+// HS 35 (Beale): min 9 - 8 x1 - 6 x2 - 4 x3 + 2 x1^2 + 2 x2^2 + x3^2 + 2 x1 x2 + 2 x1 x3
+// s.t. 3 - x1 - x2 - 2 x3 >= 0, x >= 0.
+struct Hs035 : Dims<3, 0, 1> {
+  // Published optimum: Hock & Schittkowski 1981, problem 35 (= 1/9), at (4/3, 7/9, 4/9).
+  static constexpr double kOptimalObjective = 1.0 / 9.0;
+  void bounds(Vector& lower, Vector& upper) const {
+    lower.setZero();
+    upper.setConstant(kInf);
+  }
+  bool initial_guess(Vector& x) const {
+    x.setConstant(0.5);
+    return true;
+  }
+  bool evaluate(const Vector& x, double& f, ConVector& c) const {
+    f = 9 - 8 * x[0] - 6 * x[1] - 4 * x[2] + 2 * x[0] * x[0] + 2 * x[1] * x[1] + x[2] * x[2] +
+        2 * x[0] * x[1] + 2 * x[0] * x[2];
+    c << 3 - x[0] - x[1] - 2 * x[2];
+    return true;
+  }
+  bool gradients(const Vector& x, Vector& g, Jacobian& j) const {
+    g << -8 + 4 * x[0] + 2 * x[1] + 2 * x[2], -6 + 4 * x[1] + 2 * x[0], -4 + 2 * x[2] + 2 * x[0];
+    j << -1, -1, -2;
+    return true;
+  }
+  bool lagrangian_hessian(const Vector&, double sigma, const ConVector&, Hessian& h) const {
+    h << 4, 2, 2, 2, 4, 0, 2, 0, 2;
+    h *= sigma;
+    return true;
+  }
+};
+
+// HS 65: min (x1 - x2)^2 + (x1 + x2 - 10)^2 / 9 + (x3 - 5)^2  s.t.
+// 48 - x1^2 - x2^2 - x3^2 >= 0, -4.5 <= x1, x2 <= 4.5, -5 <= x3 <= 5. The
+// start (-5, 5, 0) lies outside the bounds.
+struct Hs065 : Dims<3, 0, 1> {
+  // Published optimum: Hock & Schittkowski 1981, problem 65.
+  static constexpr double kOptimalObjective = 0.9535288567;
+  void bounds(Vector& lower, Vector& upper) const {
+    lower << -4.5, -4.5, -5.0;
+    upper << 4.5, 4.5, 5.0;
+  }
+  bool initial_guess(Vector& x) const {
+    x << -5.0, 5.0, 0.0;
+    return true;
+  }
+  bool evaluate(const Vector& x, double& f, ConVector& c) const {
+    f = std::pow(x[0] - x[1], 2) + std::pow(x[0] + x[1] - 10, 2) / 9 + std::pow(x[2] - 5, 2);
+    c << 48 - x.squaredNorm();
+    return true;
+  }
+  bool gradients(const Vector& x, Vector& g, Jacobian& j) const {
+    const double a = 2 * (x[0] - x[1]), b = 2 * (x[0] + x[1] - 10) / 9;
+    g << a + b, -a + b, 2 * (x[2] - 5);
+    j = -2 * x.transpose();
+    return true;
+  }
+  bool lagrangian_hessian(const Vector&, double sigma, const ConVector& y, Hessian& h) const {
+    h << 2 + 2.0 / 9, -2 + 2.0 / 9, 0,
+         -2 + 2.0 / 9, 2 + 2.0 / 9, 0,
+         0, 0, 2;
+    h *= sigma;
+    h.diagonal().array() -= 2 * y[0];
+    return true;
+  }
+};
+
 }  // namespace hs

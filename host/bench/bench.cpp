@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
-#include <random>
 #include <string>
 
 #include "multistart.hpp"
@@ -77,21 +76,30 @@ bool timing(int sqp_repeats, int peer_repeats) {
 
 // ---- robustness (issue 13's table) ----
 
-// Converged: the solver says so and an independent check of the constraint
-// violation on the dense NLP (kkt.hpp) is <= 1e-6. "Best": converged at the
-// best-known optimum, |vmg - best| <= 1e-5 m/s (the optima are printed to
-// 7 digits; SLSQP's objective is good to ~1e-9 relative, Ipopt's to tol).
+// Converged: the solver says so and the independent check on the dense NLP
+// (kkt.hpp) agrees: for the peers, the constraint violation <= 1e-6; for
+// sailopt's SQP, every KKT residual within its own tolerances (stationarity
+// 1e-8, feasibility and complementarity 1e-9: issue 13's strict test).
+// "Best": converged at the best-known optimum, |vmg - best| <= 1e-5 m/s (the
+// optima are printed to 7 digits; SLSQP's objective is good to ~1e-9
+// relative, Ipopt's to tol).
 constexpr double kMaxViolation = 1e-6;
 constexpr double kBestTolerance = 1e-5;
+
+bool sqp_verified(const SolveReport& r) {
+  const SqpSettings s;
+  return r.kkt.stationarity <= s.stationarity_tol && r.kkt.feasibility <= s.feasibility_tol &&
+         r.kkt.complementarity <= s.complementarity_tol;
+}
 
 struct Tally {
   int converged = 0, best = 0;
   std::map<std::string, int> statuses;
-  void add(const SolveReport& r, double violation, double best_vmg) {
-    const bool ok = r.solved && violation <= kMaxViolation;
+  void add(const SolveReport& r, bool verified, double best_vmg) {
+    const bool ok = r.solved && verified;
     converged += ok;
     best += ok && std::abs(r.vmg - best_vmg) <= kBestTolerance;
-    ++statuses[r.solved && !ok ? r.status + " (infeasible by the check)" : r.status];
+    ++statuses[r.solved && !ok ? r.status + " (rejected by the check)" : r.status];
   }
   void print(const char* key, int starts) const {
     std::printf("\"%s\":{\"converged\":%d,\"converged_fraction\":%.4f,\"best\":%d,\"best_fraction\":%.4f,"
@@ -105,42 +113,24 @@ struct Tally {
   }
 };
 
-// The starts of one set: the paper's controls perturbed by up to +-50% of
-// each bound's half-width (multistart.hpp), states re-simulated from z0;
-// "infeasible": also z0's velocities scaled by 1 +- 30%, not re-simulated.
-template <class Ocp>
-bool make_start(Ocp& ocp, bool infeasible, std::mt19937_64& controls_rng, std::mt19937_64& velocity_rng,
-                typename Ocp::Vector& x) {
-  typename Ocp::Vector guess, lower, upper;
-  if (!ocp.initial_guess(guess)) return false;
-  ocp.bounds(lower, upper);
-  x = perturb_controls<Ocp>(guess, lower, upper, 0.5, controls_rng);
-  const double sx = 1.0 + 0.3 * uniform_pm1(velocity_rng), sy = 1.0 + 0.3 * uniform_pm1(velocity_rng);
-  if (simulate_forward(ocp, x) != ModelStatus::kOk) return false;
-  if (infeasible) {
-    x[Ocp::state_index(0, kVx)] *= sx;
-    x[Ocp::state_index(0, kVy)] *= sy;
-  }
-  return true;
-}
-
 template <class Ocp>
 void robustness_set(const Scenario& s, double best_vmg, bool infeasible, int starts, std::uint64_t seed) {
-  std::mt19937_64 controls_rng(seed), velocity_rng(seed + 1);  // the same controls in both sets
+  StartGenerator generator(seed);
+  const MultistartOptions options = robustness_options(infeasible, starts, seed);
   Tally sqp, ipopt, nlopt;
   int simulated = 0;
   for (int k = 0; k < starts; ++k) {
     Ocp ocp(s.dt);
-    typename Ocp::Vector x0;
-    if (!make_start(ocp, infeasible, controls_rng, velocity_rng, x0)) continue;  // counts as failed
+    typename Ocp::Vector guess, x0;
+    if (!ocp.initial_guess(guess) || !generator.perturb(ocp, guess, options, x0)) continue;  // counts as failed
     ++simulated;
     const PrimalDual<Ocp> start = primal_start<Ocp>(x0);
     const auto a = run_sqp<Ocp>(s, start);
-    sqp.add(a.report, constraint_violation(ocp, a.solution.x), best_vmg);
+    sqp.add(a.report, sqp_verified(a.report), best_vmg);
     const auto b = run_ipopt<Ocp>(s, start, false, 1, ipopt_user_options(s));
-    ipopt.add(b.report, constraint_violation(ocp, b.solution.x), best_vmg);
+    ipopt.add(b.report, constraint_violation(ocp, b.solution.x) <= kMaxViolation, best_vmg);
     const auto c = run_nlopt<Ocp>(s, start);
-    nlopt.add(c.report, constraint_violation(ocp, c.solution.x), best_vmg);
+    nlopt.add(c.report, constraint_violation(ocp, c.solution.x) <= kMaxViolation, best_vmg);
   }
   std::printf("{\"set\":\"%s %s\",\"scenario\":\"%s\",\"kind\":\"%s\",\"starts\":%d,\"simulated\":%d,"
               "\"seed\":%llu,\"best_known_vmg\":%.6f,", s.name, infeasible ? "infeasible start" : "consistent",
@@ -173,7 +163,7 @@ int parse_count(const char* text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int sqp_repeats = 101, peer_repeats = 11, starts = 0, seed = 1;
+  int sqp_repeats = 101, peer_repeats = 11, starts = 0, seed = 13;  // seed: that of tests/robustness
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     int* target = arg == "--sqp-repeats"    ? &sqp_repeats

@@ -221,10 +221,14 @@ def markdown(report):
             f"{report['robustness'][0]['seed']}): the paper's controls perturbed by up to +-50% of each "
             "bound's half-width (host/multistart.hpp's perturbation), states re-simulated "
             "(\"consistent\"); \"infeasible start\": the same starts with z0's velocities also scaled "
-            "by 1 +- 30%, not re-simulated. Converged = the solver reports success (SQP: solved; "
+            "by 1 +- 30%, not re-simulated (host/multistart.hpp's robustness_options, the sets of "
+            "tests/robustness). Converged = the solver reports success (SQP: solved; "
             "Ipopt: Solve_Succeeded or Solved_To_Acceptable_Level; SLSQP: SUCCESS, FTOL_REACHED or "
-            "XTOL_REACHED) and the independent constraint violation (host/kkt.hpp) <= 1e-6. Reached "
-            "the best-known optimum: converged with |vmg - best| <= 1e-5 m/s. Same settings as above.",
+            "XTOL_REACHED) and the independent check on the dense NLP (host/kkt.hpp) agrees: for the "
+            "peers the constraint violation <= 1e-6; for sailopt's SQP every KKT residual within its "
+            "tolerances (stationarity 1e-8, feasibility and complementarity 1e-9), a stricter test. "
+            "Reached the best-known optimum: converged with |vmg - best| <= 1e-5 m/s. Same settings "
+            "as above.",
             ""]
     out += robustness_table(report)
     out += ["", "### Firmware", ""] + firmware_table(report)

@@ -3,8 +3,9 @@
 // re-simulated ("consistent"), or the same starts with z0's velocities also
 // perturbed by +-30% and not re-simulated ("infeasible start"). A start
 // converges when the solver says so AND the independent check on the dense
-// NLP (host kkt_residuals) finds the constraint violation <= 1e-6; the SQP's
-// own claim is also held to its tolerances there.
+// NLP (host kkt_residuals) agrees: for the SQP every KKT residual within its
+// tolerances, for Ipopt (its own scaled tolerances) the constraint violation
+// <= 1e-6.
 #pragma once
 
 #include <array>
@@ -21,12 +22,7 @@ enum class StartKind : unsigned char { kConsistent, kInfeasible };
 inline const char* to_string(StartKind k) { return k == StartKind::kConsistent ? "consistent" : "infeasible"; }
 
 inline MultistartOptions set_options(StartKind kind, int starts, std::uint64_t seed) {
-  MultistartOptions o;
-  o.starts = starts;
-  o.seed = seed;
-  o.spread = 0.5;
-  o.velocity_spread = kind == StartKind::kInfeasible ? 0.3 : 0.0;
-  return o;
+  return robustness_options(kind == StartKind::kInfeasible, starts, seed);
 }
 
 // The best-known optima (issue 13): vmg 4.157858 (tack7), 4.345226 (tack10).
@@ -40,8 +36,10 @@ struct SetStats {
   long iterations = 0;                           // summed over converged starts
 };
 
-// One start by the SQP; true when converged (see above); wrong_claim when the
-// SQP said solved at a point the dense check rejects at its tolerances.
+// One start by the SQP; true when converged: solved, and the independent
+// KKT check on the dense NLP (host kkt_residuals) within the SQP's own
+// tolerances (issue 13: stationarity 1e-8, feasibility and complementarity
+// 1e-9). A "solved" that fails the check is a wrong claim, never converged.
 template <class Ocp>
 bool sqp_converged(Ocp& ocp, OcpSqp<Ocp>& sqp, const typename Ocp::Vector& x0, SetStats& stats,
                    double& vmg_out) {
@@ -49,13 +47,12 @@ bool sqp_converged(Ocp& ocp, OcpSqp<Ocp>& sqp, const typename Ocp::Vector& x0, S
   ++stats.by_status[static_cast<int>(r.status)];
   const NlpKkt k = kkt_residuals(ocp, r.x, r.y, r.y_bound);
   const auto& s = sqp.settings();
-  if (r.solved() && !(k.stationarity <= 10 * s.stationarity_tol && k.feasibility <= 10 * s.feasibility_tol &&
-                      k.complementarity <= 10 * s.complementarity_tol)) {
-    ++stats.wrong_claims;
-  }
+  const bool verified = k.stationarity <= s.stationarity_tol && k.feasibility <= s.feasibility_tol &&
+                        k.complementarity <= s.complementarity_tol;
+  if (r.solved() && !verified) ++stats.wrong_claims;
   vmg_out = vmg(ocp, r.x);
-  if (r.solved() && k.feasibility <= 1e-6) stats.iterations += r.iterations;
-  return r.solved() && k.feasibility <= 1e-6;
+  if (r.solved() && verified) stats.iterations += r.iterations;
+  return r.solved() && verified;
 }
 
 template <class Ocp>

@@ -1,6 +1,8 @@
-// The issue-13 robustness sets, measured: sqp_robustness [STARTS [SEED]] [--ipopt] [--failures]
+// The issue-13 robustness sets, measured:
+//   sqp_robustness [STARTS [SEED]] [--ipopt] [--failures] [--max-restarts N]
 // prints, per set, the SQP's converged fraction, its failures by status,
 // starts at the best-known optimum, and (--ipopt) Ipopt's on the same starts.
+// --max-restarts 0 measures the SQP without its restarts (sqp.hpp).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -12,7 +14,8 @@ using namespace sailopt::robustness;
 
 namespace {
 bool g_failures = false;
-SqpSettings exp_settings() { return {}; }
+SqpSettings g_settings;
+SqpSettings exp_settings() { return g_settings; }
 void print_failure(int start, SqpStatus s) {
   if (g_failures) std::printf("    start %d: %s\n", start, to_string(s));
 }
@@ -44,11 +47,17 @@ int trace(StartKind kind, int start, std::uint64_t seed) {
   if (start < 0) { x0 = guess; (void)simulate_forward(ocp, x0); }
   auto sqp = std::make_unique<OcpSqp<Ocp>>(exp_settings());
   const auto& r = sqp->solve(ocp, x0);
-  std::printf("%s after %d, qp %s, vmg %.6f\n", to_string(r.status), r.iterations, to_string(r.qp_status), vmg(ocp, r.x));
+  std::printf("%s after %d, qp %s, vmg %.6f, %d QP solves, stationarity %.1e, feasibility %.1e\n",
+              to_string(r.status), r.iterations, to_string(r.qp_status), vmg(ocp, r.x), r.qp_solves,
+              r.kkt.stationarity, r.kkt.feasibility);
   return 0;
 }
 
 int main(int argc, char** argv) {
+  if (argc >= 3 && !std::strcmp(argv[argc - 2], "--max-restarts")) {
+    g_settings.max_restarts = std::atoi(argv[argc - 1]);
+    argc -= 2;
+  }
   if (argc == 5 && !std::strcmp(argv[1], "--trace")) {  // --trace tack7|tack10 consistent|infeasible START (-1: the guess)
     const StartKind kind = std::strcmp(argv[3], "infeasible") ? StartKind::kConsistent : StartKind::kInfeasible;
     const int start = std::atoi(argv[4]);

@@ -115,6 +115,19 @@ struct SqpSettings {
   double regularisation_growth = 10.0;
   double regularisation_max = 1e4;
   int max_convexify_attempts = 60;
+  // The convexity test of a regularised QP Hessian (sqp.hpp, convexify):
+  // every Cholesky pivot above this times its largest diagonal entry, in
+  // (0, 1). 1e3 x QpSettings::hessian_pivot_tol, so that the QP's own test
+  // passes on what this one accepts.
+  double convexity_pivot_tol = 1e-10;
+  // Restarts per solve (sqp.hpp): after a failed line search or QP, or
+  // when a multiplier exceeds multiplier_max, the SQP starts again at its
+  // current point with no multipliers, merit weights or regularisation
+  // carried over. max_restarts in [0, 1000]; multiplier_max > 0, unscaled:
+  // the paper's problems have multipliers below 1e4 at every optimum found,
+  // so 1e10 is a runaway, not a sensitivity.
+  int max_restarts = 10;
+  double multiplier_max = 1e10;
   double elastic_weight = 10.0;        // elastic QP: weight on xi, times the weighted plus the plain l1 violation, > 0
   double infeasible_xi = 1.0 - 1e-7;   // elastic relaxation this close to 1: no linearised progress, in (0, 1]
   bool second_order_correction = true;
@@ -126,7 +139,7 @@ enum class InputError : unsigned char {
   kNone,
   kMaxIterations, kHessian, kStationarityTol, kFeasibilityTol, kComplementarityTol, kArmijo,
   kBacktrack, kMinStep, kMaxStepTrials, kRegularisationStart, kRegularisationGrowth,
-  kRegularisationMax, kMaxConvexifyAttempts, kElasticWeight, kInfeasibleXi,
+  kRegularisationMax, kMaxConvexifyAttempts, kConvexityPivotTol, kMaxRestarts, kMultiplierMax, kElasticWeight, kInfeasibleXi,
   kQpFeasibilityTol, kQpMultiplierTol, kQpDependencyTol, kQpHessianPivotTol, kQpRefinementSteps,
   kQpRefinementSignTol,
   kProblemData,    // the problem's own check() refused its data (its status says why)
@@ -150,6 +163,9 @@ constexpr const char* to_string(InputError e) {
     case InputError::kRegularisationGrowth: return "regularisation_growth";
     case InputError::kRegularisationMax: return "regularisation_max";
     case InputError::kMaxConvexifyAttempts: return "max_convexify_attempts";
+    case InputError::kConvexityPivotTol: return "convexity_pivot_tol";
+    case InputError::kMaxRestarts: return "max_restarts";
+    case InputError::kMultiplierMax: return "multiplier_max";
     case InputError::kElasticWeight: return "elastic_weight";
     case InputError::kInfeasibleXi: return "infeasible_xi";
     case InputError::kQpFeasibilityTol: return "qp.feasibility_tol";
@@ -200,6 +216,9 @@ constexpr InputError check_settings(const SqpSettings& s) {
   if (!in_open(s.regularisation_growth, 1.0, kHuge)) return InputError::kRegularisationGrowth;
   if (!in_closed(s.regularisation_max, s.regularisation_start, kHuge)) return InputError::kRegularisationMax;
   if (!(s.max_convexify_attempts >= 1 && s.max_convexify_attempts <= 1000)) return InputError::kMaxConvexifyAttempts;
+  if (!in_open(s.convexity_pivot_tol, 0.0, 1.0)) return InputError::kConvexityPivotTol;
+  if (!(s.max_restarts >= 0 && s.max_restarts <= 1000)) return InputError::kMaxRestarts;
+  if (!in_open(s.multiplier_max, 0.0, kHuge)) return InputError::kMultiplierMax;
   if (!in_open(s.elastic_weight, 0.0, kHuge)) return InputError::kElasticWeight;
   if (!(s.infeasible_xi > 0.0 && s.infeasible_xi <= 1.0)) return InputError::kInfeasibleXi;
   return check_settings(s.qp);

@@ -8,10 +8,37 @@
 // An infeasible linearisation falls back to the elastic QP (every linearised
 // constraint relaxed by 1 - xi, xi penalised); when even that cannot reduce
 // the violation the point is reported locally infeasible. Bounds hold at
-// every iterate. Every loop has a bound of its own (max_step_trials,
-// max_convexify_attempts), and the settings are validated first
-// (kInvalidInput, the refused field in SqpResult::invalid_input). Termination: the KKT residuals of SqpSettings, in the
-// infinity norm, unscaled (the paper's problems are O(1..10) in every unit).
+// every iterate.
+//
+// Convexification (solve_qp, convexify). The exact Hessian of the
+// Lagrangian is indefinite away from a minimum. Before each QP, a Cholesky
+// factorisation of the QP's Hessian tests it; while it fails, the Hessian
+// is augmented by rho/2 |a'd - b|^2 over the equality rows and the rows and
+// bounds the last QP ended active on (Finsler: positive definite for large
+// rho where H is so on their null space, and the QP's solution unchanged
+// where that prediction holds), then by delta/2 |d|^2, each growing by
+// regularisation_growth from a tenth of the last QP's value. A failed test
+// costs one factorisation, not a QP solve: a QP is solved once per
+// subproblem unless its own pivot test disagrees (then the next value).
+//
+// Restarts (restart). Far from a solution the QP's multipliers feed a
+// runaway: a large |y| makes the next Hessian strongly indefinite, its
+// delta large, and the QP's multipliers, which absorb delta d, larger still
+// (measured: |y| from 4e2 to 1e17 in ten iterations from a perturbed tack10
+// start). Powell's weights follow them, so the merit function's rounding
+// error (w |c| at |c| ~ 1e-14) outgrows any decrease and the line search
+// fails at feasible, non-stationary points. So when a line search or a QP
+// fails, or a multiplier exceeds multiplier_max, the SQP restarts at its
+// current point as from a cold start (no multipliers in the Hessian, merit
+// weights, regularisation or working set), at most max_restarts times;
+// iterations from the paper's guesses never trigger it. A failure after the
+// last restart is reported with its status and the KKT residuals at that
+// point. Every loop has a bound of its own (max_step_trials,
+// max_convexify_attempts, max_restarts, max_iterations), and the settings
+// are validated first (kInvalidInput, the refused field in
+// SqpResult::invalid_input). Termination: the KKT residuals of
+// SqpSettings, in the infinity norm, unscaled (the paper's problems are
+// O(1..10) in every unit).
 #pragma once
 
 #include <Eigen/Core>
@@ -84,6 +111,8 @@ struct [[nodiscard]] SqpResult {
   InputError invalid_input = InputError::kNone;  // the refused setting or input (kInvalidInput)
   int iterations = 0;
   int qp_iterations = 0;
+  int qp_solves = 0;       // QP solves, elastic and second-order correction ones included
+  int factorisations = 0;  // convexity tests (Cholesky factorisations of a QP's Hessian)
   double objective = std::numeric_limits<double>::quiet_NaN();
   KktResiduals kkt;
   Eigen::Matrix<double, kVars, 1> x = Eigen::Matrix<double, kVars, 1>::Zero();  // last iterate
@@ -91,6 +120,35 @@ struct [[nodiscard]] SqpResult {
   Eigen::Matrix<double, kVars, 1> y_bound = Eigen::Matrix<double, kVars, 1>::Zero();  // bound multipliers
   bool solved() const { return status == SqpStatus::kSolved; }
 };
+
+// Whether the symmetric matrix h is positive definite by a Cholesky
+// factorisation whose every pivot must exceed pivot_tol times the largest
+// diagonal entry. The factor is built in h's lower triangle and h restored
+// from its upper triangle and a copy of its diagonal: no n x n workspace.
+template <class Matrix>
+bool positive_definite(Matrix& h, double pivot_tol) {
+  constexpr int n = Matrix::RowsAtCompileTime;
+  const Eigen::Matrix<double, n, 1> diagonal = h.diagonal();
+  const double pivot_min = pivot_tol * diagonal.cwiseAbs().maxCoeff();
+  bool definite = pivot_min > 0.0;
+  for (int j = 0; j < n && definite; ++j) {
+    double pivot = diagonal[j];
+    for (int k = 0; k < j; ++k) pivot -= h(j, k) * h(j, k);
+    definite = pivot > pivot_min;
+    if (!definite) break;
+    h(j, j) = std::sqrt(pivot);
+    for (int i = j + 1; i < n; ++i) {
+      double v = h(j, i);
+      for (int k = 0; k < j; ++k) v -= h(i, k) * h(j, k);
+      h(i, j) = v / h(j, j);
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = j + 1; i < n; ++i) h(i, j) = h(j, i);
+  }
+  h.diagonal() = diagonal;
+  return definite;
+}
 
 template <DenseNlp Nlp, QpSubproblemFor<Nlp> Subproblem>
 class Sqp {
@@ -138,7 +196,7 @@ class Sqp {
     r.status = SqpStatus::kInvalidInput;
     r.qp_status = QpStatus::kOptimal;
     r.eval_status = Nlp::EvalStatus::kOk;
-    r.iterations = r.qp_iterations = 0;
+    r.iterations = r.qp_iterations = r.qp_solves = r.factorisations = 0;
     r.objective = std::numeric_limits<double>::quiet_NaN();
     r.kkt = KktResiduals{};
     r.x = x0;
@@ -154,8 +212,9 @@ class Sqp {
     sub_.reset_quasi_newton();
     if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
     if (!keep_working_set) working_set_.clear();
-    convexify_rho_ = convexify_delta_ = 0.0;
     weights_.setZero();
+    last_rho_ = last_delta_ = 0.0;
+    restarts_ = 0;
     for (r.iterations = 0;; ++r.iterations) {
       r.objective = f;
       r.kkt = residuals(x, c, r.y, r.y_bound);
@@ -184,6 +243,7 @@ class Sqp {
         }
       }
       if (qs != QpStatus::kOptimal) {
+        if (restart(nlp, x)) continue;
         result_.qp_status = qs;
         return fail(SqpStatus::kQpFailure);
       }
@@ -228,7 +288,10 @@ class Sqp {
         }
         t *= settings_.backtrack;
       }
-      if (!accepted) return fail(SqpStatus::kLineSearchFailure);
+      if (!accepted) {
+        if (restart(nlp, x)) continue;
+        return fail(SqpStatus::kLineSearchFailure);
+      }
 
       // New multipliers are the QP's (full step in the dual variables).
       Vector grad_old;
@@ -239,6 +302,8 @@ class Sqp {
       c = c_trial;
       r.y = y;
       r.y_bound = y_bound;
+      // Runaway multipliers (see the header comment): restart.
+      if (!(r.y.cwiseAbs().maxCoeff() <= settings_.multiplier_max) && restart(nlp, x)) continue;
       if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
       if (settings_.hessian == HessianMode::kBfgs) {
         Vector grad_new;
@@ -277,6 +342,20 @@ class Sqp {
     return fail(SqpStatus::kEvaluationFailure);
   }
 
+  // Restart at x as from a cold start: no multipliers in the Hessian, no
+  // merit weights, no regularisation or working set carried over.
+  bool restart(Nlp& nlp, const Vector& x) {
+    if (restarts_ >= settings_.max_restarts) return false;
+    ++restarts_;
+    result_.y.setZero();
+    result_.y_bound.setZero();
+    weights_.setZero();
+    last_rho_ = last_delta_ = 0.0;
+    working_set_.clear();
+    sub_.reset_quasi_newton();
+    return sub_.linearise(nlp, x, result_.y, settings_.hessian);
+  }
+
   // Violation of each constraint: |c_E|, and the inequality rows' distance to [cl, cu].
   double violation_of(const ConVector& c, int i) const {
     return i < kEq ? std::abs(c[i]) : std::abs(violation_shift(c[i], cl_[i - kEq], cu_[i - kEq]));
@@ -311,47 +390,34 @@ class Sqp {
     return k;
   }
 
-  // Solves the QP subproblem, convexified when its Hessian is not positive
-  // definite. First rho/2 |a'd - b|^2 is added for every equality row and
-  // every row or bound in the working set the last QP ended with: where that
-  // prediction of the active set is right this leaves the QP's solution
-  // unchanged (a'd = b holds there), and by Finsler's lemma makes H positive
-  // definite for large rho when it is so on the active constraints' null
-  // space, as at a strict local minimum - so exact-Hessian steps survive. If
-  // that is not enough, delta I is added. Both start from the last values
-  // that worked, reduced. At most max_convexify_attempts QP solves.
+  // Solves the QP subproblem, convexified first (convexify) so that the QP
+  // sees a positive definite Hessian. Should the QP still find it not
+  // definite (its pivot test is relative to other scales), the
+  // regularisation grows by one step and the QP is solved again, at most
+  // max_convexify_attempts times.
   QpStatus solve_qp(Nlp& nlp, const Vector& x, const ConVector& c, double elastic_weight, Vector& d,
                     ConVector& y, Vector& y_bound, double& xi) {
     sub_.assemble(nlp, x, c, xl_, xu_, elastic_weight, qp_);
-    const double h_scale = 1.0 + qp_.H.cwiseAbs().maxCoeff();
-    double a_scale = 1.0;
-    if constexpr (kQpEq > 0) a_scale += qp_.A.cwiseAbs2().rowwise().sum().maxCoeff();
-    if constexpr (kQpIneq > 0) a_scale += qp_.C.cwiseAbs2().rowwise().sum().maxCoeff();
-    const double rho_start = settings_.regularisation_start * h_scale / a_scale;
-    const double rho_max = settings_.regularisation_max * h_scale / a_scale;
-    double rho = convexify_rho_ / settings_.regularisation_growth;
-    double delta = convexify_delta_ / settings_.regularisation_growth;
-    if (rho < rho_start) rho = 0.0;
-    if (delta < settings_.regularisation_start * h_scale) delta = 0.0;
+    Convexification cv = convexification_scales();
+    cv.rho = last_rho_ / settings_.regularisation_growth;
+    cv.delta = last_delta_ / settings_.regularisation_growth;
+    if (cv.rho < cv.rho_start) cv.rho = 0.0;
+    if (cv.delta < cv.delta_start) cv.delta = 0.0;
+    if (!convexify(cv)) return QpStatus::kNonConvex;
     for (int attempt = 0; attempt < settings_.max_convexify_attempts; ++attempt) {
-      augment(rho, delta);
       QpSettings qp_settings = settings_.qp;
-      qp_settings.definite_only = true;  // singular H is convexified here, as before
+      qp_settings.definite_only = true;  // singular H is convexified here
       const auto& out = qp_solver_.solve(qp_, qp_settings, &working_set_);
       result_.qp_iterations += out.iterations;
-      // Unbounded (H only semidefinite) is cured by the same convexification.
+      ++result_.qp_solves;
       if (out.status == QpStatus::kNonConvex || out.status == QpStatus::kUnbounded) {
-        augment(-rho, -delta);
-        if (rho < rho_max) {
-          rho = rho == 0.0 ? rho_start : rho * settings_.regularisation_growth;
-          continue;
-        }
-        delta = delta == 0.0 ? settings_.regularisation_start * h_scale : delta * settings_.regularisation_growth;
-        if (delta > settings_.regularisation_max * h_scale) return QpStatus::kNonConvex;
+        augment(-cv.rho, -cv.delta);
+        if (!grow(cv)) return QpStatus::kNonConvex;
+        augment(cv.rho, cv.delta);
         continue;
       }
-      convexify_rho_ = rho;
-      convexify_delta_ = delta;
+      last_rho_ = cv.rho;
+      last_delta_ = cv.delta;
       if (out.status != QpStatus::kOptimal) {
         working_set_.clear();
         return out.status;
@@ -361,6 +427,51 @@ class Sqp {
       return QpStatus::kOptimal;
     }
     return QpStatus::kNonConvex;
+  }
+
+  // The regularisation of one QP: rho of rho/2 |a'd - b|^2 over the
+  // predicted active rows, delta of delta/2 |d|^2, with their first values
+  // and largest ones for this QP's scales (SqpSettings).
+  struct Convexification {
+    double rho = 0.0, delta = 0.0;
+    double rho_start, rho_max, delta_start, delta_max;
+  };
+  Convexification convexification_scales() const {
+    const double h_scale = 1.0 + qp_.H.cwiseAbs().maxCoeff();
+    double a_scale = 1.0;
+    if constexpr (kQpEq > 0) a_scale += qp_.A.cwiseAbs2().rowwise().sum().maxCoeff();
+    if constexpr (kQpIneq > 0) a_scale += qp_.C.cwiseAbs2().rowwise().sum().maxCoeff();
+    Convexification cv;
+    cv.rho_start = settings_.regularisation_start * h_scale / a_scale;
+    cv.rho_max = settings_.regularisation_max * h_scale / a_scale;
+    cv.delta_start = settings_.regularisation_start * h_scale;
+    cv.delta_max = settings_.regularisation_max * h_scale;
+    return cv;
+  }
+  // The next regularisation: rho first (up to rho_max), then delta; false
+  // beyond delta_max.
+  bool grow(Convexification& cv) const {
+    if (cv.rho < cv.rho_max) {
+      cv.rho = cv.rho == 0.0 ? cv.rho_start : cv.rho * settings_.regularisation_growth;
+      return true;
+    }
+    cv.delta = cv.delta == 0.0 ? cv.delta_start : cv.delta * settings_.regularisation_growth;
+    return cv.delta <= cv.delta_max;
+  }
+  // From no regularisation each QP, the first of the sequence (grow) with
+  // which a Cholesky factorisation of the QP's H finds it positive definite
+  // (pivots above convexity_pivot_tol times the largest diagonal entry);
+  // leaves qp_.H and qp_.g augmented by it. A failed test costs one
+  // factorisation, not a QP solve.
+  bool convexify(Convexification& cv) {
+    for (int attempt = 0; attempt < settings_.max_convexify_attempts; ++attempt) {
+      augment(cv.rho, cv.delta);
+      ++result_.factorisations;
+      if (positive_definite(qp_.H, settings_.convexity_pivot_tol)) return true;
+      augment(-cv.rho, -cv.delta);
+      if (!grow(cv)) return false;
+    }
+    return false;
   }
 
   // Adds rho/2 |a'd - b|^2 over the equality rows and the working set, and
@@ -421,7 +532,8 @@ class Sqp {
   typename Subproblem::QpData qp_;
   QpWorkingSet<Subproblem::kQpVars, kQpIneq> working_set_;
   bool keep_working_set_ = false;
-  double convexify_rho_ = 0.0, convexify_delta_ = 0.0;
+  int restarts_ = 0;
+  double last_rho_ = 0.0, last_delta_ = 0.0;  // the last QP's regularisation: the next one starts at a tenth
   ConVector weights_;  // merit function weights, one per constraint
   Vector xl_, xu_;
   Eigen::Matrix<double, kIneq, 1> cl_, cu_;

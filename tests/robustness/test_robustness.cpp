@@ -1,0 +1,109 @@
+// Issue 13: the SQP from perturbed and infeasible starts. A seeded quarter
+// of the measured sets (sqp_robustness 200 measures the whole), each success
+// re-checked by the independent KKT evaluation on the dense NLP; and one
+// start per failure class found, built to trigger it, solved now.
+#include <catch2/catch.hpp>
+#include <memory>
+
+#include "robustness/robustness.hpp"
+
+using namespace sailopt;
+using namespace sailopt::robustness;
+
+namespace {
+
+constexpr std::uint64_t kSeed = 13;  // the seed of sqp_robustness's sets
+
+template <class Ocp>
+typename Ocp::Vector start_of(StartKind kind, int index) {
+  Ocp ocp(0.3);
+  typename Ocp::Vector guess, x;
+  REQUIRE(ocp.initial_guess(guess));
+  StartGenerator generator(kSeed);
+  const MultistartOptions options = set_options(kind, index + 1, kSeed);
+  for (int i = 0; i <= index; ++i) REQUIRE(generator.perturb(ocp, guess, options, x));
+  return x;
+}
+
+// The start fails as found without the restarts (max_restarts = 0), with
+// `without`, and is solved with the defaults, verified by the dense check.
+template <class Ocp>
+void check_fixed_by_restart(StartKind kind, int index, SqpStatus without) {
+  Ocp ocp(0.3);
+  const typename Ocp::Vector x0 = start_of<Ocp>(kind, index);
+  SqpSettings none;
+  none.max_restarts = 0;
+  auto before = std::make_unique<OcpSqp<Ocp>>(none);
+  const auto& b = before->solve(ocp, x0);
+  INFO("without restarts: " << to_string(b.status) << " after " << b.iterations << ", stationarity "
+                            << b.kkt.stationarity << ", |y| " << b.y.cwiseAbs().maxCoeff());
+  CHECK(b.status == without);
+  auto after = std::make_unique<OcpSqp<Ocp>>();
+  const auto& a = after->solve(ocp, x0);
+  INFO("with restarts: " << to_string(a.status) << " after " << a.iterations);
+  REQUIRE(a.solved());
+  const NlpKkt k = kkt_residuals(ocp, a.x, a.y, a.y_bound);
+  CHECK(k.stationarity <= 1e-8);
+  CHECK(k.feasibility <= 1e-9);
+  CHECK(k.complementarity <= 1e-9);
+}
+
+}  // namespace
+
+TEST_CASE("robustness: a seeded quarter of the issue-13 sets converges, verified independently") {
+  constexpr int kStarts = 50;
+  int converged = 0, starts = 0;
+  const auto run = [&]<class Ocp>(StartKind kind) {
+    const SetStats s = run_set<Ocp>(kind, kStarts, kSeed);
+    INFO("tack N=" << Ocp::kN << ' ' << to_string(kind) << ": " << s.converged << " of " << s.starts);
+    CHECK(s.starts == kStarts);  // every perturbed start simulates
+    CHECK(s.wrong_claims == 0);  // never "solved" where the dense check disagrees
+    converged += s.converged;
+    starts += s.starts;
+  };
+  run.template operator()<Tack7>(StartKind::kConsistent);
+  run.template operator()<Tack7>(StartKind::kInfeasible);
+  run.template operator()<Tack10>(StartKind::kConsistent);
+  run.template operator()<Tack10>(StartKind::kInfeasible);
+  // Issue 13's target, 98% of the starts, over the four sets of this sample.
+  CHECK(converged >= 0.98 * starts);
+}
+
+// Failure class 1: runaway multipliers. Each QP's multipliers absorb its
+// regularisation delta d, the next Hessian built with them needs a larger
+// delta, so |y| grows geometrically; the merit weights follow, and the line
+// search fails at a feasible point where the merit's rounding exceeds any
+// decrease. (Start 6 of tack10's consistent set.)
+TEST_CASE("robustness: runaway multipliers ending in a failed line search are cured by the restart") {
+  check_fixed_by_restart<Tack10>(StartKind::kConsistent, 6, SqpStatus::kLineSearchFailure);
+}
+
+// Failure class 2: the same runaway until the QP's data overflow its
+// arithmetic (|y| ~ 1e117, the QP's numerical failure). (Start 15 of tack7's
+// infeasible set.)
+TEST_CASE("robustness: runaway multipliers ending in a QP failure are cured by the restart") {
+  check_fixed_by_restart<Tack7>(StartKind::kInfeasible, 15, SqpStatus::kQpFailure);
+}
+
+// Issue 13, deliverable 4: the multistart solves with the SQP; Ipopt
+// cross-checks its best point. From the paper's guess the SQP reaches the
+// best-known tack7 optimum (vmg 4.157858, issue 13), which no perturbed start
+// beats; Ipopt started there stays at the same objective.
+TEST_CASE("robustness: the SQP multistart keeps the best-known tack7 optimum, cross-checked by Ipopt") {
+  Tack7 ocp(0.3);
+  const auto result = sqp_multistart(ocp, robustness_options(false, 10, kSeed));
+  REQUIRE(result.best >= 0);
+  const auto& best = result.trials[static_cast<std::size_t>(result.best)];
+  // 1e-5 m/s: the optimum is published to 7 digits.
+  CHECK(std::abs(best.vmg - best_known_vmg<Tack7>()) <= 1e-5);
+  int solved = 0;
+  for (const auto& t : result.trials) solved += t.solved ? 1 : 0;
+  CHECK(solved == static_cast<int>(result.trials.size()));  // 11 of 11: the sets converge (issue 13)
+  const auto ipopt = solve_with_ipopt(ocp, best.x, IpoptOptions::crosscheck());
+  REQUIRE(ipopt.success);
+  double f;
+  Tack7::ConVector c;
+  REQUIRE(ocp.evaluate(best.x, f, c));
+  // Both at KKT points of tolerance 1e-8..1e-10 of the same optimum.
+  CHECK(std::abs(ipopt.objective - f) <= 1e-8 * std::abs(f));
+}
