@@ -2,8 +2,11 @@
 // seeded random perturbations of its controls, each turned into a consistent
 // multiple-shooting guess by forward RK4 simulation from the guess's z0 (as
 // appendix A/B build theirs, (58), (64)), each solved by a caller-supplied
-// solver. The tack problems have many local optima (SPEC.md): this is how we
-// look for better ones, not a proof that none exists.
+// solver; sqp_multistart solves them with sailopt's SQP (the faster solver,
+// robust from such starts: issue 13), each solution checked on the dense NLP,
+// with Ipopt as the caller's cross-check of the best. The tack problems have
+// many local optima (SPEC.md): this is how we look for better ones, not a
+// proof that none exists.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,10 +14,13 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <random>
 #include <vector>
 
+#include "kkt.hpp"
 #include "sailopt/models/sailboat/model.hpp"
+#include "sailopt/models/sailboat/paper_problems.hpp"
 
 namespace sailopt {
 
@@ -127,6 +133,20 @@ class StartGenerator {
   std::mt19937_64 rng_;
 };
 
+// The starts of issue 13's robustness sets: the paper's controls moved by
+// up to +-50% of each bound's half-width, the states re-simulated
+// ("consistent"); with infeasible_start, z0's velocities also scaled by
+// 1 +- 30% and not re-simulated. The same seed gives both kinds the same
+// controls.
+inline MultistartOptions robustness_options(bool infeasible_start, int starts, std::uint64_t seed) {
+  MultistartOptions o;
+  o.starts = starts;
+  o.seed = seed;
+  o.spread = 0.5;
+  o.velocity_spread = infeasible_start ? 0.3 : 0.0;
+  return o;
+}
+
 // solve(ocp, x0, x) -> bool: solves from x0, writes its point to x, and
 // returns true when that point is a KKT point.
 template <class Ocp, class Solve>
@@ -158,6 +178,23 @@ MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOption
     }
   }
   return result;
+}
+
+// The multistart with sailopt's SQP: a trial is solved when the SQP reports
+// a KKT point and the independent check on the dense NLP (kkt.hpp) finds
+// every residual within the SQP's tolerances.
+template <class Ocp>
+MultistartResult<Ocp> sqp_multistart(Ocp& ocp, const MultistartOptions& options = {},
+                                     const SqpSettings& settings = {}) {
+  auto sqp = std::make_unique<OcpSqp<Ocp>>(settings);  // large workspace: not on the stack
+  const auto solve = [&sqp, &settings](Ocp& o, const typename Ocp::Vector& x0, typename Ocp::Vector& x) {
+    const auto& r = sqp->solve(o, x0);
+    x = r.x;
+    const NlpKkt k = kkt_residuals(o, r.x, r.y, r.y_bound);
+    return r.solved() && k.stationarity <= settings.stationarity_tol &&
+           k.feasibility <= settings.feasibility_tol && k.complementarity <= settings.complementarity_tol;
+  };
+  return multistart(ocp, solve, options);
 }
 
 }  // namespace sailopt
