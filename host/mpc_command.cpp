@@ -41,14 +41,15 @@ void print_json(const ClosedLoopSummary& s, bool rti) {
     std::printf("%s\"%s\":%d", first ? "" : ",", to_string(static_cast<ControlStatus>(k)), s.status_counts[k]);
     first = false;
   }
-  std::printf("},\"fallbacks\":%d,\"unsafe\":%d}\n", s.fallbacks, s.unsafe);
+  std::printf("},\"fallbacks\":%d,\"unsafe\":%d,\"tack_starts_taken\":%d}\n", s.fallbacks, s.unsafe,
+              s.alternatives);
 }
 
 void print_text(const ClosedLoopSummary& s, bool rti) {
   std::printf("channel beat, %s, %d steps of 0.3 s: %d tacks, %.2f m to windward, average vmg %.4f m/s\n",
               rti ? "real-time iteration" : "SQP", s.steps, s.tacks, s.distance_to_windward_m, s.average_vmg);
-  std::printf("  largest channel excursion beyond W/2: %.3f m; fallbacks %d; unsafe controls %d\n",
-              s.max_channel_excursion_m, s.fallbacks, s.unsafe);
+  std::printf("  largest channel excursion beyond W/2: %.3f m; fallbacks %d; unsafe controls %d; tack starts taken %d\n",
+              s.max_channel_excursion_m, s.fallbacks, s.unsafe, s.alternatives);
   std::printf("  iterations per step: median %d, max %d; solve time: median %.0f us, max %.0f us\n",
               s.iterations_median, s.iterations_max, s.cost_median / 1e3, s.cost_max / 1e3);
 }
@@ -56,11 +57,12 @@ void print_text(const ClosedLoopSummary& s, bool rti) {
 bool write_csv(const std::string& path, const std::vector<StepRecord>& steps) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) return false;
-  std::fprintf(f, "step,t,gamma,px,py,vx,vy,omega,alpha,wind_x,wind_y,status,iterations,fallback,safe,time_us\n");
+  std::fprintf(f, "step,t,gamma,px,py,vx,vy,omega,alpha,wind_x,wind_y,status,iterations,warm_iterations,tack_start,fallback,safe,time_us\n");
   for (const StepRecord& r : steps) {
-    std::fprintf(f, "%d,%.3f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%d,%d,%d,%.1f\n", r.step,
+    std::fprintf(f, "%d,%.3f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%d,%d,%d,%d,%d,%.1f\n", r.step,
                  r.t, r.x[0], r.x[1], r.x[2], r.x[3], r.x[4], r.u[0], r.u[1], r.wind.x, r.wind.y,
-                 to_string(r.status), r.iterations, r.fallback ? 1 : 0, r.safe ? 1 : 0, r.cost / 1e3);
+                 to_string(r.status), r.iterations, r.warm_iterations, r.alternative ? 1 : 0, r.fallback ? 1 : 0,
+                 r.safe ? 1 : 0, r.cost / 1e3);
   }
   return std::fclose(f) == 0;
 }

@@ -2,6 +2,7 @@
 // (models/sailboat/closed_loop.hpp): the issue-11 requirements, fault
 // injection, and no heap in a controller step.
 #include <catch2/catch.hpp>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -50,18 +51,73 @@ TEST_CASE("mpc: the boat stays in the channel", "[mpc]") {
   CHECK(nominal().summary.max_channel_excursion_m <= 0.5);
 }
 
-// Issue 11 targets not reached by this controller (see the report): the
-// horizon of 3 s is myopic and the SQP converges to riding the channel edge
-// instead of tacking. Kept visible, not hidden: [!mayfail].
-TEST_CASE("mpc: at least 4 tacks and 85% of the close-hauled VMG", "[mpc][!mayfail]") {
+// Issue 11: at least 4 tacks in 120 s and an average VMG of at least 85% of
+// the close-hauled optimum 4.6432 m/s (measured: 11 tacks, 96.4%). Every tack
+// is the optimiser's choice of the tack start over the plan.
+TEST_CASE("mpc: at least 4 tacks and 85% of the close-hauled VMG", "[mpc]") {
   const auto& s = nominal().summary;
   CHECK(s.tacks >= 4);
   CHECK(s.average_vmg >= 0.85 * 4.6432);
+  CHECK(s.alternatives >= s.tacks);
+}
+
+// The same targets in other seeded winds: the result is not one lucky seed.
+TEST_CASE("mpc: the targets hold in two other seeded winds", "[mpc]") {
+  for (std::uint64_t seed : {3u, 5u}) {
+    ClosedLoopSettings settings;
+    settings.wind.seed = seed;
+    const auto s = run(settings).summary;
+    INFO("seed " << seed << ": " << s.tacks << " tacks, vmg " << s.average_vmg);
+    CHECK(s.tacks >= 4);
+    CHECK(s.average_vmg >= 0.85 * 4.6432);
+    CHECK(s.max_channel_excursion_m <= 0.5);
+  }
+}
+
+// The terminal weight kappa of channel_beat.hpp is the close-hauled steady
+// state's costate: lambda = (I - A)^-T r over (gamma, vx, vy), with A the RK4
+// step's Jacobian and r the gradient of the step's progress p_x+ - p_x, by
+// central differences (h = 1e-6: truncation ~1e-12, rounding ~1e-10), is
+// kappa v* in the velocities within 1% (the state (37)-(39) is rounded to 4
+// digits, a residual of ~5e-5 m/s per step), and ~0 in gamma.
+TEST_CASE("mpc: the terminal weight is the close-hauled costate", "[mpc]") {
+  const ModelParams p = kPaperParams;
+  const Wind w = paper_wind(p);
+  const State<double> star = {deg_to_rad(-0.3922), 0.0, 0.0, 4.6432, 3.8115};
+  const Control<double> u = {0.0, deg_to_rad(9.6073)};
+  const auto step = [&](const State<double>& x) {
+    State<double> next;
+    const auto f = [&](const State<double>& xs, State<double>& xdot) { return dynamics(xs, u, p, w, xdot); };
+    REQUIRE(rk4<1>(f, x, ChannelBeatSettings{}.dt, next) == ModelStatus::kOk);
+    return next;
+  };
+  const int idx[3] = {kGamma, kVx, kVy};
+  Eigen::Matrix3d a;
+  Eigen::Vector3d r;
+  for (int j = 0; j < 3; ++j) {
+    const double h = 1e-6;
+    State<double> up = star, down = star;
+    up[idx[j]] += h;
+    down[idx[j]] -= h;
+    const State<double> fu = step(up), fd = step(down);
+    for (int i = 0; i < 3; ++i) a(i, j) = (fu[idx[i]] - fd[idx[i]]) / (2 * h);
+    r[j] = ((fu[kPx] - up[kPx]) - (fd[kPx] - down[kPx])) / (2 * h);
+  }
+  // gamma is neutral (eigenvalue 1 of A): least squares over the three rows.
+  const Eigen::Matrix3d m = (Eigen::Matrix3d::Identity() - a).transpose();
+  const Eigen::Vector3d lambda = m.colPivHouseholderQr().solve(r);
+  const double kappa = ChannelBeatSettings{}.kappa;
+  CHECK(std::abs(lambda[0]) < 1e-2);
+  CHECK(lambda[1] == Approx(kappa * star[kVx]).epsilon(0.01));
+  CHECK(lambda[2] == Approx(kappa * star[kVy]).epsilon(0.01));
 }
 
 // Warm start: in the steady parts (no tack: |v_y| above 1 m/s before and
 // after the step, and the previous step converged), how many SQP iterations
-// a step takes. Issue 11 asks for <= 3; the distribution is printed.
+// the warm start from the shifted plan takes. Issue 11 asks for <= 3; the
+// distribution is printed. Not met: measured 3 at 112, 4 at 162 of 390
+// steady steps (the wind changes every period, and the lift's stall terms
+// (14) curve sharply near the close-hauled alpha), so [!mayfail].
 TEST_CASE("mpc: warm-start iterations in steady sailing", "[mpc][!mayfail]") {
   const auto& steps = nominal().steps;
   std::array<int, 11> histogram{};
@@ -71,8 +127,8 @@ TEST_CASE("mpc: warm-start iterations in steady sailing", "[mpc][!mayfail]") {
                       steps[k - 1].status == ControlStatus::kConverged;
     if (!calm) continue;
     ++steady;
-    within += steps[k].iterations <= 3 ? 1 : 0;
-    ++histogram[std::min(steps[k].iterations, 10)];
+    within += steps[k].warm_iterations <= 3 ? 1 : 0;
+    ++histogram[std::min(steps[k].warm_iterations, 10)];
   }
   for (int i = 0; i <= 10; ++i) WARN("steady steps with " << i << " iterations: " << histogram[i]);
   REQUIRE(steady > 100);
@@ -120,6 +176,55 @@ TEST_CASE("mpc: the fallback applies the previous plan shifted by one interval",
   CHECK(r.status == ControlStatus::kBadMeasurement);
   CHECK(r.fallback);
   CHECK((r.u - planned).cwiseAbs().maxCoeff() == 0.0);  // the same numbers, copied
+}
+
+// RTI feedback: move_initial_state turns the QP condensed at the predicted
+// x_0 into the one at x_0 + dx_0. Its rows' bounds are those of condensing
+// again at c + J dx_0 (which carries dx_0 into e_1); its g is that plus
+// stage 0's curvature between dx_0 and du_0, W_0' H_0 (dx_0, 0), which the
+// re-condensing cannot see (it starts from e_0 = 0). Tolerance 1e-12
+// relative: the same sums in another order.
+TEST_CASE("mpc: the RTI's embedded x0 is the QP condensed at the moved x0", "[mpc]") {
+  using Nlp = ChannelBeatNlp;
+  using Sub = CondensedSubproblem<Nlp>;
+  auto nlp = std::make_unique<Nlp>();
+  Nlp::Vector x, xl, xu;
+  REQUIRE(nlp->initial_guess(x));
+  const Nlp::ConVector y = Nlp::ConVector::Constant(0.5);  // curvature from every constraint
+  Nlp::ConVector c;
+  double f;
+  REQUIRE(nlp->evaluate(x, f, c));
+  auto sub = std::make_unique<Sub>();
+  REQUIRE(sub->linearise(*nlp, x, y, HessianMode::kExact));
+  nlp->bounds(xl, xu);
+  auto moved = std::make_unique<Sub::QpData>();
+  auto direct = std::make_unique<Sub::QpData>();
+  sub->assemble(*nlp, x, c, xl, xu, 0.0, *moved);
+  Nlp::StateVec dx0;
+  dx0 << 0.01, 0.2, -0.3, 0.05, -0.04, 0.002;
+  sub->move_initial_state(dx0, *moved);
+  Nlp::Vector dx = Nlp::Vector::Zero();
+  Nlp::state(dx, 0) = dx0;
+  Nlp::ConVector jd;
+  sub->jacobian_times(dx, jd);
+  sub->assemble(*nlp, x, c + jd, xl, xu, 0.0, *direct);
+
+  StageDerivatives<ChannelBeat> d0;
+  REQUIRE(nlp->stage_derivatives_at<true>(0, x, y.head<Nlp::kNx>(), y.segment<Nlp::kNg>(Nlp::kEq), d0));
+  Eigen::Matrix<double, Nlp::kStride, 1> e0 = Eigen::Matrix<double, Nlp::kStride, 1>::Zero();
+  e0.head<Nlp::kNx>() = dx0;
+  Eigen::Matrix<double, Sub::kQpVars, 1> expected_g = direct->g;
+  expected_g.head<Nlp::kNu>() += (dense_hessian(d0) * e0).tail<Nlp::kNu>();
+  const auto gap = [](const auto& a, const auto& b) {
+    double worst = 0.0;
+    for (int i = 0; i < a.size(); ++i)
+      if (a[i] != b[i]) worst = std::max(worst, std::abs(a[i] - b[i]) / (1.0 + std::abs(b[i])));
+    return worst;
+  };
+  CHECK(gap(moved->g.head<Sub::kXi>(), expected_g.head<Sub::kXi>()) <= 1e-12);  // xi is fixed at 0 in RTI
+  CHECK(gap(moved->cl, direct->cl) <= 1e-12);
+  CHECK(gap(moved->cu, direct->cu) <= 1e-12);
+  CHECK((expected_g - direct->g).cwiseAbs().maxCoeff() > 1e-6);  // the curvature term is there to see
 }
 
 TEST_CASE("mpc: a controller step does not touch the heap", "[mpc]") {

@@ -24,11 +24,13 @@ def main(host_csv, fw_lines, out_png):
         x, y = float(r["px"]), float(r["py"])
         heading = math.atan2(float(r["vy"]), float(r["vx"])) + float(r["gamma"])
         ax.arrow(x, y, 4 * math.cos(heading), 4 * math.sin(heading), color="g", width=0.15)
-        wind = math.atan2(float(r["wind_y"]), float(r["wind_x"]))
-        ax.arrow(x, y, 3 * math.cos(wind + math.pi - float(r["alpha"])), 3 * math.sin(wind + math.pi - float(r["alpha"])),
-                 color="orange", width=0.1)
+        # The sail's chord from the mast aft: the apparent wind s = w - v
+        # turned by the angle of attack alpha (positive on starboard, v_y > 0).
+        s = math.atan2(float(r["wind_y"]) - float(r["vy"]), float(r["wind_x"]) - float(r["vx"]))
+        chord = s + float(r["alpha"])
+        ax.arrow(x, y, 3 * math.cos(chord), 3 * math.sin(chord), color="orange", width=0.1)
         ax.arrow(x, y + 25, 1.2 * float(r["wind_x"]), 1.2 * float(r["wind_y"]), color="c", width=0.1)
-    ax.plot([], [], "g-", label="bow"); ax.plot([], [], "-", color="orange", label="sail (to the apparent-wind side)")
+    ax.plot([], [], "g-", label="bow"); ax.plot([], [], "-", color="orange", label="sail chord (mast to leech)")
     ax.plot([], [], "c-", label="true wind")
     ax.set_xlabel("p_x (m), upwind"); ax.set_ylabel("p_y (m)"); ax.set_aspect("equal"); ax.legend(fontsize=7, loc="lower right")
     bx.plot([s["step"] for s in steps], [s["instructions"] / 1e6 for s in steps], "r.", ms=3)

@@ -162,6 +162,41 @@ class CondensedSubproblem {
     set_bounds(x, xl, xu, elastic_weight, qp);
   }
 
+  // A fixed x_0 moved by dx_0 after assemble (the real-time iteration's
+  // feedback, no new linearisation or condensing): the linearised dynamics
+  // start from e_0 = dx_0, so e_i gains G_i dx_0 (G_0 = I, G_{i+1} = A_i G_i)
+  // and the QP's vectors change linearly: the rows' bounds by the rows on
+  // G_i dx_0, and g by sum_i W_i' H_i (G_i dx_0, 0) + Z_N' H_N G_N dx_0,
+  // summed backwards (lambda_N = H_N G_N dx_0, lambda_i = q_i^x + A_i' lambda_{i+1},
+  // g_du_i += q_i^u + B_i' lambda_{i+1}). O(N kNx kStride), no kQpVars^2 term.
+  // The constraint values for recover are c + jacobian_times(dx_0).
+  void move_initial_state(const StateVec& dx0, QpData& qp) const
+    requires(!kFreeStart)
+  {
+    std::array<StateVec, kN + 1> de;
+    de[0] = dx0;
+    for (int i = 0; i < kN; ++i) {
+      de[i + 1] = stage_[i].jacobian.template leftCols<kNx>() * de[i];
+      shift_rows(i, de, qp);
+    }
+    StateVec lambda = terminal_.hessian * de[kN];
+    for (int i = kN - 1; i >= 0; --i) {
+      StageVec e = StageVec::Zero();
+      e.template head<kNx>() = de[i];
+      const SeededVec he = stage_[i].hessian * seeded_part(e);
+      StageVec q = stage_[i].jacobian.transpose() * lambda;
+      const auto seeded = StageLayout<P>::seeded();
+      for (int a = 0; a < kSeeds; ++a) q[seeded[a]] += he[a];
+      qp.g.template segment<kNu>(kZ0 + kNu * i) += q.template tail<kNu>();
+      lambda = q.template head<kNx>();
+    }
+    if constexpr (kNc > 0) {
+      for (const CouplingTerm& t : P::kCoupling) {
+        if (t.at_end) qp.b[t.row] -= t.coefficient * de[kN][t.component];
+      }
+    }
+  }
+
   // The full-space step and multipliers from the QP's solution.
   void recover(const ConVector& c, const QpOut& r, Vector& d, ConVector& y, Vector& y_bound,
                double& xi) const {
@@ -245,6 +280,25 @@ class CondensedSubproblem {
         qp.C(row, kXi) += violation_shift(gj, lo[j], up[j]);
         qp.cl[row] = lo[j] - gj - offset[j];
         qp.cu[row] = up[j] - gj - offset[j];
+      }
+    }
+  }
+
+  // move_initial_state's rows: the state bounds at node i + 1 and the path
+  // rows of stage i see the offsets de[i + 1] and (de[i], 0).
+  void shift_rows(int i, const std::array<StateVec, kN + 1>& de, QpData& qp) const {
+    int row = kBoundedPerNode * i;
+    for (int k = 0; k < kNx; ++k) {
+      if (!P::kBoundedStates[k]) continue;
+      qp.cl[row] -= de[i + 1][k];
+      qp.cu[row] -= de[i + 1][k];
+      ++row;
+    }
+    if constexpr (kNg > 0) {
+      const Eigen::Matrix<double, kNg, 1> shift = stage_[i].g_jacobian.template leftCols<kNx>() * de[i];
+      for (int j = 0; j < kNg; ++j) {
+        qp.cl[kStateRows + kNg * i + j] -= shift[j];
+        qp.cu[kStateRows + kNg * i + j] -= shift[j];
       }
     }
   }

@@ -6,14 +6,18 @@
 // from its plan, the last solution shifted one interval forward (primal,
 // multipliers and the QP's working set), and returns the first control.
 //
-//   kSqp  step(x0, p): the SQP (core/sqp.hpp), at most max_iterations per call.
+//   kSqp  step(x0, p): the SQP (core/sqp.hpp), at most max_iterations per call;
+//         if the problem offers an alternative start at x0 (alternative_guess,
+//         optional: the sailboat's tack), that is solved cold under the same
+//         cap and the lower objective is the new plan (a choice between
+//         local optima that no warm step reaches).
 //   kRti  acados' real-time iteration, one SQP iteration per period, split in
-//         prepare(p): before the measurement, evaluate and linearise (the AD,
-//                     the expensive part) at the plan, whose x_0 is the
-//                     prediction of the state;
-//         feedback(x0, p): embed the measured x0 (the linearised continuity
-//                     of interval 0 moves by A_0 (x0 - x0_predicted)), condense,
-//                     solve the QP, take the full step (no line search).
+//         prepare(p): before the measurement, evaluate, linearise (the AD,
+//                     the expensive part) and condense at the plan, whose
+//                     x_0 is the prediction of the state;
+//         feedback(x0, p): embed the measured x0 in the condensed QP (its
+//                     vectors move linearly with x0 - x0_predicted), solve the
+//                     QP, take the full step (no line search).
 //         step(x0, p) = prepare + feedback, for callers without the split.
 //
 // A call fails over to the plan: the measurement is checked (finite, the
@@ -29,6 +33,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <type_traits>
@@ -70,12 +75,26 @@ struct ControllerSettings {
   // SQP iterations per call (kSqp). 10: a warm start needs 1-3 in steady
   // sailing; the cap bounds the worst case of a period (a tack).
   int max_iterations = 10;
-  SqpSettings sqp{};
+  // The SQP's own settings, with KKT tolerances of 1e-6 instead of the
+  // solver's 1e-8..1e-9: the first control then agrees with the exact
+  // solution's to ~1e-6 (rad, rad/s), far below any actuator's resolution,
+  // and a warm step needs one Newton iteration less (measured: 4 -> 3 on
+  // about 40% of the channel beat's steady steps, the same track).
+  SqpSettings sqp = [] {
+    SqpSettings q;
+    q.stationarity_tol = q.feasibility_tol = q.complementarity_tol = 1e-6;
+    return q;
+  }();
   // RTI: a QP Hessian that is not positive definite gets delta I, delta from
   // rti_regularisation * (1 + |H|max), times 10 per failed attempt, at most
   // rti_regularisation_max * (1 + |H|max).
   double rti_regularisation = 1e-8;
   double rti_regularisation_max = 1e2;
+  // The problem's alternative start (ProposesAlternative) replaces the plan
+  // only if it ends this feasible (KKT feasibility, at the iteration cap) and
+  // its objective is lower by more than the margin (the objective's unit).
+  double alternative_feasibility_tol = 1e-6;
+  double alternative_margin = 0.0;
   // A plan's state bounds count as holding within this (same unit as the bounds).
   double safety_tol = 1e-7;
 };
@@ -90,7 +109,9 @@ struct [[nodiscard]] ControlResult {
   Eigen::Matrix<double, Nlp::kNu, 1> u = Eigen::Matrix<double, Nlp::kNu, 1>::Zero();  // apply this
   bool safe = false;      // u finite and within its bounds, the plan within the state bounds
   bool fallback = false;  // u is the shifted previous plan's
-  int iterations = 0;     // SQP iterations of this call (RTI: 1)
+  int iterations = 0;     // SQP iterations of this call, both starts (RTI: 1)
+  int warm_iterations = 0;   // of the warm start from the shifted plan (RTI: 1)
+  bool alternative = false;  // the plan is the problem's alternative start's (kSqp)
 };
 
 // The controller's plan: a primal-dual point of the NLP and the QP's working
@@ -147,6 +168,14 @@ struct Plan {
 };
 
 namespace detail {
+// Optional: a second start at the measured x0 that the problem proposes
+// (true) or not (false), as controls; the controller simulates the states.
+template <class P, class StateVec, class Controls>
+concept ProposesAlternative = requires(const P& p, const StateVec& x0, const Values<double, P::kNp>& par,
+                                       Controls& u) {
+  { p.alternative_guess(x0, par, u) } -> std::same_as<bool>;
+};
+
 template <class P, class StateVec>
 concept ChecksMeasurement = requires(const P& p, const StateVec& x0, const Values<double, P::kNp>& par) {
   { p.check_measurement(x0, par) } -> std::same_as<typename P::Status>;
@@ -165,30 +194,37 @@ class RtiIteration {
   explicit RtiIteration(const SqpSettings& s) : sqp_(s) {}
   Sqp_& sqp() { return sqp_; }
 
+  // Before the measurement: evaluate, linearise (the AD) and condense at
+  // the plan, whose x_0 is the predicted state.
   [[nodiscard]] bool prepare(Nlp& nlp, const Plan<Nlp>& plan) {
     prepared_ = false;
     double f;
     if (!nlp.evaluate(plan.x, f, c_) || !c_.allFinite()) return false;
-    if (!sqp_.subproblem().linearise(nlp, plan.x, plan.y, HessianMode::kExact)) return false;
+    Sub& sub = sqp_.subproblem();
+    if (!sub.linearise(nlp, plan.x, plan.y, HessianMode::kExact)) return false;
+    nlp.bounds(xl_, xu_);
+    sub.assemble(nlp, plan.x, c_, xl_, xu_, 0.0, sqp_.qp_data());
     x0_predicted_ = Nlp::state(plan.x, 0);
     prepared_ = true;
     return true;
   }
   bool prepared() const { return prepared_; }
 
-  // The QP with the measured x0 (nlp.data().x0) embedded, solved; the full
-  // step written to plan.
+  // After it: the measured x0 (nlp.data().x0) embedded in the prepared QP
+  // (CondensedSubproblem::move_initial_state: the linearised continuity of
+  // interval 0 moves by A_0 (x0 - x0_predicted)), solved; the full step
+  // written to plan.
   [[nodiscard]] QpStatus feedback(Nlp& nlp, const ControllerSettings& s, Plan<Nlp>& plan) {
     prepared_ = false;
     Sub& sub = sqp_.subproblem();
-    Vector dx = Vector::Zero(), xl, xu;
-    Nlp::state(dx, 0) = nlp.data().x0 - x0_predicted_;
+    const typename Nlp::StateVec dx0 = nlp.data().x0 - x0_predicted_;
+    Vector dx = Vector::Zero();
+    Nlp::state(dx, 0) = dx0;
     ConVector jd;
     sub.jacobian_times(dx, jd);  // A_0 dx_0 and D_0 dx_0: the rows of stage 0
     const ConVector c = c_ + jd;
-    nlp.bounds(xl, xu);
-    Nlp::state(plan.x, 0) = nlp.data().x0;
-    sub.assemble(nlp, plan.x, c, xl, xu, 0.0, sqp_.qp_data());
+    sub.move_initial_state(dx0, sqp_.qp_data());
+    Nlp::state(plan.x, 0) = Nlp::state(xl_, 0) = Nlp::state(xu_, 0) = nlp.data().x0;
     const auto* warm = plan.has_working_set ? &plan.working_set : nullptr;
     const auto& out = solve_regularised(s, warm);
     if (out.status != QpStatus::kOptimal) return out.status;
@@ -196,7 +232,7 @@ class RtiIteration {
     ConVector y;
     double xi;
     sub.recover(c, out, d, y, y_bound, xi);
-    plan.x = (plan.x + d).cwiseMax(xl).cwiseMin(xu);
+    plan.x = (plan.x + d).cwiseMax(xl_).cwiseMin(xu_);
     plan.y = y;
     plan.y_bound = y_bound;
     plan.working_set = out.working_set;
@@ -221,6 +257,7 @@ class RtiIteration {
 
   Sqp_ sqp_;
   ConVector c_ = ConVector::Zero();
+  Vector xl_ = Vector::Zero(), xu_ = Vector::Zero();
   typename Nlp::StateVec x0_predicted_ = Nlp::StateVec::Zero();
   bool prepared_ = false;
 };
@@ -236,6 +273,7 @@ class Controller {
   using StateVec = typename Nlp::StateVec;
   using ControlVec = Eigen::Matrix<double, Nlp::kNu, 1>;
   using Params = Values<double, P::kNp>;
+  using Controls = std::array<ControlVec, Nlp::kN>;
   using Sqp_ = Sqp<Nlp, CondensedSubproblem<Nlp>>;
   static constexpr ControllerMode kModeValue = kMode;
 
@@ -267,25 +305,7 @@ class Controller {
       prepare(p);
       return feedback(x0, p);
     } else {
-      Result r;
-      if (!accept_measurement(x0, p, r)) return fall_back(r);
-      engine_.warm_start_working_set(plan_.working_set);
-      const auto& s = engine_.solve(nlp_, plan_.x, plan_.y, plan_.y_bound);
-      r.iterations = s.iterations;
-      r.sqp_status = s.status;
-      r.qp_status = s.qp_status;
-      r.eval_status = s.eval_status;
-      if (s.status != SqpStatus::kSolved && s.status != SqpStatus::kIterationLimit) {
-        r.status = s.status == SqpStatus::kEvaluationFailure ? ControlStatus::kModelFailure
-                                                             : ControlStatus::kSolverFailure;
-        return fall_back(r);
-      }
-      plan_.x = s.x;
-      plan_.y = s.y;
-      plan_.y_bound = s.y_bound;
-      plan_.working_set = engine_.working_set();
-      r.status = s.solved() ? ControlStatus::kConverged : ControlStatus::kIterationCap;
-      return apply(r);
+      return step_sqp(x0, p);
     }
   }
 
@@ -320,13 +340,63 @@ class Controller {
       r.status = ControlStatus::kSolverFailure;
       return fall_back(r);
     }
-    r.iterations = 1;
+    r.iterations = r.warm_iterations = 1;
     r.status = ControlStatus::kRtiStep;
     return apply(r);
   }
 
  private:
   using Engine = std::conditional_t<kMode == ControllerMode::kSqp, Sqp_, detail::RtiIteration<Nlp>>;
+
+  // kSqp: the warm solve from the plan, and the problem's alternative start
+  // if it proposes one; the lower objective is the new plan.
+  Result step_sqp(const StateVec& x0, const Params& p) {
+    Result r;
+    if (!accept_measurement(x0, p, r)) return fall_back(r);
+    engine_.warm_start_working_set(plan_.working_set);
+    const auto& s = engine_.solve(nlp_, plan_.x, plan_.y, plan_.y_bound);
+    r.iterations = r.warm_iterations = s.iterations;
+    r.sqp_status = s.status;
+    r.qp_status = s.qp_status;
+    r.eval_status = s.eval_status;
+    if (s.status != SqpStatus::kSolved && s.status != SqpStatus::kIterationLimit) {
+      r.status = s.status == SqpStatus::kEvaluationFailure ? ControlStatus::kModelFailure
+                                                           : ControlStatus::kSolverFailure;
+      return fall_back(r);
+    }
+    take(s);
+    r.status = s.solved() ? ControlStatus::kConverged : ControlStatus::kIterationCap;
+    const double objective = s.objective;
+    if constexpr (detail::ProposesAlternative<P, StateVec, Controls>) try_alternative(x0, p, objective, r);
+    return apply(r);
+  }
+
+  // The problem's alternative start (the sailboat: the other board), solved
+  // cold under the same cap; taken if it ends feasible with a lower objective
+  // than the plan's by more than alternative_margin.
+  void try_alternative(const StateVec& x0, const Params& p, double objective, Result& r) {
+    Controls u{};
+    if (!nlp_.problem().alternative_guess(x0, p, u)) return;
+    typename Nlp::Vector x = plan_.x;
+    Nlp::state(x, 0) = x0;
+    for (int i = 0; i < Nlp::kN; ++i) Nlp::control(x, i) = u[i];
+    if (!nlp_.simulate(x)) return;
+    const auto& s = engine_.solve(nlp_, x);
+    r.iterations += s.iterations;
+    const bool usable = s.solved() || (s.status == SqpStatus::kIterationLimit &&
+                                       s.kkt.feasibility <= settings_.alternative_feasibility_tol);
+    if (!usable || !(s.objective < objective - settings_.alternative_margin)) return;
+    take(s);
+    r.status = s.solved() ? ControlStatus::kConverged : ControlStatus::kIterationCap;
+    r.alternative = true;
+  }
+
+  void take(const typename Sqp_::Result& s) {
+    plan_.x = s.x;
+    plan_.y = s.y;
+    plan_.y_bound = s.y_bound;
+    plan_.working_set = engine_.working_set();
+  }
 
   // kSqp: the per-call cap; kRti: the SQP's own limit, for the cold start.
   static SqpSettings sqp_settings(const ControllerSettings& s) {

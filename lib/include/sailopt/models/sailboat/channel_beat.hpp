@@ -8,7 +8,8 @@
 //   step     (gamma .. vy)+ = RK4 of the paper's dynamics (4)-(20) in the wind p,
 //            alpha_prev+ = alpha                        (a discrete map, kDiscrete)
 //   cost     sum_i [ w_omega omega_i^2 + w_dalpha (alpha_i - alpha_prev_i)^2 + rho s_i ]
-//            - e_up' p_N,   e_up = -w / |w|: the progress against the wind
+//            - e_up' p_N - kappa |v_N|^2 / 2,   e_up = -w / |w|: the progress
+//            against the wind, and the terminal value of the boat's speed
 //   rows     py_i - s_i <= W/2,  -py_i - s_i <= W/2   (i < N; the channel, soft)
 //   bounds   |omega| <= omega_l, |alpha| <= phi_l, |gamma_i| <= phi_l (i = 1..N),
 //            s >= 0: the paper's (47) with erratum E3, and the slack's sign.
@@ -25,6 +26,13 @@
 // the slack keeps every problem feasible, and for rho above the rows'
 // multipliers the minimiser is that of the hard problem whenever it exists
 // (exact penalty, Nocedal & Wright theorem 17.3).
+//
+// Why tacks need a second start: a tack flips the sail across the stall
+// peaks of (14) (alpha from +9.6 to -9.6 deg), which no local step from a
+// plan on one board reaches; warm-started, the SQP stays on the board and
+// rides the channel's side (measured). Near a side the problem offers a
+// tack start (alternative_guess); the controller solves both and keeps the
+// lower cost, so the optimiser decides when to tack and how.
 #pragma once
 
 #include <array>
@@ -86,6 +94,22 @@ struct ChannelBeatSettings {
   // metre of lateral room buys at the close-hauled course (vx / vy = 1.22,
   // counted on two boards), so the l1 penalty is exact in practice.
   double rho = 100.0;
+  // s^2/m: the value of the kinetic energy the boat carries past the
+  // horizon, kappa |v_N|^2 / 2 metres of progress. Without it the 3 s horizon
+  // trades speed for height at its end (pinches: measured 64% of the
+  // close-hauled VMG, the boat riding the channel's side). kappa is the
+  // steady state's costate: at the close-hauled optimum (37)-(39) the
+  // gradient of the average-progress value function, lambda = (I - A)^-T r
+  // (A the RK4 step's Jacobian in (gamma, v), r that of the progress per
+  // step), is (0.0002, 0.5568 v_x*, 0.5542 v_y*) in (gamma, v_x, v_y), and
+  // kappa |v|^2 / 2 has that gradient on either board (test "mpc: the
+  // terminal weight is the close-hauled costate").
+  double kappa = 0.555;
+  // The tack start the controller compares with its plan (alternative_guess):
+  // offered within tack_room (m) of a side, unless sailing away from it
+  // faster than board_speed (m/s). 12 m is 3 s of v_y* = 3.8 m/s, a horizon.
+  double tack_room = 12.0;
+  double board_speed = 1.0;
   // m/s: below this the upwind direction -w/|w| of the cost is not used.
   double min_wind = 0.5;
 };
@@ -130,13 +154,17 @@ struct ChannelBeat {
     cost += task.rho * u[kSlack];
     return cost;
   }
-  // -e_up' p_N: minus the distance made good against the measured wind.
+  // -(e_up' p_N + kappa |v_N|^2 / 2): minus the distance made good against
+  // the measured wind and the value of the speed the boat ends with.
   template <class T>
   T terminal_cost(const Values<T, kNx>& x, const Values<double, kNp>& wind) const {
     const double speed = std::hypot(wind[0], wind[1]);
     const double ux = -wind[0] / speed, uy = -wind[1] / speed;
     T upwind = ux * x[kPx];
     upwind += uy * x[kPy];
+    T energy = square(x[kVx]);
+    energy += square(x[kVy]);
+    upwind += (0.5 * task.kappa) * energy;
     return -upwind;
   }
   template <class T>
@@ -176,9 +204,38 @@ struct ChannelBeat {
   // Hold the course: the sail at the close-hauled angle on the current board.
   template <class StateVec, class Controls>
   void initial_guess(const StateVec& x0, Controls& u) const {
-    const double alpha = x0[kVy] >= 0.0 ? deg_to_rad(9.6073) : -deg_to_rad(9.6073);
-    for (auto& ui : u) ui << 0.0, alpha, 0.0;
+    hold_board(x0[kVy] >= 0.0 ? 1.0 : -1.0, u);
   }
+  // The controller's second start (ocp/controller.hpp): tack now, away from
+  // the nearer side of the channel, whenever the boat is within tack_room of
+  // it and not sailing away from it (v_y towards it above -board_speed). The
+  // optimiser compares it with the plan and keeps the better: this decides
+  // when to tack, not how.
+  template <class StateVec, class Controls>
+  bool alternative_guess(const StateVec& x0, const Values<double, kNp>&, Controls& u) const {
+    const double side = x0[kPy] > 0.0 ? 1.0 : -1.0;
+    if (0.5 * task.width - side * x0[kPy] > task.tack_room || side * x0[kVy] < -task.board_speed) return false;
+    tack(side, u);
+    return true;
+  }
+
+ private:
+  // The turn of the paper's tack10 optimum from its third interval on (head
+  // up at the full rate, flip the sail, bear away), mirrored for the board.
+  template <class Controls>
+  void tack(double side, Controls& u) const {
+    constexpr double kTurn[kN] = {-1.0, -1.0, 0.06, 1.0, 1.0, 1.0, 0.43, -0.52, 0.0, 0.0};
+    for (int i = 0; i < kN; ++i) {
+      const double sail = i < 3 ? side : -side;
+      u[i] << side * kTurn[i] * params.turn_rate_limit, sail * deg_to_rad(9.6073), 0.0;
+    }
+  }
+  template <class Controls>
+  static void hold_board(double side, Controls& u) {
+    for (auto& ui : u) ui << 0.0, side * deg_to_rad(9.6073), 0.0;
+  }
+
+ public:
 };
 
 using ChannelBeatNlp = ShootingNlp<ChannelBeat>;

@@ -121,14 +121,17 @@ struct StepRecord {
   ControlStatus status;
   BeatStatus eval_status;
   SqpStatus sqp_status;
-  int iterations;
+  int iterations;                // SQP iterations, both starts
+  int warm_iterations;           // of the warm start alone
   bool fallback, safe;
+  bool alternative;              // the controller took the problem's alternative start (a tack)
   std::uint64_t cost;            // clock ticks of the controller call(s)
   std::uint64_t feedback_cost;   // of the feedback phase only (RTI; = cost for SQP)
 };
 
 struct ClosedLoopSummary {
   int steps = 0, tacks = 0, fallbacks = 0, unsafe = 0;
+  int alternatives = 0;                  // steps whose plan is the tack start's
   double distance_to_windward_m = 0.0;   // p_x made good along +x, the mean upwind direction
   double average_vmg = 0.0;              // m/s, distance / time
   double max_channel_excursion_m = 0.0;  // beyond W/2, 0 if never
@@ -232,12 +235,13 @@ ClosedLoopSummary run_channel_beat(Controller& controller, const ClosedLoopSetti
     sum.max_channel_excursion_m = std::max(sum.max_channel_excursion_m, max_abs_py - half_width);
     ++sum.status_counts[static_cast<int>(r.status)];
     sum.fallbacks += r.fallback ? 1 : 0;
+    sum.alternatives += r.alternative ? 1 : 0;
     sum.unsafe += r.safe ? 0 : 1;
     iterations[k] = static_cast<std::uint8_t>(r.iterations);
     costs[k] = (t1 - t0) + (t3 - t2);
     feedback_costs[k] = t3 - t2;
-    sink(StepRecord{k, t, x, u, w, r.status, r.eval_status, r.sqp_status, r.iterations, r.fallback, r.safe,
-                    costs[k], feedback_costs[k]});
+    sink(StepRecord{k, t, x, u, w, r.status, r.eval_status, r.sqp_status, r.iterations, r.warm_iterations,
+                    r.fallback, r.safe, r.alternative, costs[k], feedback_costs[k]});
     sum.steps = k + 1;
   }
   sum.tacks = tacks.tacks;
