@@ -1,9 +1,13 @@
 // The controller firmware in QEMU against the host's closed loop: the same
-// 400 steps, and the plant's state after each step. Issue 11 asks for 1e-6
-// relative; the target's libm (sin, cos, exp) and its fused multiply-adds
-// round differently, and an SQP stopped at its iteration cap amplifies the
-// last digits (the first step already differs by ~5e-6), so that check is
-// reported as [!mayfail], with the first step beyond it.
+// 400 steps, and the plant's state after each step within 1e-6 relative
+// (issue 11). Measured: 1.0e-13 at worst. The two builds round differently
+// (newlib's against glibc's sin, cos, exp; Eigen's SSE2 reductions on the
+// host against scalar sums on the Cortex-M7; no fused multiply-adds on
+// either, -ffp-contract=off in cross/arm-none-eabi.cmake), and the host
+// alone with -DEIGEN_DONT_VECTORIZE differs from itself by 1.6e-13: rounding,
+// which a closed loop of converged solves does not amplify. (Before, the
+// first step's solve stopped at its iteration cap, and the target differed
+// by 5e-6 from the first step on.)
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -33,7 +37,7 @@ double field(const std::string& line, const std::string& key) {
 }
 }  // namespace
 
-TEST_CASE("mpc firmware: the closed loop in QEMU follows the host's", "[mpc][firmware][!mayfail]") {
+TEST_CASE("mpc firmware: the closed loop in QEMU follows the host's", "[mpc][firmware]") {
   const auto lines = firmware_lines();
   auto c = std::make_unique<Controller<ChannelBeatNlp>>();
   std::vector<StepRecord> host;

@@ -18,6 +18,9 @@ def main(host_csv, fw_lines, out_png):
     py = [float(r["py"]) for r in rows]
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(11, 8), gridspec_kw={"height_ratios": [2, 1]})
     ax.plot(px, py, "b-", lw=1, label="track (host)")
+    tacks = [r for r in rows if r["tack_start"] == "1"]
+    ax.plot([float(r["px"]) for r in tacks], [float(r["py"]) for r in tacks], "rx", ms=6,
+            label="tack start taken by the optimiser")
     ax.axhline(20, color="k", lw=1.5)
     ax.axhline(-20, color="k", lw=1.5, label="channel |p_y| = W/2")
     for r in rows[::10]:

@@ -8,8 +8,8 @@
 //
 //   kSqp  step(x0, p): the SQP (core/sqp.hpp), at most max_iterations per call;
 //         if the problem offers an alternative start at x0 (alternative_guess,
-//         optional: the sailboat's tack), that is solved cold under the same
-//         cap and the lower objective is the new plan (a choice between
+//         optional: the sailboat's tack), that is solved too (without the
+//         working set) and the lower objective is the new plan (a choice between
 //         local optima that no warm step reaches).
 //   kRti  acados' real-time iteration, one SQP iteration per period, split in
 //         prepare(p): before the measurement, evaluate, linearise (the AD,
@@ -94,6 +94,10 @@ struct ControllerSettings {
   // only if it ends this feasible (KKT feasibility, at the iteration cap) and
   // its objective is lower by more than the margin (the objective's unit).
   double alternative_feasibility_tol = 1e-6;
+  // The cold solve's cap. 10: the sailboat's tack start needs 9-10 (measured;
+  // with 6 or 8 it ends infeasible, no tack is taken and the boat rides the
+  // channel's side at 61-71% of the VMG).
+  int alternative_max_iterations = 10;
   double alternative_margin = 0.0;
   // A plan's state bounds count as holding within this (same unit as the bounds).
   double safety_tol = 1e-7;
@@ -371,9 +375,12 @@ class Controller {
     return apply(r);
   }
 
-  // The problem's alternative start (the sailboat: the other board), solved
-  // cold under the same cap; taken if it ends feasible with a lower objective
-  // than the plan's by more than alternative_margin.
+  // The problem's alternative start (the sailboat: the tack), solved from
+  // its simulated controls with the plan's multipliers (the costates of
+  // progress and speed hardly depend on the board: the sailboat's worst step
+  // 19 -> 16 iterations, measured) and an empty working set, under its own
+  // cap; taken if it ends feasible with a lower objective than the plan's by
+  // more than alternative_margin.
   void try_alternative(const StateVec& x0, const Params& p, double objective, Result& r) {
     Controls u{};
     if (!nlp_.problem().alternative_guess(x0, p, u)) return;
@@ -381,7 +388,12 @@ class Controller {
     Nlp::state(x, 0) = x0;
     for (int i = 0; i < Nlp::kN; ++i) Nlp::control(x, i) = u[i];
     if (!nlp_.simulate(x)) return;
-    const auto& s = engine_.solve(nlp_, x);
+    SqpSettings q = engine_.settings();
+    q.max_iterations = settings_.alternative_max_iterations;
+    engine_.set_settings(q);
+    const auto& s = engine_.solve(nlp_, x, plan_.y, plan_.y_bound);
+    q.max_iterations = settings_.max_iterations;
+    engine_.set_settings(q);
     r.iterations += s.iterations;
     const bool usable = s.solved() || (s.status == SqpStatus::kIterationLimit &&
                                        s.kkt.feasibility <= settings_.alternative_feasibility_tol);
