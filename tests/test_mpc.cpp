@@ -52,7 +52,7 @@ TEST_CASE("mpc: the boat stays in the channel", "[mpc]") {
 }
 
 // Issue 11: at least 4 tacks in 120 s and an average VMG of at least 85% of
-// the close-hauled optimum 4.6432 m/s (measured: 11 tacks, 97.0%). Every tack
+// the close-hauled optimum 4.6432 m/s (measured: 11 tacks, 97.4%). Every tack
 // is the optimiser's choice of the tack start over the plan.
 TEST_CASE("mpc: at least 4 tacks and 85% of the close-hauled VMG", "[mpc]") {
   const auto& s = nominal().summary;
@@ -115,8 +115,8 @@ TEST_CASE("mpc: the terminal weight is the close-hauled costate", "[mpc]") {
 // Warm start: in the steady parts (no tack: |v_y| above 1 m/s before and
 // after the step, and the previous step converged), how many SQP iterations
 // the warm start from the shifted plan takes. Issue 11 asks for <= 3; the
-// distribution is printed. Not met: measured 3 iterations at 130, 4 at 235,
-// 5 at 17 and 6 at 8 of 390 steady steps (the wind changes every
+// distribution is printed. Not met: measured 3 iterations at 130, 4 at 237,
+// 5 at 15, 6 at 7 and 7 at 2 of 391 steady steps (the wind changes every
 // period and the plant is integrated finer than the model, so every step is
 // a new problem ~5e-2 away; the stall terms of (14) curve sharply near the
 // close-hauled alpha, and three Newton steps reach ~1e-5), so [!mayfail].

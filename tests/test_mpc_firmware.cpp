@@ -1,13 +1,15 @@
 // The controller firmware in QEMU against the host's closed loop: the same
 // 400 steps, and the plant's state after each step within 1e-6 relative
-// (issue 11). Measured: 1.0e-13 at worst. The two builds round differently
+// (issue 11). Measured: 3.1e-11 at worst. The two builds round differently
 // (newlib's against glibc's sin, cos, exp; Eigen's SSE2 reductions on the
 // host against scalar sums on the Cortex-M7; no fused multiply-adds on
-// either, -ffp-contract=off in cross/arm-none-eabi.cmake), and the host
-// alone with -DEIGEN_DONT_VECTORIZE differs from itself by 1.6e-13: rounding,
-// which a closed loop of converged solves does not amplify. (Before, the
-// first step's solve stopped at its iteration cap, and the target differed
-// by 5e-6 from the first step on.)
+// either, -ffp-contract=off in cross/arm-none-eabi.cmake); the host alone
+// built with -DEIGEN_DONT_VECTORIZE differs from itself by 6.6e-12, growing
+// from 1e-14 over the run alike. Each step converges and the tack start
+// counts only when converged, so no choice flips on rounding. (Before, the
+// first step's solve stopped at its iteration cap and the target differed
+// by 5e-6 from the first step on; with capped tack starts accepted, host
+// and target chose differently at one step.)
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>

@@ -91,9 +91,11 @@ struct ControllerSettings {
   double rti_regularisation = 1e-8;
   double rti_regularisation_max = 1e2;
   // The problem's alternative start (ProposesAlternative) replaces the plan
-  // only if it ends this feasible (KKT feasibility, at the iteration cap) and
-  // its objective is lower by more than the margin (the objective's unit).
-  double alternative_feasibility_tol = 1e-6;
+  // only if its solve converges and its objective is lower by more than the
+  // margin (the objective's unit). Only converged: an iterate at the cap
+  // depends on rounding through its whole path, and so would the choice
+  // (measured: accepting capped iterates feasible to 1e-6 made host and
+  // target choose differently at one step of 400).
   // The cold solve's cap. 10: the sailboat's tack start needs 9-10 (measured;
   // with 6 or 8 it ends infeasible, no tack is taken and the boat rides the
   // channel's side at 61-71% of the VMG).
@@ -378,9 +380,9 @@ class Controller {
   // The problem's alternative start (the sailboat: the tack), solved from
   // its simulated controls with the plan's multipliers (the costates of
   // progress and speed hardly depend on the board: the sailboat's worst step
-  // 19 -> 16 iterations, measured) and an empty working set, under its own
-  // cap; taken if it ends feasible with a lower objective than the plan's by
-  // more than alternative_margin.
+  // 19 -> 17 iterations, measured) and an empty working set, under its own
+  // cap; taken if it converges to a lower objective than the plan's by more
+  // than alternative_margin.
   void try_alternative(const StateVec& x0, const Params& p, double objective, Result& r) {
     Controls u{};
     if (!nlp_.problem().alternative_guess(x0, p, u)) return;
@@ -395,11 +397,9 @@ class Controller {
     q.max_iterations = settings_.max_iterations;
     engine_.set_settings(q);
     r.iterations += s.iterations;
-    const bool usable = s.solved() || (s.status == SqpStatus::kIterationLimit &&
-                                       s.kkt.feasibility <= settings_.alternative_feasibility_tol);
-    if (!usable || !(s.objective < objective - settings_.alternative_margin)) return;
+    if (!s.solved() || !(s.objective < objective - settings_.alternative_margin)) return;
     take(s);
-    r.status = s.solved() ? ControlStatus::kConverged : ControlStatus::kIterationCap;
+    r.status = ControlStatus::kConverged;
     r.alternative = true;
   }
 

@@ -108,10 +108,10 @@ struct ChannelBeatSettings {
   // The tack start the controller compares with its plan (alternative_guess):
   // offered within tack_room (m) of a side, unless sailing away from it
   // faster than board_speed (m/s). 8 m is 2 s of v_y* = 3.8 m/s: measured
-  // over four seeded winds (11, 3, 5, 7), 8 m offers it at 79-86 of 400
-  // steps for 11-12 tacks and 94.6-99.3% of the close-hauled VMG; 12 m the
-  // same at 121-136 steps; 5 m at 52-74 steps, 94.0-98.4%, but once 0.018 m
-  // beyond the side (a late tack).
+  // over four seeded winds (11, 3, 5, 7), 8 m offers it at 79-83 of 400
+  // steps for 11-12 tacks and 94.6-99.5% of the close-hauled VMG; with
+  // capped tack solves accepted too, 12 m gave the same at 121-136 steps,
+  // 5 m 52-74 steps, 94.0-98.4%, but once 0.018 m beyond the side (late).
   double tack_room = 8.0;
   double board_speed = 1.0;
   // m/s: below this the upwind direction -w/|w| of the cost is not used.
