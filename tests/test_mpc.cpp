@@ -238,12 +238,19 @@ TEST_CASE("mpc: a controller step does not touch the heap", "[mpc]") {
   const auto x0 = ChannelBeat::initial_state<ChannelBeatNlp::StateVec>();
   c->reset(x0, {-5.0, 0.0});
   rti->reset(x0, {-5.0, 0.0});
+  auto side = std::make_unique<SqpController>();
+  auto near_side = x0;
+  near_side[kPy] = 15.0;  // 5 m from the side, sailing towards it: the tack start is solved too
+  side->reset(near_side, {-5.0, 0.0});
   Eigen::internal::set_is_malloc_allowed(false);
   const auto r = c->step(x0, {-5.0, 0.0});
   rti->prepare({-5.0, 0.0});
   const auto f = rti->feedback(x0, {-5.0, 0.0});
+  const auto t = side->step(near_side, {-5.0, 0.0});
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK_FALSE(r.fallback);
   CHECK_FALSE(f.fallback);
+  CHECK_FALSE(t.fallback);
+  CHECK(t.iterations > t.warm_iterations);  // the tack start's solve ran
 #endif
 }
