@@ -283,6 +283,12 @@ TEST_CASE("sqp: settings out of range are refused by name, and every loop is bou
   s = {};
   s.convexity_pivot_tol = 1.0;
   CHECK(refused(s) == InputError::kConvexityPivotTol);
+  s = {};
+  s.stall_step = 0.0;
+  CHECK(refused(s) == InputError::kStallStep);
+  s = {};
+  s.elastic_raises = 21;
+  CHECK(refused(s) == InputError::kElasticRaises);
   // One convexification attempt and one trial step: the solve returns (the
   // status depends on the problem; returning at all is the point).
   s = {};

@@ -25,27 +25,33 @@ typename Ocp::Vector start_of(StartKind kind, int index) {
   return x;
 }
 
-// The start fails as found without the restarts (max_restarts = 0), with
-// `without`, and is solved with the defaults, verified by the dense check.
+// The start fails as found with `without` (the defaults but for the
+// mechanism that cures it), ending in `status`, and is solved with the
+// defaults, verified by the dense check.
 template <class Ocp>
-void check_fixed_by_restart(StartKind kind, int index, SqpStatus without) {
+void check_cured(StartKind kind, int index, const SqpSettings& without, SqpStatus status) {
   Ocp ocp(0.3);
   const typename Ocp::Vector x0 = start_of<Ocp>(kind, index);
-  SqpSettings none;
-  none.max_restarts = 0;
-  auto before = std::make_unique<OcpSqp<Ocp>>(none);
+  auto before = std::make_unique<OcpSqp<Ocp>>(without);
   const auto& b = before->solve(ocp, x0);
-  INFO("without restarts: " << to_string(b.status) << " after " << b.iterations << ", stationarity "
-                            << b.kkt.stationarity << ", |y| " << b.y.cwiseAbs().maxCoeff());
-  CHECK(b.status == without);
+  INFO("without: " << to_string(b.status) << " after " << b.iterations << ", stationarity "
+                   << b.kkt.stationarity << ", feasibility " << b.kkt.feasibility << ", |y| "
+                   << b.y.cwiseAbs().maxCoeff());
+  CHECK(b.status == status);
   auto after = std::make_unique<OcpSqp<Ocp>>();
   const auto& a = after->solve(ocp, x0);
-  INFO("with restarts: " << to_string(a.status) << " after " << a.iterations);
+  INFO("with the defaults: " << to_string(a.status) << " after " << a.iterations);
   REQUIRE(a.solved());
   const NlpKkt k = kkt_residuals(ocp, a.x, a.y, a.y_bound);
   CHECK(k.stationarity <= 1e-8);
   CHECK(k.feasibility <= 1e-9);
   CHECK(k.complementarity <= 1e-9);
+}
+
+SqpSettings no_restarts() {
+  SqpSettings s;
+  s.max_restarts = 0;
+  return s;
 }
 
 }  // namespace
@@ -75,14 +81,35 @@ TEST_CASE("robustness: a seeded quarter of the issue-13 sets converges, verified
 // search fails at a feasible point where the merit's rounding exceeds any
 // decrease. (Start 6 of tack10's consistent set.)
 TEST_CASE("robustness: runaway multipliers ending in a failed line search are cured by the restart") {
-  check_fixed_by_restart<Tack10>(StartKind::kConsistent, 6, SqpStatus::kLineSearchFailure);
+  check_cured<Tack10>(StartKind::kConsistent, 6, no_restarts(), SqpStatus::kLineSearchFailure);
 }
 
 // Failure class 2: the same runaway until the QP's data overflow its
 // arithmetic (|y| ~ 1e117, the QP's numerical failure). (Start 15 of tack7's
 // infeasible set.)
 TEST_CASE("robustness: runaway multipliers ending in a QP failure are cured by the restart") {
-  check_fixed_by_restart<Tack7>(StartKind::kInfeasible, 15, SqpStatus::kQpFailure);
+  check_cured<Tack7>(StartKind::kInfeasible, 15, no_restarts(), SqpStatus::kQpFailure);
+}
+
+// Failure class 3: a crawl next to the best-known tack7 optimum. The
+// convexified Hessians near it give steps the line search cuts to a few
+// percent, iteration after iteration, until the iteration limit (stationarity
+// still ~1e-2). (Start 152 of tack7's consistent set.)
+TEST_CASE("robustness: a crawl of short steps is cured by the stall restart") {
+  SqpSettings s;
+  s.stall_steps = 0;
+  check_cured<Tack7>(StartKind::kConsistent, 152, s, SqpStatus::kIterationLimit);
+}
+
+// Failure class 4: a false claim of local infeasibility. The elastic QP's
+// weight on xi can be too small for any progress in the violation to pay
+// (after a restart the merit weights are zero, and the weight is the plain
+// violation's): the QP prefers the objective, xi = 1. (Start 106 of tack7's
+// infeasible set.)
+TEST_CASE("robustness: a false local-infeasibility claim is cured by raising the elastic weight") {
+  SqpSettings s;
+  s.elastic_raises = 0;
+  check_cured<Tack7>(StartKind::kInfeasible, 106, s, SqpStatus::kLocallyInfeasible);
 }
 
 // Issue 13, deliverable 4: the multistart solves with the SQP; Ipopt

@@ -128,7 +128,16 @@ struct SqpSettings {
   // so 1e10 is a runaway, not a sensitivity.
   int max_restarts = 10;
   double multiplier_max = 1e10;
+  // A restart, too, after stall_steps accepted steps in a row shorter than
+  // stall_step (a line search that cuts every step to a few percent makes no
+  // progress a restart would not make faster). stall_steps in [0, 1000], 0:
+  // never; stall_step in (0, 1].
+  int stall_steps = 10;
+  double stall_step = 0.1;
   double elastic_weight = 10.0;        // elastic QP: weight on xi, times the weighted plus the plain l1 violation, > 0
+  // Before a local-infeasibility claim the elastic weight is raised 100-fold
+  // up to this many times (to 1e8 x), in [0, 20].
+  int elastic_raises = 4;
   double infeasible_xi = 1.0 - 1e-7;   // elastic relaxation this close to 1: no linearised progress, in (0, 1]
   bool second_order_correction = true;
   QpSettings qp{};
@@ -139,7 +148,7 @@ enum class InputError : unsigned char {
   kNone,
   kMaxIterations, kHessian, kStationarityTol, kFeasibilityTol, kComplementarityTol, kArmijo,
   kBacktrack, kMinStep, kMaxStepTrials, kRegularisationStart, kRegularisationGrowth,
-  kRegularisationMax, kMaxConvexifyAttempts, kConvexityPivotTol, kMaxRestarts, kMultiplierMax, kElasticWeight, kInfeasibleXi,
+  kRegularisationMax, kMaxConvexifyAttempts, kConvexityPivotTol, kMaxRestarts, kMultiplierMax, kStallSteps, kStallStep, kElasticWeight, kElasticRaises, kInfeasibleXi,
   kQpFeasibilityTol, kQpMultiplierTol, kQpDependencyTol, kQpHessianPivotTol, kQpRefinementSteps,
   kQpRefinementSignTol,
   kProblemData,    // the problem's own check() refused its data (its status says why)
@@ -166,6 +175,9 @@ constexpr const char* to_string(InputError e) {
     case InputError::kConvexityPivotTol: return "convexity_pivot_tol";
     case InputError::kMaxRestarts: return "max_restarts";
     case InputError::kMultiplierMax: return "multiplier_max";
+    case InputError::kStallSteps: return "stall_steps";
+    case InputError::kStallStep: return "stall_step";
+    case InputError::kElasticRaises: return "elastic_raises";
     case InputError::kElasticWeight: return "elastic_weight";
     case InputError::kInfeasibleXi: return "infeasible_xi";
     case InputError::kQpFeasibilityTol: return "qp.feasibility_tol";
@@ -219,7 +231,10 @@ constexpr InputError check_settings(const SqpSettings& s) {
   if (!in_open(s.convexity_pivot_tol, 0.0, 1.0)) return InputError::kConvexityPivotTol;
   if (!(s.max_restarts >= 0 && s.max_restarts <= 1000)) return InputError::kMaxRestarts;
   if (!in_open(s.multiplier_max, 0.0, kHuge)) return InputError::kMultiplierMax;
+  if (!(s.stall_steps >= 0 && s.stall_steps <= 1000)) return InputError::kStallSteps;
+  if (!(s.stall_step > 0.0 && s.stall_step <= 1.0)) return InputError::kStallStep;
   if (!in_open(s.elastic_weight, 0.0, kHuge)) return InputError::kElasticWeight;
+  if (!(s.elastic_raises >= 0 && s.elastic_raises <= 20)) return InputError::kElasticRaises;
   if (!(s.infeasible_xi > 0.0 && s.infeasible_xi <= 1.0)) return InputError::kInfeasibleXi;
   return check_settings(s.qp);
 }

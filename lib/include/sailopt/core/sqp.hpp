@@ -27,11 +27,17 @@
 // (measured: |y| from 4e2 to 1e17 in ten iterations from a perturbed tack10
 // start). Powell's weights follow them, so the merit function's rounding
 // error (w |c| at |c| ~ 1e-14) outgrows any decrease and the line search
-// fails at feasible, non-stationary points. So when a line search or a QP
-// fails, or a multiplier exceeds multiplier_max, the SQP restarts at its
-// current point as from a cold start (no multipliers in the Hessian, merit
-// weights, regularisation or working set), at most max_restarts times;
-// iterations from the paper's guesses never trigger it. A failure after the
+// fails at feasible, non-stationary points. The same regularised Hessians
+// near a saddle give steps the line search cuts to a few percent, iteration
+// after iteration (tack7 crawled to the 100-iteration limit next to its
+// best optimum). So when a line search or a QP fails, a multiplier exceeds
+// multiplier_max, or stall_steps steps in a row are shorter than stall_step,
+// the SQP restarts at its current point as from a cold start (no
+// multipliers in the Hessian, merit weights, regularisation or working set),
+// at most max_restarts times; iterations from the paper's guesses never
+// trigger it. The elastic QP's multipliers, which scale with its weight,
+// never enter the Hessian, and its weight is raised before a point is
+// called locally infeasible (solve_elastic). A failure after the
 // last restart is reported with its status and the KKT residuals at that
 // point. Every loop has a bound of its own (max_step_trials,
 // max_convexify_attempts, max_restarts, max_iterations), and the settings
@@ -214,7 +220,7 @@ class Sqp {
     if (!keep_working_set) working_set_.clear();
     weights_.setZero();
     last_rho_ = last_delta_ = 0.0;
-    restarts_ = 0;
+    restarts_ = short_steps_ = 0;
     for (r.iterations = 0;; ++r.iterations) {
       r.objective = f;
       r.kkt = residuals(x, c, r.y, r.y_bound);
@@ -227,17 +233,13 @@ class Sqp {
       if (r.iterations >= settings_.max_iterations) return fail(SqpStatus::kIterationLimit);
 
       // The QP step, elastic if the linearisation is infeasible.
-      const double violation = weighted_violation(c);
       Vector d, y_bound;
       ConVector y;
       double xi = 0.0;
       QpStatus qs = solve_qp(nlp, x, c, 0.0, d, y, y_bound, xi);
       const bool elastic = qs == QpStatus::kInfeasible;
       if (elastic) {
-        // Weighting xi by the violation it leaves makes the QP's objective a
-        // model of the merit function, so its multipliers stay near the weights.
-        const double weight = settings_.elastic_weight * (violation + unit_violation(c));
-        qs = solve_qp(nlp, x, c, weight, d, y, y_bound, xi);
+        qs = solve_elastic(nlp, x, c, d, y, y_bound, xi);
         if (qs == QpStatus::kOptimal && xi >= settings_.infeasible_xi) {
           return fail(SqpStatus::kLocallyInfeasible);
         }
@@ -293,17 +295,20 @@ class Sqp {
         return fail(SqpStatus::kLineSearchFailure);
       }
 
-      // New multipliers are the QP's (full step in the dual variables).
+      // New multipliers are the QP's (full step in the dual variables),
+      // except the elastic QP's, which scale with its weight.
       Vector grad_old;
       if (settings_.hessian == HessianMode::kBfgs) sub_.lagrangian_gradient(y, grad_old);
       const Vector s = x_trial - x;
       x = x_trial;
       f = f_trial;
       c = c_trial;
-      r.y = y;
-      r.y_bound = y_bound;
-      // Runaway multipliers (see the header comment): restart.
-      if (!(r.y.cwiseAbs().maxCoeff() <= settings_.multiplier_max) && restart(nlp, x)) continue;
+      if (!elastic) {
+        r.y = y;
+        r.y_bound = y_bound;
+      }
+      short_steps_ = t < settings_.stall_step ? short_steps_ + 1 : 0;
+      if (stalled() && restart(nlp, x)) continue;
       if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
       if (settings_.hessian == HessianMode::kBfgs) {
         Vector grad_new;
@@ -342,11 +347,37 @@ class Sqp {
     return fail(SqpStatus::kEvaluationFailure);
   }
 
+  // The elastic QP. Weighting xi by the violation it leaves makes the QP's
+  // objective a model of the merit function, so its multipliers stay near
+  // the weights. While it makes no linearised progress (xi >=
+  // infeasible_xi) its weight is raised 100-fold, up to elastic_raises
+  // times, so that a claim of local infeasibility is not the weight's (a
+  // restart clears the merit weights, and with them most of this one).
+  QpStatus solve_elastic(Nlp& nlp, const Vector& x, const ConVector& c, Vector& d, ConVector& y,
+                         Vector& y_bound, double& xi) {
+    double weight = settings_.elastic_weight * (weighted_violation(c) + unit_violation(c));
+    for (int raise = 0;; ++raise, weight *= 100.0) {
+      const QpStatus qs = solve_qp(nlp, x, c, weight, d, y, y_bound, xi);
+      if (qs != QpStatus::kOptimal || xi < settings_.infeasible_xi || raise >= settings_.elastic_raises) {
+        return qs;
+      }
+    }
+  }
+
+  // Restart triggers besides a failure (header comment): a multiplier
+  // beyond multiplier_max, or stall_steps steps in a row shorter than
+  // stall_step.
+  bool stalled() const {
+    return !(result_.y.cwiseAbs().maxCoeff() <= settings_.multiplier_max) ||
+           (settings_.stall_steps > 0 && short_steps_ >= settings_.stall_steps);
+  }
+
   // Restart at x as from a cold start: no multipliers in the Hessian, no
   // merit weights, no regularisation or working set carried over.
   bool restart(Nlp& nlp, const Vector& x) {
     if (restarts_ >= settings_.max_restarts) return false;
     ++restarts_;
+    short_steps_ = 0;
     result_.y.setZero();
     result_.y_bound.setZero();
     weights_.setZero();
@@ -532,7 +563,7 @@ class Sqp {
   typename Subproblem::QpData qp_;
   QpWorkingSet<Subproblem::kQpVars, kQpIneq> working_set_;
   bool keep_working_set_ = false;
-  int restarts_ = 0;
+  int restarts_ = 0, short_steps_ = 0;  // restarts of this solve; consecutive short steps
   double last_rho_ = 0.0, last_delta_ = 0.0;  // the last QP's regularisation: the next one starts at a tenth
   ConVector weights_;  // merit function weights, one per constraint
   Vector xl_, xu_;
