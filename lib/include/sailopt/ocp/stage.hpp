@@ -3,9 +3,10 @@
 // first and second derivatives by forward AD (core/jet.hpp).
 //
 // Inputs of a stage are v = (x, u), kIn = kNx + kNu entries. The seeded
-// inputs (P::kSeeded) get second-order jets; the others enter every stage
-// function affinely with constant coefficients, so their Hessian rows are
-// zero and one first-order pass over them gives their Jacobian columns.
+// inputs (P::kSeeded) are curved; the others enter every stage function
+// affinely with constant coefficients, so their Hessian rows are zero. One
+// jet pass covers all inputs: gradients over every input, Hessians over the
+// seeded ones only (Jet's kCurved), which come first in the jet.
 #pragma once
 
 #include <Eigen/Core>
@@ -28,9 +29,17 @@ struct StageLayout {
   }
   static constexpr int kSeeds = count(true);
   static constexpr int kLinear = kIn - kSeeds;
-  // Input indices of the seeded (linear) inputs, in order.
+  // Input indices of the seeded inputs, in order.
   static constexpr std::array<int, kSeeds> seeded() { return indices<kSeeds>(true); }
-  static constexpr std::array<int, kLinear> linear() { return indices<kLinear>(false); }
+  // Every input index, the seeded ones first: the order of a stage's jet.
+  static constexpr std::array<int, kIn> ordered() {
+    std::array<int, kIn> r{};
+    const auto s = indices<kSeeds>(true);
+    const auto l = indices<kLinear>(false);
+    for (int a = 0; a < kSeeds; ++a) r[a] = s[a];
+    for (int a = 0; a < kLinear; ++a) r[kSeeds + a] = l[a];
+    return r;
+  }
   // The same for the terminal stage, whose inputs are x only.
   static constexpr int count_terminal(bool seeded) {
     int n = 0;
@@ -215,21 +224,16 @@ template <bool kHessian, OcpProblem P>
                                                    StageDerivatives<P>& out) {
   using L = StageLayout<P>;
   using Status = typename P::Status;
-  // The two passes write every derivative column (seeded and linear inputs
-  // together are all of them), so only the Hessian starts from zero.
-  if constexpr (!kHessian || L::kSeeds == 0) out.hessian.setZero();
-  if constexpr (L::kSeeds > 0) {
-    using J = Jet<L::kSeeds, kHessian>;
-    StageValues<P, J> s;
-    const Status st = detail::jet_pass(problem, i, v.data(), L::seeded(), par, dt, s, out);
-    if (st != Status::kOk) return st;
-    if constexpr (kHessian) detail::weighted_hessian<J>(s, cost_weight, w, mu, out.hessian);
-  }
-  if constexpr (L::kLinear > 0) {
-    StageValues<P, Jet<L::kLinear, false>> s;
-    const Status st = detail::jet_pass(problem, i, v.data(), L::linear(), par, dt, s, out);
-    if (st != Status::kOk) return st;
-  }
+  // One jet pass over all inputs, the seeded ones first: the jets' Hessians
+  // cover those (the others enter affinely), their gradients every input,
+  // so the pass writes every derivative column.
+  constexpr bool kCurved = kHessian && L::kSeeds > 0;
+  using J = Jet<L::kIn, kCurved, kCurved ? L::kSeeds : L::kIn>;
+  if constexpr (!kCurved) out.hessian.setZero();
+  StageValues<P, J> s;
+  const Status st = detail::jet_pass(problem, i, v.data(), L::ordered(), par, dt, s, out);
+  if (st != Status::kOk) return st;
+  if constexpr (kCurved) detail::weighted_hessian<J>(s, cost_weight, w, mu, out.hessian);
   return Status::kOk;
 }
 

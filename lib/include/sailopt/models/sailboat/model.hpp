@@ -102,8 +102,8 @@ struct Forces {
 namespace detail {
 inline bool finite(double x) { return std::isfinite(x); }
 inline bool finite(float x) { return std::isfinite(x); }
-template <int kDim, bool kSo>
-bool finite(const Jet<kDim, kSo>& x) { return std::isfinite(x.v); }
+template <int kDim, bool kSo, int kC>
+bool finite(const Jet<kDim, kSo, kC>& x) { return std::isfinite(x.v); }
 
 // 1/2 rho |s|^2 C A e with e = (rotated) s/|s| is (1/2 rho A C |s|) (rotated s),
 // likewise for v: the four bracketed scalars, and s = w - v (2).
