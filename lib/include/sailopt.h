@@ -58,8 +58,8 @@ extern "C" {
 #define SAILOPT_STORAGE_ALIGN 16
 #define SAILOPT_CLOSE_HAULED_STORAGE_BYTES 5888
 #define SAILOPT_TACK7_STORAGE_BYTES 22784
-#define SAILOPT_TACK10_STORAGE_BYTES 33792
-#define SAILOPT_CONTROLLER_STORAGE_BYTES 54016
+#define SAILOPT_TACK10_STORAGE_BYTES 34048
+#define SAILOPT_CONTROLLER_STORAGE_BYTES 55808
 
 typedef enum sailopt_status {
   /* The call succeeded; after solve: a KKT point within the tolerances. */
