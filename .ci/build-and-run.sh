@@ -6,6 +6,9 @@
 set -eu
 cd "$(dirname "$0")/.."
 .ci/build.sh
+jobs=$(nproc)
+cmake --build build/firmware --target sailopt_profile_fw -j"$jobs"
+cmake --build build/host --target sailopt_bench bench_qp -j"$jobs"
 echo "== sailopt paper (host)"
 build/host/host/sailopt paper
 echo "== sailopt crosscheck (host, against Ipopt)"

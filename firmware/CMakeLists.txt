@@ -64,6 +64,8 @@ if(SAILOPT_PHASE_PROFILE)
   sailopt_firmware_image(sailopt_profile_fw main.cpp)
   target_link_libraries(sailopt_profile_fw PRIVATE sailopt::sailopt)
   target_compile_definitions(sailopt_profile_fw PRIVATE SAILOPT_PHASE_PROFILE=1)
+  # Made by the main job for the benchmark (.ci/build-and-run.sh), not by the tests.
+  set_target_properties(sailopt_profile_fw PROPERTIES EXCLUDE_FROM_ALL TRUE)
 endif()
 
 # The controller's closed loop (issue 11), full SQP and real-time iteration.

@@ -54,14 +54,16 @@ endif()
 target_compile_options(sailopt_cli PRIVATE ${host_warnings})
 
 # Benchmark: sailopt's SQP against Ipopt and NLopt SLSQP per scenario, and
-# the robustness table (host/bench/run_benchmark.sh). Needs both peers.
+# the robustness table (host/bench/run_benchmark.sh). Needs both peers. The
+# two benchmark programs are made by the main job (.ci/build-and-run.sh), not
+# by the tests: they print figures, they assert nothing.
 if(IPOPT_FOUND AND NLOPT_FOUND)
-  add_executable(sailopt_bench bench/bench.cpp)
+  add_executable(sailopt_bench EXCLUDE_FROM_ALL bench/bench.cpp)
   target_link_libraries(sailopt_bench PRIVATE sailopt::host)
   target_compile_options(sailopt_bench PRIVATE ${host_warnings})
 endif()
 
 # Benchmark of the QP alone on the sizes the SQP uses.
-add_executable(bench_qp bench_qp.cpp)
+add_executable(bench_qp EXCLUDE_FROM_ALL bench_qp.cpp)
 target_link_libraries(bench_qp PRIVATE sailopt::sailopt)
 target_compile_options(bench_qp PRIVATE -O3 ${host_warnings})

@@ -240,7 +240,7 @@ def markdown(report):
         "Settings. Ipopt, user: its defaults (tol 1e-8, mu_init 0.1, bound_relax_factor 1e-8, "
         "acceptable exit), except tack10: mu_init 1e-2, because with the default its iterates "
         "diverge from appendix B (Maximum_Iterations_Exceeded after 3000 iterations, measured); 1e-2 "
-        "is not used elsewhere (it takes close-hauled to another KKT point). Ipopt, cross-check: tol 1e-10, mu_init 1e-2, "
+        "is not used elsewhere (it takes close-hauled to another KKT point). Ipopt, cross-check: tol 1e-10, mu_init as above, "
         "bound_relax_factor 0, no acceptable exit (compares KKT points digit by digit). NLopt SLSQP: "
         "ftol_rel 1e-12, xtol_rel 1e-10, constraint tolerance 1e-10 per row (reaches the SQP's "
         "objective to 12 digits on close-hauled and tack10; from appendix B it takes tack7 to another "
