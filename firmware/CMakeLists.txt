@@ -129,7 +129,7 @@ if(SAILOPT_BUILD_TESTS)
     ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900)
   add_test(NAME mpc_firmware_size
     COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_mpc_fw>
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
+            -DRAM_BUDGET=${SAILOPT_MPC_FW_RAM_BUDGET_BYTES} -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 
   # The budgets once more from the linked image; firmware_runs checks the RAM
   # used (static + the measured peak stack) against the same budget.
