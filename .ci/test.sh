@@ -11,8 +11,11 @@ ctest --test-dir build/firmware --output-on-failure
 ctest --test-dir build/host --output-on-failure -j"$(nproc)"
 # The host without Ipopt (SAILOPT_WITH_IPOPT=OFF, Ipopt installed but not
 # used): only the CLI and the peer-free host tests are built, the cheap part
-# of that configuration (the library itself is checked by the full build).
-cmake -S . -B build/host-noipopt -DCMAKE_BUILD_TYPE=Release -DSAILOPT_WITH_IPOPT=OFF >/dev/null
+# of that configuration (the library itself is checked by the full build),
+# at -O0 (the test executables set their own -O1): it checks that the
+# configuration builds and runs, and its CLI tests solve nothing long.
+cmake -S . -B build/host-noipopt -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_C_FLAGS_DEBUG=-O0 \
+  -DSAILOPT_WITH_IPOPT=OFF >/dev/null
 cmake --build build/host-noipopt --target sailopt_cli sailopt_host_tests -j"$(nproc)"
 ctest --test-dir build/host-noipopt --output-on-failure -R '^(cli\.|structure: |nlopt: )'
 # ---- begin: reliability (issue 17) -------------------------------------
