@@ -47,8 +47,10 @@ void check_kkt(Nlp& nlp, const Result& r) {
 // each convexifies in its own space (sqp.hpp), so on a non-convex problem
 // they may end at different local optima. So: both must reach verified KKT
 // points; then each path, started at the other's point, must stay there
-// (1e-8: the same KKT point in both QP paths); and Ipopt must agree with the
-// dense path's objective (1e-8 relative).
+// (1e-8: the same KKT point in both QP paths); Ipopt, started at each path's
+// point with its multipliers, must stay at its objective (1e-8 relative: an
+// independent solver confirms each point); and Ipopt from the guess must reach
+// the objective of one of the two paths.
 template <class Nlp>
 void crosscheck_paths(Nlp& nlp, typename Nlp::Vector& x_condensed) {
   typename Nlp::Vector x0;
@@ -66,7 +68,13 @@ void crosscheck_paths(Nlp& nlp, typename Nlp::Vector& x_condensed) {
   const IpoptOutcome<Nlp> ip = solve_with_ipopt(nlp, x0, IpoptOptions::crosscheck());  // tol 1e-10: a 1e-8 comparison
   REQUIRE(ip.success);
   INFO("ipopt: " << ip.iterations << " iterations at " << ip.objective);
-  CHECK(std::abs(ip.objective - rd.objective) <= 1e-8 * std::abs(rd.objective));
+  const auto same_objective = [](double a, double b) { return std::abs(a - b) <= 1e-8 * std::abs(b); };
+  CHECK((same_objective(ip.objective, rc.objective) || same_objective(ip.objective, rd.objective)));
+  for (const auto* r : {&rc, &rd}) {
+    const IpoptOutcome<Nlp> at = solve_with_ipopt(nlp, r->x, r->y, r->y_bound, IpoptOptions::crosscheck());
+    REQUIRE(at.success);
+    CHECK(same_objective(at.objective, r->objective));
+  }
   const typename Nlp::Vector x_dense = rd.x;
   const auto& rc2 = condensed->solve(nlp, x_dense, rd.y, rd.y_bound);
   REQUIRE(rc2.solved());

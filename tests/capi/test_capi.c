@@ -410,8 +410,8 @@ static void test_controller_sqp(void) {
   CHECK(sailopt_controller_step(h) == SAILOPT_OK && sailopt_controller_result(h, &c) == SAILOPT_OK, "a control");
   CHECK(c.status == SAILOPT_CONTROL_CONVERGED && c.sqp_status == SAILOPT_OK && c.iterations > 1,
         "from the cold plan (its multipliers zero) the SQP converges within 50 (22 here)");
-  CHECK(c.stationarity <= 1e-8 && c.feasibility <= 1e-9 && c.complementarity <= 1e-9,
-        "converged means within SqpSettings' tolerances");
+  CHECK(c.stationarity <= 1e-6 && c.feasibility <= 1e-6 && c.complementarity <= 1e-6,
+        "converged means within the controller's KKT tolerances (1e-6, ControllerSettings)");
   CHECK(c.qp_status == SAILOPT_QP_OPTIMAL && c.model_status == SAILOPT_MODEL_OK, "no cause on success");
   CHECK(sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_OK, "a plan");
   CHECK(sailopt_controller_controls(h, us, kCtlControls) == SAILOPT_OK, "its controls");
