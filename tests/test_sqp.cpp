@@ -256,42 +256,33 @@ TEST_CASE("sqp: settings out of range are refused by name, and every loop is bou
     CHECK(r.status == SqpStatus::kInvalidInput);
     return r.invalid_input;
   };
+  struct Case {
+    void (*spoil)(SqpSettings&);
+    InputError field;
+  };
+  const Case cases[] = {
+      {[](SqpSettings& s) { s.regularisation_growth = 1.0; }, InputError::kRegularisationGrowth},
+      {[](SqpSettings& s) { s.backtrack = 1.0; }, InputError::kBacktrack},
+      {[](SqpSettings& s) { s.feasibility_tol = kNan; }, InputError::kFeasibilityTol},
+      {[](SqpSettings& s) { s.max_iterations = -1; }, InputError::kMaxIterations},
+      // issue 17: a NaN QP feasibility_tol gave "optimal" with a violation of 19.5
+      {[](SqpSettings& s) { s.qp.feasibility_tol = kNan; }, InputError::kQpFeasibilityTol},
+      {[](SqpSettings& s) { s.qp.dependency_tol = -1.0; }, InputError::kQpDependencyTol},
+      {[](SqpSettings& s) { s.max_restarts = -1; }, InputError::kMaxRestarts},
+      {[](SqpSettings& s) { s.multiplier_max = kNan; }, InputError::kMultiplierMax},
+      {[](SqpSettings& s) { s.convexity_pivot_tol = 1.0; }, InputError::kConvexityPivotTol},
+      {[](SqpSettings& s) { s.stall_step = 0.0; }, InputError::kStallStep},
+      {[](SqpSettings& s) { s.elastic_raises = 21; }, InputError::kElasticRaises},
+  };
+  for (const Case& c : cases) {
+    INFO("expected " << to_string(c.field));
+    SqpSettings bad;
+    c.spoil(bad);
+    CHECK(refused(bad) == c.field);
+  }
   SqpSettings s;
-  s.regularisation_growth = 1.0;
-  CHECK(refused(s) == InputError::kRegularisationGrowth);
-  s = {};
-  s.backtrack = 1.0;
-  CHECK(refused(s) == InputError::kBacktrack);
-  s = {};
-  s.feasibility_tol = kNan;
-  CHECK(refused(s) == InputError::kFeasibilityTol);
-  s = {};
-  s.max_iterations = -1;
-  CHECK(refused(s) == InputError::kMaxIterations);
-  s = {};
-  s.qp.feasibility_tol = kNan;  // issue 17: gave "optimal" with a violation of 19.5
-  CHECK(refused(s) == InputError::kQpFeasibilityTol);
-  s = {};
-  s.qp.dependency_tol = -1.0;
-  CHECK(refused(s) == InputError::kQpDependencyTol);
-  s = {};
-  s.max_restarts = -1;
-  CHECK(refused(s) == InputError::kMaxRestarts);
-  s = {};
-  s.multiplier_max = kNan;
-  CHECK(refused(s) == InputError::kMultiplierMax);
-  s = {};
-  s.convexity_pivot_tol = 1.0;
-  CHECK(refused(s) == InputError::kConvexityPivotTol);
-  s = {};
-  s.stall_step = 0.0;
-  CHECK(refused(s) == InputError::kStallStep);
-  s = {};
-  s.elastic_raises = 21;
-  CHECK(refused(s) == InputError::kElasticRaises);
   // One convexification attempt and one trial step: the solve returns (the
   // status depends on the problem; returning at all is the point).
-  s = {};
   s.max_convexify_attempts = 1;
   s.max_step_trials = 1;
   auto sqp = make_sqp<Tack10>(s);
