@@ -7,11 +7,15 @@ target_include_directories(sailopt INTERFACE
 target_link_libraries(sailopt INTERFACE Eigen3::Eigen)
 target_compile_features(sailopt INTERFACE cxx_std_20)
 
-# Instantiates every template for N = 1, 7, 10 with warnings as errors, in
-# every build (host and firmware); nothing links it.
-add_library(sailopt_instantiate OBJECT src/instantiate.cpp)
-target_link_libraries(sailopt_instantiate PRIVATE sailopt)
-target_compile_options(sailopt_instantiate PRIVATE -Wall -Wextra -Wpedantic -Werror -fno-exceptions)
+# Instantiates every template for N = 1, 7, 10 with warnings as errors;
+# nothing links it. Built by the firmware build only: the target's compiler
+# and flags are the ones that matter, and the host's g++ (the same GCC 12)
+# took 110 CPU-s more at -O3 for the same warnings.
+if(CMAKE_CROSSCOMPILING)
+  add_library(sailopt_instantiate OBJECT src/instantiate.cpp)
+  target_link_libraries(sailopt_instantiate PRIVATE sailopt)
+  target_compile_options(sailopt_instantiate PRIVATE -Wall -Wextra -Wpedantic -Werror -fno-exceptions)
+endif()
 
 # The C API, sailopt::sailopt_c.
 add_subdirectory(capi)

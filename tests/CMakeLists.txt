@@ -1,12 +1,18 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# Catch2's main, compiled once for every test executable of the build (-O0:
+# the single header's main took ~25 CPU-s per executable at -O2, and none of
+# the tests' time is spent in it).
+add_library(sailopt_test_main OBJECT main.cpp)
+target_compile_options(sailopt_test_main PRIVATE -O0)
+target_link_libraries(sailopt_test_main PUBLIC Catch2::Catch2)
+
 # One executable; every TEST_CASE becomes a CTest test. It is built with
 # Eigen's runtime allocation check compiled in, and with assertions on in
 # every build type (the check is an eigen_assert), so that tests can forbid
 # the heap around a solve.
 add_executable(sailopt_tests
-  main.cpp
   test_model.cpp
   test_derivatives.cpp
   test_ocp.cpp
@@ -19,14 +25,14 @@ target_include_directories(sailopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # -O1: the tests are dominated by compile time (Eigen fixed-size templates);
 # the timed figures come from the host programs, built -O3.
 target_compile_options(sailopt_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
-target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2)
+target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
 target_link_libraries(sailopt_tests PRIVATE sailopt::host)
 catch_discover_tests(sailopt_tests)
 
 # The host's peers and their adapters: the sparsity the NLPs declare, Ipopt
 # and the SQP-Ipopt cross-check (if the build has Ipopt), NLopt SLSQP (if
 # it has NLopt). A build without them still builds and runs the rest.
-add_executable(sailopt_host_tests main.cpp test_structure.cpp)
+add_executable(sailopt_host_tests test_structure.cpp)
 if(TARGET sailopt_ipopt)
   target_sources(sailopt_host_tests PRIVATE test_ipopt.cpp test_crosscheck.cpp test_ocp_layer.cpp)
 endif()
@@ -35,7 +41,7 @@ if(TARGET sailopt_nlopt)
 endif()
 target_include_directories(sailopt_host_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sailopt_host_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
-target_link_libraries(sailopt_host_tests PRIVATE sailopt::host Catch2::Catch2)
+target_link_libraries(sailopt_host_tests PRIVATE sailopt::host Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_host_tests)
 
 # The CLI's error paths (SPEC.md: non-zero exit, one line on stderr).
@@ -63,10 +69,10 @@ else()
 endif()
 
 # The controller and its closed loop (issue 11): a small executable of its own.
-add_executable(sailopt_mpc_tests main.cpp test_mpc.cpp)
+add_executable(sailopt_mpc_tests test_mpc.cpp)
 target_compile_definitions(sailopt_mpc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(sailopt_mpc_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
-target_link_libraries(sailopt_mpc_tests PRIVATE sailopt::sailopt Catch2::Catch2)
+target_link_libraries(sailopt_mpc_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_mpc_tests)
 
 set(SAILOPT_MPC_FIRMWARE_ELF "" CACHE FILEPATH "Controller firmware image to compare with the host's closed loop (optional)")
@@ -78,11 +84,12 @@ if(SAILOPT_MPC_FIRMWARE_ELF)
 endif()
 
 # The QP's tests, an executable of their own (also built sanitized below).
-set(SAILOPT_QP_TEST_SOURCES main.cpp test_qp.cpp test_qp_semidefinite.cpp test_qp_regressions.cpp)
+set(SAILOPT_QP_TEST_SOURCES test_qp.cpp test_qp_semidefinite.cpp test_qp_regressions.cpp)
 add_executable(sailopt_qp_tests ${SAILOPT_QP_TEST_SOURCES})
 target_compile_definitions(sailopt_qp_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_compile_options(sailopt_qp_tests PRIVATE -Wall -Wextra -Wpedantic -UNDEBUG)
-target_link_libraries(sailopt_qp_tests PRIVATE sailopt::sailopt Catch2::Catch2)
+# -O1, as the other test executables: test_qp.cpp took 147 CPU-s to compile at -O3.
+target_compile_options(sailopt_qp_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_qp_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_qp_tests)
 
 # QP sanitizer build (ASan + UBSan, -O1, any finding aborts). Off by default; .ci/test.sh turns it on.
@@ -91,20 +98,20 @@ if(SAILOPT_QP_SANITIZE)
   set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   # The reproducers only: the whole QP suite under ASan needs ~1.6 GB and
   # tens of minutes per file to compile on 2 cores.
-  add_executable(sailopt_qp_tests_sanitized main.cpp test_qp_regressions.cpp)
+  add_executable(sailopt_qp_tests_sanitized test_qp_regressions.cpp)
   target_compile_definitions(sailopt_qp_tests_sanitized PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   target_compile_options(sailopt_qp_tests_sanitized PRIVATE -O1 -g -UNDEBUG ${sanitize})
   target_link_options(sailopt_qp_tests_sanitized PRIVATE ${sanitize})
-  target_link_libraries(sailopt_qp_tests_sanitized PRIVATE sailopt::sailopt Catch2::Catch2)
+  target_link_libraries(sailopt_qp_tests_sanitized PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
   add_test(NAME qp_sanitized COMMAND sailopt_qp_tests_sanitized)
 endif()
 if(TARGET sailopt_polar)
   # The polar diagram (issue 16): a small executable of its own, linked with
   # the sweep library of `sailopt polar`, so the main test binary is not rebuilt.
-  add_executable(sailopt_polar_tests main.cpp test_polar.cpp)
+  add_executable(sailopt_polar_tests test_polar.cpp)
   target_include_directories(sailopt_polar_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(sailopt_polar_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
-  target_link_libraries(sailopt_polar_tests PRIVATE sailopt_polar Catch2::Catch2)
+  target_link_libraries(sailopt_polar_tests PRIVATE sailopt_polar Catch2::Catch2 sailopt_test_main)
   catch_discover_tests(sailopt_polar_tests)
 endif()
 
@@ -188,9 +195,9 @@ if(TARGET sailopt_ipopt)
   target_compile_options(sqp_robustness PRIVATE -O2 -Wall -Wextra -Wpedantic)
   # A seeded quarter of the sets and one start per failure class, as CTests
   # (-O2: about 10 s).
-  add_executable(sailopt_robustness_tests main.cpp robustness/test_robustness.cpp)
+  add_executable(sailopt_robustness_tests robustness/test_robustness.cpp)
   target_include_directories(sailopt_robustness_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(sailopt_robustness_tests PRIVATE sailopt::ipopt Catch2::Catch2)
+  target_link_libraries(sailopt_robustness_tests PRIVATE sailopt::ipopt Catch2::Catch2 sailopt_test_main)
   target_compile_options(sailopt_robustness_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
   catch_discover_tests(sailopt_robustness_tests)
 endif()
