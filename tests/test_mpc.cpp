@@ -74,6 +74,27 @@ TEST_CASE("mpc: the targets hold in two other seeded winds", "[mpc]") {
   }
 }
 
+// The RTI mode meets the same targets: its preparation's two SQP iterations
+// at the predicted state (advanced-step RTI) and the tack start, and a
+// feedback QP on block-wise positive definite Hessians that never fails
+// (measured: 11 tacks, 97.8% of the close-hauled VMG, no excursion; plain
+// RTI on the exact Hessian made 57 tacks, 13.4%, 10 m beyond the side,
+// 21 fallbacks).
+TEST_CASE("mpc: the RTI closed loop stays in the channel, tacks and keeps 85% of the VMG", "[mpc]") {
+  auto c = std::make_unique<Controller<ChannelBeatNlp, ControllerMode::kRti>>();
+  int rti_steps = 0;
+  const auto s = run_channel_beat(*c, ClosedLoopSettings{}, no_clock, [&](const StepRecord& step) {
+    rti_steps += step.status == ControlStatus::kRtiStep ? 1 : 0;
+  });
+  REQUIRE_FALSE(s.plant_failed);
+  CHECK(s.steps == 400);
+  CHECK(rti_steps == 400);  // every feedback QP solved: no fallback
+  CHECK(s.unsafe == 0);
+  CHECK(s.max_channel_excursion_m <= 0.5);
+  CHECK(s.tacks >= 4);
+  CHECK(s.average_vmg >= 0.85 * 4.6432);
+}
+
 // The terminal weight kappa of channel_beat.hpp is the close-hauled steady
 // state's costate: lambda = (I - A)^-T r over (gamma, vx, vy), with A the RK4
 // step's Jacobian and r the gradient of the step's progress p_x+ - p_x, by

@@ -59,7 +59,7 @@ extern "C" {
 #define SAILOPT_CLOSE_HAULED_STORAGE_BYTES 5888
 #define SAILOPT_TACK7_STORAGE_BYTES 22784
 #define SAILOPT_TACK10_STORAGE_BYTES 34048
-#define SAILOPT_CONTROLLER_STORAGE_BYTES 55808
+#define SAILOPT_CONTROLLER_STORAGE_BYTES 56832
 
 typedef enum sailopt_status {
   /* The call succeeded; after solve: a KKT point within the tolerances. */

@@ -19,6 +19,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
 
 #include "sailopt/core/bfgs.hpp"
@@ -92,6 +94,20 @@ class CondensedSubproblem {
                                  seeded_part(Nlp::stage_input(dy, i)));
     }
     damped_bfgs_update<kNx>(terminal_.hessian, Nlp::state(s, kN), Nlp::state(dy, kN));
+  }
+
+  // A convex model of the exact Hessian (the real-time iteration's): each
+  // block H_i = V diag(lambda) V' becomes V diag(max(|lambda|, floor)) V',
+  // floor = relative_floor * max|lambda| + absolute_floor (eigenvalues
+  // mirrored, as acados' "mirror" regularisation, and kept off zero). A sum
+  // of W_i' H_i W_i over positive definite blocks is positive semidefinite,
+  // so the condensed H needs no convexity test; where the exact blocks are
+  // positive definite they are kept (up to the floor), and Newton's step with them.
+  // False if an eigensolver fails (a non-finite block).
+  [[nodiscard]] bool convexify_blocks(double relative_floor, double absolute_floor) {
+    bool ok = true;
+    for (StageDerivatives<P>& s : stage_) ok = mirror(s.hessian, relative_floor, absolute_floor) && ok;
+    return mirror(terminal_.hessian, relative_floor, absolute_floor) && ok;
   }
 
   // grad f + J'y at the linearisation point.
@@ -240,6 +256,19 @@ class CondensedSubproblem {
     }
     const Eigen::Matrix<double, kRows, 1> he = h * e;
     for (int m = 0; m <= active; ++m) qp.g[column(m)] += w.col(column(m)).dot(he);
+  }
+  // convexify_blocks' projection of one symmetric block (a 6 x 6 here:
+  // Eigen's fixed-size tridiagonal QR, no heap).
+  template <int kRows>
+  static bool mirror(Eigen::Matrix<double, kRows, kRows>& h, double relative_floor, double absolute_floor) {
+    if (!h.allFinite()) return false;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kRows, kRows>> eig(h);
+    if (eig.info() != Eigen::Success) return false;
+    const Eigen::Matrix<double, kRows, 1> lambda = eig.eigenvalues().cwiseAbs();
+    const double floor = relative_floor * lambda.maxCoeff() + absolute_floor;
+    const Eigen::Matrix<double, kRows, kRows>& v = eig.eigenvectors();
+    h.noalias() = v.lazyProduct(lambda.cwiseMax(floor).asDiagonal() * v.transpose());
+    return true;
   }
   // The seeded inputs' rows of a stage-input vector or matrix.
   template <class M>

@@ -11,13 +11,16 @@
 //         optional: the sailboat's tack), that is solved too (without the
 //         working set) and the lower objective is the new plan (a choice between
 //         local optima that no warm step reaches).
-//   kRti  acados' real-time iteration, one SQP iteration per period, split in
-//         prepare(p): before the measurement, evaluate, linearise (the AD,
-//                     the expensive part) and condense at the plan, whose
-//                     x_0 is the prediction of the state;
+//   kRti  acados' real-time iteration, split in
+//         prepare(p): before the measurement, at the plan, whose x_0 is the
+//                     prediction of the state: rti_preparation_iterations
+//                     SQP iterations there (advanced-step RTI), the
+//                     alternative start compared as in kSqp, then evaluate,
+//                     linearise (the AD) and condense, each stage's Hessian
+//                     made positive definite (convexify_blocks);
 //         feedback(x0, p): embed the measured x0 in the condensed QP (its
 //                     vectors move linearly with x0 - x0_predicted), solve the
-//                     QP, take the full step (no line search).
+//                     QP (one factorisation, no retries), take the full step.
 //         step(x0, p) = prepare + feedback, for callers without the split.
 //
 // A call fails over to the plan: the measurement is checked (finite, the
@@ -36,6 +39,7 @@
 #include <array>
 #include <cmath>
 #include <concepts>
+#include <limits>
 #include <type_traits>
 
 #include "sailopt/core/qp.hpp"
@@ -85,11 +89,27 @@ struct ControllerSettings {
     q.stationarity_tol = q.feasibility_tol = q.complementarity_tol = 1e-6;
     return q;
   }();
-  // RTI: a QP Hessian that is not positive definite gets delta I, delta from
-  // rti_regularisation * (1 + |H|max), times 10 per failed attempt, at most
-  // rti_regularisation_max * (1 + |H|max).
+  // RTI's Hessian, convex by construction in the preparation phase
+  // (CondensedSubproblem::convexify_blocks): every stage block's eigenvalues
+  // mirrored and floored at rti_relative_floor * max|lambda| +
+  // rti_absolute_floor, then rti_regularisation * (1 + |H|max) added to the
+  // condensed H's diagonal, for the inputs no block curves (the sailboat's
+  // slack). The feedback's QP is then positive definite: one factorisation,
+  // no retries. Full steps on the indefinite exact Hessian instead steered
+  // the boat out of the channel (measured: 57 tacks, 13.4% of the
+  // close-hauled VMG, 21 fallbacks).
+  // (The floor hardly matters: 1e-5, 1e-3, 1e-2 and clipping instead of
+  // mirroring gave 11 tacks and 97.1-97.8% with 2 preparation iterations.)
+  double rti_relative_floor = 1e-3;
+  double rti_absolute_floor = 1e-6;
   double rti_regularisation = 1e-8;
-  double rti_regularisation_max = 1e2;
+  // RTI's preparation: SQP iterations at the predicted state before the
+  // feedback (acados' advanced-step RTI; 0: plain RTI). Measured on the
+  // channel beat (seed 11): 0: 85 tacks, 13% of the close-hauled VMG (one
+  // full step per period cannot hold the boat's unstable turn); 1: 16
+  // tacks, 87%, 0.44 m beyond the side; 2: 11 tacks, 97.8%, in the
+  // channel; 3: 11 tacks, 98.3%.
+  int rti_preparation_iterations = 2;
   // The problem's alternative start (ProposesAlternative) replaces the plan
   // only if its solve converges and its objective is lower by more than the
   // margin (the objective's unit). Only converged: an iterate at the cap
@@ -198,7 +218,7 @@ class RtiIteration {
   using Vector = typename Nlp::Vector;
   using ConVector = typename Nlp::ConVector;
 
-  explicit RtiIteration(const SqpSettings& s) : sqp_(s) {}
+  RtiIteration(const SqpSettings& s, const ControllerSettings& c) : sqp_(s), settings_(c) {}
   Sqp_& sqp() { return sqp_; }
 
   // Before the measurement: evaluate, linearise (the AD) and condense at
@@ -209,8 +229,12 @@ class RtiIteration {
     if (!nlp.evaluate(plan.x, f, c_) || !c_.allFinite()) return false;
     Sub& sub = sqp_.subproblem();
     if (!sub.linearise(nlp, plan.x, plan.y, HessianMode::kExact)) return false;
+    if (!sub.convexify_blocks(settings_.rti_relative_floor, settings_.rti_absolute_floor)) return false;
     nlp.bounds(xl_, xu_);
-    sub.assemble(nlp, plan.x, c_, xl_, xu_, 0.0, sqp_.qp_data());
+    auto& qp = sqp_.qp_data();
+    sub.assemble(nlp, plan.x, c_, xl_, xu_, 0.0, qp);
+    const double delta = settings_.rti_regularisation * (1.0 + qp.H.cwiseAbs().maxCoeff());
+    qp.H.diagonal().template head<Sub::kXi>().array() += delta;
     x0_predicted_ = Nlp::state(plan.x, 0);
     prepared_ = true;
     return true;
@@ -221,7 +245,7 @@ class RtiIteration {
   // (CondensedSubproblem::move_initial_state: the linearised continuity of
   // interval 0 moves by A_0 (x0 - x0_predicted)), solved; the full step
   // written to plan.
-  [[nodiscard]] QpStatus feedback(Nlp& nlp, const ControllerSettings& s, Plan<Nlp>& plan) {
+  [[nodiscard]] QpStatus feedback(Nlp& nlp, Plan<Nlp>& plan) {
     prepared_ = false;
     Sub& sub = sqp_.subproblem();
     const typename Nlp::StateVec dx0 = nlp.data().x0 - x0_predicted_;
@@ -233,7 +257,9 @@ class RtiIteration {
     sub.move_initial_state(dx0, sqp_.qp_data());
     Nlp::state(plan.x, 0) = Nlp::state(xl_, 0) = Nlp::state(xu_, 0) = nlp.data().x0;
     const auto* warm = plan.has_working_set ? &plan.working_set : nullptr;
-    const auto& out = solve_regularised(s, warm);
+    QpSettings qs = settings_.sqp.qp;
+    qs.definite_only = true;  // positive definite by construction: one factorisation
+    const auto& out = sqp_.qp_solver().solve(sqp_.qp_data(), qs, warm);
     if (out.status != QpStatus::kOptimal) return out.status;
     Vector d, y_bound;
     ConVector y;
@@ -248,21 +274,8 @@ class RtiIteration {
   }
 
  private:
-  const typename Sub::QpOut& solve_regularised(const ControllerSettings& s,
-                                               const typename Plan<Nlp>::WorkingSet* warm) {
-    auto& qp = sqp_.qp_data();
-    const double scale = 1.0 + qp.H.cwiseAbs().maxCoeff();
-    double delta = 0.0;
-    for (;;) {
-      const auto& out = sqp_.qp_solver().solve(qp, s.sqp.qp, warm);
-      if (out.status != QpStatus::kNonConvex || delta >= s.rti_regularisation_max * scale) return out;
-      const double next = delta == 0.0 ? s.rti_regularisation * scale : 10.0 * delta;
-      qp.H.diagonal().array() += next - delta;
-      delta = next;
-    }
-  }
-
   Sqp_ sqp_;
+  ControllerSettings settings_;
   ConVector c_ = ConVector::Zero();
   Vector xl_ = Vector::Zero(), xu_ = Vector::Zero();
   typename Nlp::StateVec x0_predicted_ = Nlp::StateVec::Zero();
@@ -285,7 +298,7 @@ class Controller {
   static constexpr ControllerMode kModeValue = kMode;
 
   explicit Controller(const P& problem = P{}, const ControllerSettings& s = {})
-      : settings_(s), nlp_(problem), engine_(sqp_settings(s)) {}
+      : settings_(s), nlp_(problem), engine_(make_engine(s)) {}
 
   Nlp& nlp() { return nlp_; }
   const Plan<Nlp>& plan() const { return plan_; }
@@ -323,6 +336,12 @@ class Controller {
   {
     nlp_.data().parameters = p;
     nlp_.data().x0 = Nlp::state(plan_.x, 0);
+    prepared_iterations_ = 0;
+    prepared_alternative_ = false;
+    const double objective = advance_plan();
+    if constexpr (detail::ProposesAlternative<P, StateVec, Controls>) {
+      prepared_alternative_ = try_alternative(Nlp::state(plan_.x, 0), p, objective, prepared_iterations_);
+    }
     if (engine_.prepare(nlp_, plan_)) return;
     // The full steps led where the model fails: make the plan consistent
     // again, its controls simulated from the predicted state, and retry.
@@ -341,13 +360,15 @@ class Controller {
     }
     if (!accept_measurement(x0, p, r)) return fall_back(r);
     nlp_.data().parameters = p;  // used by the condensed path rows' bounds only
-    r.qp_status = engine_.feedback(nlp_, settings_, plan_);
+    r.qp_status = engine_.feedback(nlp_, plan_);
     if (r.qp_status != QpStatus::kOptimal) {
       r.sqp_status = SqpStatus::kQpFailure;
       r.status = ControlStatus::kSolverFailure;
       return fall_back(r);
     }
-    r.iterations = r.warm_iterations = 1;
+    r.warm_iterations = 1;
+    r.iterations = 1 + prepared_iterations_;
+    r.alternative = prepared_alternative_;
     r.status = ControlStatus::kRtiStep;
     return apply(r);
   }
@@ -372,46 +393,98 @@ class Controller {
       return fall_back(r);
     }
     take(s, r);
-    const double objective = s.objective;
-    if constexpr (detail::ProposesAlternative<P, StateVec, Controls>) try_alternative(x0, p, objective, r);
+    if constexpr (detail::ProposesAlternative<P, StateVec, Controls>) {
+      if (try_alternative(x0, p, s.objective, r.iterations)) {
+        r.status = ControlStatus::kConverged;
+        r.kkt = alternative_kkt_;
+        r.alternative = true;
+      }
+    }
     return apply(r);
+  }
+
+  // RTI, in the preparation phase (acados' advanced-step RTI): at most
+  // rti_preparation_iterations SQP iterations (globalised: convexified QP,
+  // line search) from the plan at the predicted state, whose result the
+  // feedback's QP then corrects for the measured one. The plan's objective
+  // after them, for the alternative's comparison (NaN: none).
+  double advance_plan()
+    requires(kMode == ControllerMode::kRti)
+  {
+    if (settings_.rti_preparation_iterations > 0) {
+      Sqp_& engine = sqp();
+      SqpSettings q = engine.settings();
+      const int cap = q.max_iterations;
+      q.max_iterations = settings_.rti_preparation_iterations;
+      engine.set_settings(q);
+      if (plan_.has_working_set) engine.warm_start_working_set(plan_.working_set);
+      const auto& s = engine.solve(nlp_, plan_.x, plan_.y, plan_.y_bound);
+      q.max_iterations = cap;
+      engine.set_settings(q);
+      prepared_iterations_ += s.iterations;
+      if (s.status == SqpStatus::kSolved || s.status == SqpStatus::kIterationLimit) {
+        take_plan(s);
+        return s.objective;
+      }
+    }
+    double f;
+    if (!nlp_.evaluate(plan_.x, f, scratch_c_) || !std::isfinite(f)) return std::numeric_limits<double>::quiet_NaN();
+    return f;
+  }
+
+  // The SQP of either mode (RTI: the one behind its iteration and cold start).
+  Sqp_& sqp() {
+    if constexpr (kMode == ControllerMode::kSqp) return engine_;
+    else return engine_.sqp();
   }
 
   // The problem's alternative start (the sailboat: the tack), solved from
   // its simulated controls with the plan's multipliers (the costates of
   // progress and speed hardly depend on the board: the sailboat's worst step
   // 19 -> 17 iterations, measured) and an empty working set, under its own
-  // cap; taken if it converges to a lower objective than the plan's by more
-  // than alternative_margin.
-  void try_alternative(const StateVec& x0, const Params& p, double objective, Result& r) {
+  // cap; it becomes the plan if it converges to a lower objective than
+  // `objective` by more than alternative_margin (true). Its iterations are
+  // added to `iterations`.
+  bool try_alternative(const StateVec& x0, const Params& p, double objective, int& iterations) {
     Controls u{};
-    if (!nlp_.problem().alternative_guess(x0, p, u)) return;
+    if (!nlp_.problem().alternative_guess(x0, p, u)) return false;
     typename Nlp::Vector x = plan_.x;
     Nlp::state(x, 0) = x0;
     for (int i = 0; i < Nlp::kN; ++i) Nlp::control(x, i) = u[i];
-    if (!nlp_.simulate(x)) return;
-    SqpSettings q = engine_.settings();
+    if (!nlp_.simulate(x)) return false;
+    Sqp_& engine = sqp();
+    SqpSettings q = engine.settings();
+    const int cap = q.max_iterations;
     q.max_iterations = settings_.alternative_max_iterations;
-    engine_.set_settings(q);
-    const auto& s = engine_.solve(nlp_, x, plan_.y, plan_.y_bound);
-    q.max_iterations = settings_.max_iterations;
-    engine_.set_settings(q);
-    r.iterations += s.iterations;
-    if (!s.solved() || !(s.objective < objective - settings_.alternative_margin)) return;
-    take(s, r);
-    r.alternative = true;
+    engine.set_settings(q);
+    const auto& s = engine.solve(nlp_, x, plan_.y, plan_.y_bound);
+    q.max_iterations = cap;
+    engine.set_settings(q);
+    iterations += s.iterations;
+    if (!s.solved() || !(s.objective < objective - settings_.alternative_margin)) return false;
+    take_plan(s);
+    alternative_kkt_ = s.kkt;
+    return true;
   }
 
   // The solve s becomes the plan and r's status and residuals.
   void take(const typename Sqp_::Result& s, Result& r) {
     r.status = s.solved() ? ControlStatus::kConverged : ControlStatus::kIterationCap;
     r.kkt = s.kkt;
+    take_plan(s);
+  }
+  void take_plan(const typename Sqp_::Result& s) {
     plan_.x = s.x;
     plan_.y = s.y;
     plan_.y_bound = s.y_bound;
-    plan_.working_set = engine_.working_set();
+    plan_.working_set = sqp().working_set();
+    plan_.has_working_set = true;
   }
 
+  static Engine make_engine(const ControllerSettings& s) {
+    if constexpr (kMode == ControllerMode::kSqp) return Engine(sqp_settings(s));
+    else return Engine(sqp_settings(s), s);
+  }
   // kSqp: the per-call cap; kRti: the SQP's own limit, for the cold start.
   static SqpSettings sqp_settings(const ControllerSettings& s) {
     SqpSettings q = s.sqp;
@@ -495,6 +568,10 @@ class Controller {
   Nlp nlp_;
   Engine engine_;
   Plan<Nlp> plan_;
+  KktResiduals alternative_kkt_{};    // of the last alternative taken
+  typename Nlp::ConVector scratch_c_ = Nlp::ConVector::Zero();  // RTI: advance_plan's constraint values
+  int prepared_iterations_ = 0;      // RTI: the preparation's SQP iterations (the alternative's)
+  bool prepared_alternative_ = false;  // RTI: the preparation took the alternative
 };
 
 }  // namespace sailopt
