@@ -135,7 +135,7 @@ struct [[nodiscard]] ControlResult {
   Eigen::Matrix<double, Nlp::kNu, 1> u = Eigen::Matrix<double, Nlp::kNu, 1>::Zero();  // apply this
   bool safe = false;      // u finite and within its bounds, the plan within the state bounds
   bool fallback = false;  // u is the shifted previous plan's
-  int iterations = 0;     // SQP iterations of this call, both starts (RTI: 1)
+  int iterations = 0;     // SQP iterations of this call, both starts (RTI: 1 + those of its preparation)
   KktResiduals kkt{};     // SQP: of the accepted solve's last iterate; RTI: not computed (infinite)
   int warm_iterations = 0;   // of the warm start from the shifted plan (RTI: 1)
   bool alternative = false;  // the plan is the problem's alternative start's (kSqp)
