@@ -175,9 +175,11 @@ sailopt_status sailopt_tack10_controls(const sailopt_tack10* h, double* controls
  *                         warm-started from the last plan; RTI mode: prepare
  *                         and feedback in one call
  *   prepare, feedback     RTI mode (one real-time iteration split at the
- *                         measurement): prepare linearises at the plan with
- *                         the wind known before the measurement; feedback
- *                         embeds the state set last and solves one QP
+ *                         measurement): prepare takes 2 SQP iterations
+ *                         at the plan's predicted state (and the tack start
+ *                         near a side), then linearises there with the wind
+ *                         known before the measurement; feedback embeds the
+ *                         state set last and solves one QP
  *   result                the control to apply and how it was found
  *   states, controls      the plan, for the next period (see below)
  * The first step or prepare after init or reset starts the plan cold from
@@ -226,7 +228,7 @@ typedef struct sailopt_control {
   double slack;                      /* m, the planned channel slack s of this interval */
   int safe;                          /* 1: the control and the plan within their bounds */
   int fallback;                      /* 1: the control is the last plan's */
-  int iterations;                    /* SQP iterations of this call (RTI: 1, fallbacks: 0 or more) */
+  int iterations;                    /* SQP iterations of this call (RTI: 1 + its preparation's, fallbacks: 0 or more) */
   double stationarity;               /* SQP mode: KKT residuals of the last iterate, infinity */
   double feasibility;                /* norms; RTI mode: not computed, INFINITY */
   double complementarity;

@@ -506,7 +506,8 @@ static void test_controller_rti(void) {
         "a second period, split");
   CHECK(sailopt_controller_states(h, xs, kCtlStates) == SAILOPT_OK &&
             sailopt_controller_set_state(h, xs, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the next measurement");
-  CHECK(sail(h, 5, SAILOPT_CONTROL_RTI_STEP, 1) > 8.0, "step = prepare + feedback; 7 periods make ~9.7 m");
+  /* 1 + 2: the feedback's QP step and the preparation's SQP iterations (the tack start is offered only near a side) */
+  CHECK(sail(h, 5, SAILOPT_CONTROL_RTI_STEP, 3) > 8.0, "step = prepare + feedback; 7 periods make ~9.7 m");
   CHECK(sailopt_controller_reset(h) == SAILOPT_OK && sailopt_controller_feedback(h) == SAILOPT_ERROR_NOT_PREPARED,
         "reset drops the preparation with the plan");
   free(sqp_owner);
