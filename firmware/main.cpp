@@ -62,6 +62,15 @@ void write_phases(JsonLine& line, std::uint64_t total) {
       .integer("qp_non_convex", profile::counts.qp_non_convex)
       .integer("qp_non_convex_instructions", static_cast<std::int64_t>(profile::counts.qp_non_convex_instructions))
       .end();
+  // The steps inside the QP and the condensing: [instructions, entries].
+  line.begin("steps");
+  for (int p = 0; p < sailopt::kProbePoints; ++p) {
+    line.begin(profile::kStepNames[p])
+        .integer("instructions", static_cast<std::int64_t>(profile::steps.instructions[p]))
+        .integer("calls", profile::steps.calls[p])
+        .end();
+  }
+  line.end();
 }
 
 // One solve's line; stack_peak gets the solve's peak stack.

@@ -11,6 +11,10 @@
 //                KKT bookkeeping, the initial guess
 // Each counter read costs a few dozen instructions, charged to its phase;
 // the image without the option has none of this.
+// Within the QP and the condensing, the probe points of core/probe.hpp
+// (BoardProbe) count the steps of each, exclusively: a step nested in another
+// (a push inside the warm start) is charged to itself, not to both, and the
+// probe's own counter reads are charged to neither.
 #pragma once
 
 #include <array>
@@ -34,7 +38,50 @@ struct Counts {
 };
 inline Counts counts;  // of the current solve; reset() before it
 
-inline void reset() { counts = Counts{}; }
+// Instructions and entries per probe point (exclusive, see above).
+struct StepCounts {
+  std::array<std::uint64_t, sailopt::kProbePoints> instructions{};
+  std::array<std::uint32_t, sailopt::kProbePoints> calls{};
+};
+inline StepCounts steps;
+inline constexpr std::array<const char*, sailopt::kProbePoints> kStepNames = {
+    "qp_checks", "qp_cholesky", "qp_form_j", "qp_equalities", "qp_warm_start", "qp_push", "qp_drop",
+    "qp_kkt_solve", "qp_dual_loop", "qp_refine", "qp_certify", "cond_sensitivity", "cond_curvature", "cond_rows"};
+
+inline void reset() {
+  counts = Counts{};
+  steps = StepCounts{};
+}
+
+// The probe of the QP and the condensing: a stack of open steps; the
+// instructions between two events go to the innermost open step.
+struct BoardProbe {
+  class Scope {
+   public:
+    explicit Scope(sailopt::ProbePoint point) {
+      charge();
+      open_[depth_++] = point;
+      ++steps.calls[static_cast<int>(point)];
+      mark_ = board::instruction_counter_read();
+    }
+    ~Scope() {
+      charge();
+      --depth_;
+      mark_ = board::instruction_counter_read();
+    }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+   private:
+    static void charge() {
+      if (depth_ > 0)
+        steps.instructions[static_cast<int>(open_[depth_ - 1])] += board::instruction_counter_read() - mark_;
+    }
+    static inline std::array<sailopt::ProbePoint, 16> open_{};  // deepest nesting is 4
+    static inline int depth_ = 0;
+    static inline std::uint64_t mark_ = 0;
+  };
+};
 
 // Charges the instructions between construction and destruction to a phase.
 class Scope {
@@ -77,8 +124,8 @@ class ProfiledQp : public Qp {
 };
 
 template <class Nlp>
-class ProfiledSubproblem : public sailopt::CondensedSubproblem<Nlp> {
-  using Base = sailopt::CondensedSubproblem<Nlp>;
+class ProfiledSubproblem : public sailopt::CondensedSubproblem<Nlp, BoardProbe> {
+  using Base = sailopt::CondensedSubproblem<Nlp, BoardProbe>;
 
  public:
   using Qp = ProfiledQp<typename Base::Qp>;

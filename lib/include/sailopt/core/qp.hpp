@@ -70,6 +70,7 @@
 
 #include <Eigen/Core>
 
+#include "sailopt/core/probe.hpp"
 #include "sailopt/core/settings.hpp"
 
 namespace sailopt {
@@ -198,7 +199,8 @@ struct QpResult {
   double objective;  // 1/2 x'Hx + g'x at x
 };
 
-template <int kVars, int kEq, int kIneq>
+// Probe: a profiling build's counter of each step (core/probe.hpp).
+template <int kVars, int kEq, int kIneq, class Probe = NoProbe>
 class QpSolver {
   static_assert(kQpSizeValid<kVars, kEq, kIneq>,
                 "0 < kVars, 0 <= kEq <= kVars, 0 <= kIneq, and every index fits an int");
@@ -245,6 +247,7 @@ class QpSolver {
   static constexpr int kPacked = kVars * (kVars + 1) / 2;
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   using Vec = Eigen::Matrix<double, kVars, 1>;
+  using Scope = typename Probe::Scope;
 
   // Per-constraint state.
   static constexpr signed char kFree = 0;      // candidate for the dual loop
@@ -340,6 +343,7 @@ class QpSolver {
 
   // ---- set-up
   QpStatus check_inputs() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpChecks);
     const Problem& qp = *qp_;
     for (int j = 0; j < kVars; ++j)  // only the lower triangle of H is read
       for (int i = j; i < kVars; ++i)
@@ -370,6 +374,7 @@ class QpSolver {
   }
   // Absent (both sides infinite) and all-zero rows never take part.
   void reset_states() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpChecks);
     for (int id = 0; id < kCons; ++id) {
       const bool absent = lower_of(id) == -kInf && upper_of(id) == kInf;
       const bool zero = id < kRows && norm_[static_cast<std::size_t>(id)] == 0.0;
@@ -393,10 +398,13 @@ class QpSolver {
       prox_eps_ = proximal_eps();
       if (!factorize()) return QpStatus::kNumericalFailure;
     }
-    tmp_ = qp_->g + g_shift_;
-    x_.noalias() = J_.transpose() * tmp_;  // x0 = -H^-1 g = -J J' g
-    tmp_ = x_;
-    x_.noalias() = -J_ * tmp_;
+    {
+      [[maybe_unused]] const Scope probe(ProbePoint::kQpFormJ);
+      tmp_ = qp_->g + g_shift_;
+      x_.noalias() = J_.transpose() * tmp_;  // x0 = -H^-1 g = -J J' g
+      tmp_ = x_;
+      x_.noalias() = -J_ * tmp_;
+    }
     QpStatus status = add_equalities();
     if (status == QpStatus::kOptimal && warm_start != nullptr) status = add_warm_start(*warm_start);
     if (status == QpStatus::kOptimal) status = dual_loop();
@@ -417,6 +425,12 @@ class QpSolver {
   // H = L L' (lower triangle of H), then J = L^-T, all in J_. False if not
   // numerically positive definite.
   bool factorize() {
+    if (!cholesky()) return false;
+    invert_factor();
+    return true;
+  }
+  bool cholesky() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpCholesky);
     const auto& H = qp_->H;
     double hmax = 0.0;
     for (int i = 0; i < kVars; ++i) hmax = std::fmax(hmax, std::fabs(H(i, i) + prox_eps_));
@@ -434,6 +448,10 @@ class QpSolver {
         J_(i, j) = s / ljj;
       }
     }
+    return true;
+  }
+  void invert_factor() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpFormJ);
     // In place M = L^-1, column by column (column j needs L's columns > j only).
     for (int j = 0; j < kVars; ++j) {
       J_(j, j) = 1.0 / J_(j, j);
@@ -449,7 +467,6 @@ class QpSolver {
         J_(j, i) = J_(i, j);
         J_(i, j) = 0.0;
       }
-    return true;
   }
 
   double h_abs_max() const {
@@ -550,6 +567,7 @@ class QpSolver {
   // Append constraint (id, sigma) with multiplier u; d_ must hold J'n for the
   // current J. Rotations zero d[q+1..n-1] into d[q]: J <- J G, R(:,q) = d[0..q].
   void push_active(int id, int sigma, double u) {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpPush);
     if (q_ < 0 || q_ >= kVars) return;  // unreachable: dependent normals are never pushed
     for (int j = kVars - 1; j > q_; --j) {
       if (d_[j] == 0.0) continue;
@@ -571,6 +589,7 @@ class QpSolver {
   // triangle with rotations G_k..G_{q-2} on row pairs (m, m+1), applied to
   // J's column pairs in the same order (keeps J'N = [R; 0]).
   void drop_active(int k) {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpDrop);
     state_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(k)])] = kFree;
     for (int j = k; j < q_ - 1; ++j) {
       // column j takes old column j+1 (rows 0..j+1) with earlier rotations.
@@ -617,6 +636,7 @@ class QpSolver {
   // With H = L L', J = L^-T Q, L^-1 N = Q1 R:  w1 = R^-T e, w2 = -J2' rs,
   //   dx = J1 w1 + J2 w2,  du = R^-1 (w1 + J1' rs).
   void kkt_correct() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpKktSolve);
     stationarity_residual(tmp_);
     d_.noalias() = J_.transpose() * tmp_;
     for (int j = 0; j < q_; ++j) {
@@ -660,6 +680,7 @@ class QpSolver {
   // ---- phases
   // Equalities and fixed rows/bounds, forced in with either sign, never dropped.
   QpStatus add_equalities() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpEqualities);
     for (int id = 0; id < kCons; ++id) {
       const auto ii = static_cast<std::size_t>(id);
       if (state_[ii] != kFree || !is_equality(id)) continue;
@@ -688,6 +709,7 @@ class QpSolver {
   // Force the warm-start constraints in (any sign), re-solve the working-set
   // KKT system, then drop the most negative multiplier until dual feasible.
   QpStatus add_warm_start(const WorkingSet& ws) {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpWarmStart);
     bool added = false;
     for (int id = kEq; id < kCons; ++id) {
       const auto ii = static_cast<std::size_t>(id);
@@ -780,6 +802,7 @@ class QpSolver {
 
   // Goldfarb-Idnani: bring violated constraints in one at a time.
   QpStatus dual_loop() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpDualLoop);
     bool refined = false;
     for (;;) {
       // Steps along z keep N_W'x = b_W only up to rounding (~eps*sqrt(cond H)
@@ -978,6 +1001,7 @@ class QpSolver {
 
   // The end of a strictly convex run: the certificate decides.
   QpStatus certify_point() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpCertify);
     fill_result(result_);
     return certified(result_) ? QpStatus::kOptimal : QpStatus::kNumericalFailure;
   }
@@ -1037,6 +1061,7 @@ class QpSolver {
   // Newton refinement on the final working set; keep a step only if the
   // scaled KKT residual drops (signs are restored by the caller).
   void refine() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpRefine);
     double m0 = kkt_measure();
     for (int it = 0; it < set_.refinement_steps; ++it) {
       if (m0 == 0.0) return;

@@ -23,15 +23,19 @@
 
 #include "sailopt/core/bfgs.hpp"
 #include "sailopt/core/nlp.hpp"
+#include "sailopt/core/probe.hpp"
 #include "sailopt/core/qp.hpp"
 #include "sailopt/core/settings.hpp"
 #include "sailopt/ocp/shooting_nlp.hpp"
 
 namespace sailopt {
 
-template <class Nlp>
+// Probe: a profiling build's counter of each step (core/probe.hpp), also
+// handed to the QP solver.
+template <class Nlp, class Probe = NoProbe>
 class CondensedSubproblem {
   using P = typename Nlp::Problem;
+  using Scope = typename Probe::Scope;
 
  public:
   static constexpr int kN = Nlp::kN, kNx = Nlp::kNx, kNu = Nlp::kNu, kNg = Nlp::kNg, kNc = Nlp::kNc;
@@ -49,7 +53,7 @@ class CondensedSubproblem {
   static constexpr int kQpIneq = kStateRows + kNg * kN;
   using Vector = Eigen::Matrix<double, kVars, 1>;
   using ConVector = Eigen::Matrix<double, kCons, 1>;
-  using Qp = QpSolver<kQpVars, kNc, kQpIneq>;
+  using Qp = QpSolver<kQpVars, kNc, kQpIneq, Probe>;
   using QpData = QpProblem<kQpVars, kNc, kQpIneq>;
   using QpOut = QpResult<kQpVars, kNc, kQpIneq>;
   using StateVec = Eigen::Matrix<double, kNx, 1>;
@@ -129,22 +133,32 @@ class CondensedSubproblem {
   // The condensed QP at x with constraint values c (see the header comment).
   void assemble(const Nlp& nlp, const Vector& x, const ConVector& c, const Vector& xl,
                 const Vector& xu, double elastic_weight, QpData& qp) const {
-    qp.H.setZero();
-    qp.g.setZero();
+    {
+      [[maybe_unused]] const Scope probe(ProbePoint::kCondenseCurvature);
+      qp.H.setZero();
+      qp.g.setZero();
+    }
     Sensitivity z = Sensitivity::Zero();
     if constexpr (kFreeStart) z.template leftCols<kNx>().setIdentity();
     StateVec e = StateVec::Zero();
     for (int i = 0; i < kN; ++i) {
       if (i > 0) set_state_rows(i, z, e, x, xl, xu, qp);
       StageSensitivity wi = StageSensitivity::Zero();
-      wi.template topRows<kNx>() = z;
-      for (int k = 0; k < kNu; ++k) wi(kNx + k, kZ0 + kNu * i + k) = 1.0;
       StageVec ei = StageVec::Zero();
-      ei.template head<kNx>() = e;
+      {
+        [[maybe_unused]] const Scope probe(ProbePoint::kCondenseSensitivity);
+        wi.template topRows<kNx>() = z;
+        for (int k = 0; k < kNu; ++k) wi(kNx + k, kZ0 + kNu * i + k) = 1.0;
+        ei.template head<kNx>() = e;
+      }
       // W_i is zero beyond the columns of dx_0, du_0..du_i, and xi.
       add_curvature(stage_[i].hessian, seeded_rows(wi), seeded_part(ei), kZ0 + kNu * (i + 1), qp);
-      qp.g.noalias() += wi.transpose() * stage_[i].cost_gradient;
+      {
+        [[maybe_unused]] const Scope probe(ProbePoint::kCondenseCurvature);
+        qp.g.noalias() += wi.transpose() * stage_[i].cost_gradient;
+      }
       set_path_rows(nlp, i, wi, ei, c, qp);
+      [[maybe_unused]] const Scope probe(ProbePoint::kCondenseSensitivity);
       const StateVec ci = c.template segment<kNx>(kNx * i);
       z.noalias() = stage_[i].jacobian.lazyProduct(wi);
       z.col(kXi) -= ci;
@@ -152,9 +166,12 @@ class CondensedSubproblem {
     }
     set_state_rows(kN, z, e, x, xl, xu, qp);
     add_curvature(terminal_.hessian, z, e, kXi, qp);
-    qp.g.noalias() += z.transpose() * terminal_.gradient;
-    for (int k = 1; k < kQpVars; ++k) {  // the upper triangle by symmetry
-      for (int j = 0; j < k; ++j) qp.H(j, k) = qp.H(k, j);
+    {
+      [[maybe_unused]] const Scope probe(ProbePoint::kCondenseCurvature);
+      qp.g.noalias() += z.transpose() * terminal_.gradient;
+      for (int k = 1; k < kQpVars; ++k) {  // the upper triangle by symmetry
+        for (int j = 0; j < k; ++j) qp.H(j, k) = qp.H(k, j);
+      }
     }
     set_coupling_rows(z, e, c, qp);
     qp.g[kXi] += elastic_weight;
@@ -231,6 +248,7 @@ class CondensedSubproblem {
   static void add_curvature(const Eigen::Matrix<double, kRows, kRows>& h,
                             const Eigen::Matrix<double, kRows, kQpVars>& w,
                             const Eigen::Matrix<double, kRows, 1>& e, int active, QpData& qp) {
+    [[maybe_unused]] const Scope probe(ProbePoint::kCondenseCurvature);
     const auto column = [active](int m) { return m < active ? m : kXi; };
     Eigen::Matrix<double, kRows, kQpVars> hw;
     for (int m = 0; m <= active; ++m) hw.col(column(m)).noalias() = h * w.col(column(m));
@@ -254,6 +272,7 @@ class CondensedSubproblem {
   // The masked state bounds at node i >= 1 as rows on dx_i = Z_i w + e_i.
   void set_state_rows(int i, const Sensitivity& z, const StateVec& e, const Vector& x,
                       const Vector& xl, const Vector& xu, QpData& qp) const {
+    [[maybe_unused]] const Scope probe(ProbePoint::kCondenseRows);
     int row = kBoundedPerNode * (i - 1);
     for (int k = 0; k < kNx; ++k) {
       if (!P::kBoundedStates[k]) continue;
@@ -268,6 +287,7 @@ class CondensedSubproblem {
   // gl <= g_i + D_i (W_i w + E_i) + xi shift <= gu.
   void set_path_rows(const Nlp& nlp, int i, const StageSensitivity& wi, const StageVec& ei,
                      const ConVector& c, QpData& qp) const {
+    [[maybe_unused]] const Scope probe(ProbePoint::kCondenseRows);
     if constexpr (kNg > 0) {
       const auto& s = stage_[i];
       const Eigen::Matrix<double, kNg, 1> offset = s.g_jacobian * ei;
@@ -308,6 +328,7 @@ class CondensedSubproblem {
   // it 1, to keep H positive definite (the positions of the sailboat enter
   // the dynamics linearly (4), so nothing else curves them).
   void set_coupling_rows(const Sensitivity& zn, const StateVec& en, const ConVector& c, QpData& qp) const {
+    [[maybe_unused]] const Scope probe(ProbePoint::kCondenseRows);
     if constexpr (kNc > 0) {
       qp.A.setZero();
       Eigen::Matrix<double, kNc, 1> offset = Eigen::Matrix<double, kNc, 1>::Zero();
@@ -334,6 +355,7 @@ class CondensedSubproblem {
 
   static void set_bounds(const Vector& x, const Vector& xl, const Vector& xu, double elastic_weight,
                          QpData& qp) {
+    [[maybe_unused]] const Scope probe(ProbePoint::kCondenseRows);
     if constexpr (kFreeStart) {
       qp.xl.template head<kNx>() = Nlp::state(xl, 0) - Nlp::state(x, 0);
       qp.xu.template head<kNx>() = Nlp::state(xu, 0) - Nlp::state(x, 0);
