@@ -1,5 +1,5 @@
 // Instructions per phase of an SQP solve, on the target (build option
-// SAILOPT_PHASE_PROFILE: the image sailopt_profile_fw). The solver is left as
+// SAILOPT_PHASE_PROFILE: the image sailopt_profile_fw). The SQP is left as
 // it is: the profile wraps the three types the SQP is built from, so each
 // phase is one call the SQP already makes.
 //   derivatives  Subproblem::linearise (the AD of every stage and of l_N)

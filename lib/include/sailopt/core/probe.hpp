@@ -16,9 +16,9 @@ enum class ProbePoint : unsigned char {
   kQpWarmStart,     // the warm-start constraints forced in (without their rotations)
   kQpPush,          // one constraint appended: Givens rotations of J, a column of R
   kQpDrop,          // one constraint removed: R and J re-triangularised
-  kQpKktSolve,      // one Newton step on the working set's KKT system
+  kQpKktSolve,      // one Newton step on the working set's KKT system (not the refinement's)
   kQpDualLoop,      // the Goldfarb-Idnani loop: most violated constraint, ratio tests, steps
-  kQpRefine,        // the refinement's residual measures and copies
+  kQpRefine,        // the refinement: its residual measures, Newton steps and copies
   kQpCertify,       // the published result and its scaled KKT check
   kCondenseSensitivity,  // Z_i, e_i and W_i
   kCondenseCurvature,    // H += W_i' H_i W_i and the gradient terms

@@ -50,8 +50,9 @@
 // Order of work: settings and input checks (NaN/inf in the read data ->
 // kNumericalFailure; empty intervals, all-zero rows excluding 0 ->
 // kInfeasible, each its own certificate); Cholesky; equalities and fixed
-// rows/bounds forced in and never dropped; warm-start constraints forced in,
-// the working-set KKT system re-solved, negative multipliers dropped; then the
+// rows/bounds forced in and never dropped, then the warm-start constraints,
+// each only appended to the factors (no step of its own); the working-set KKT
+// system solved once for x and u, negative multipliers dropped; then the
 // Goldfarb-Idnani loop on the most violated constraint; Newton refinement on
 // W; the certificate.
 //
@@ -406,7 +407,8 @@ class QpSolver {
       x_.noalias() = -J_ * tmp_;
     }
     QpStatus status = add_equalities();
-    if (status == QpStatus::kOptimal && warm_start != nullptr) status = add_warm_start(*warm_start);
+    if (status == QpStatus::kOptimal && warm_start != nullptr) add_warm_start(*warm_start);
+    if (status == QpStatus::kOptimal) status = solve_forced();
     if (status == QpStatus::kOptimal) status = dual_loop();
     if (status != QpStatus::kOptimal) return status;
     return prox_eps_ > 0.0 ? proximal_loop() : certify_point();
@@ -638,6 +640,10 @@ class QpSolver {
   void kkt_correct() {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpKktSolve);
     stationarity_residual(tmp_);
+    newton_step();
+  }
+  // The same step with rs already in tmp_ (kkt_measure leaves it there).
+  void newton_step() {
     d_.noalias() = J_.transpose() * tmp_;
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
@@ -662,7 +668,8 @@ class QpSolver {
       add_row(active_id_[jj], -active_sigma_[jj] * u_[j], out);
     }
   }
-  // Scaled residual of the working-set KKT system (for accepting refinement).
+  // Scaled residual of the working-set KKT system (for accepting refinement);
+  // leaves the stationarity residual in tmp_.
   double kkt_measure() {
     stationarity_residual(tmp_);
     double gscale = 1.0 + qp_->g.template lpNorm<Eigen::Infinity>();
@@ -678,39 +685,44 @@ class QpSolver {
   }
 
   // ---- phases
-  // Equalities and fixed rows/bounds, forced in with either sign, never dropped.
+  // The forced constraints (equalities, fixed rows/bounds, the warm start)
+  // are only appended to the factors, J and R, with no primal or dual step
+  // each: x and u are then solved for once, on the whole forced working set
+  // (solve_forced), which is what the steps would reach, one by one. forced_
+  // counts the working-set entries not yet solved for.
+  // Equalities and fixed rows/bounds, with either sign (sigma = +1; u has
+  // any sign), never dropped. One that depends on those before it is checked
+  // at their minimiser: consistent -> settled, else infeasible (certified).
   QpStatus add_equalities() {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpEqualities);
+    forced_ = 0;
     for (int id = 0; id < kCons; ++id) {
       const auto ii = static_cast<std::size_t>(id);
       if (state_[ii] != kFree || !is_equality(id)) continue;
-      const double s0 = row_dot(id, x_) - lower_of(id);
-      const int sigma = s0 > 0.0 ? -1 : 1;  // orient so that n'x - rhs <= 0
-      load_d(id, sigma);
+      load_d(id, 1);
       double dsq, d2sq;
       d_norms(dsq, d2sq);
       if (dependent(dsq, d2sq)) {  // in the span of earlier equalities
+        if (forced_ > 0) solve_working_set();
+        const double s0 = row_dot(id, x_) - lower_of(id);
         if (std::fabs(s0) > tol_dist() * norm_[ii]) {
+          const int sigma = s0 > 0.0 ? -1 : 1;  // orient so that n'x - rhs < 0
+          load_d(id, sigma);
           dual_direction();
           return infeasible_if_certified(id, sigma);
         }
         state_[ii] = kSettled;
         continue;
       }
-      dual_direction();
-      primal_direction();
-      const double t = -sigma * s0 / d2sq;  // >= 0
-      take_step(t, true);
-      push_active(id, sigma, t);
+      push_active(id, 1, 0.0);
+      ++forced_;
     }
     return QpStatus::kOptimal;
   }
 
-  // Force the warm-start constraints in (any sign), re-solve the working-set
-  // KKT system, then drop the most negative multiplier until dual feasible.
-  QpStatus add_warm_start(const WorkingSet& ws) {
+  // The warm-start constraints (any sign), appended as the equalities are.
+  void add_warm_start(const WorkingSet& ws) {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpWarmStart);
-    bool added = false;
     for (int id = kEq; id < kCons; ++id) {
       const auto ii = static_cast<std::size_t>(id);
       if (state_[ii] != kFree) continue;
@@ -724,15 +736,25 @@ class QpSolver {
       double dsq, d2sq;
       d_norms(dsq, d2sq);
       if (dependent(dsq, d2sq)) continue;
-      dual_direction();
-      primal_direction();
-      const double t = -slack(id, sigma) / d2sq;  // any sign
-      take_step(t, true);
-      push_active(id, sigma, t);
-      added = true;
+      push_active(id, sigma, 0.0);
+      ++forced_;
     }
-    if (!added) return QpStatus::kOptimal;
+  }
+  // From the unconstrained minimum (u = 0), one Newton step on the working
+  // set's KKT system is its solution (exact for a QP, up to rounding).
+  void solve_working_set() {
     kkt_correct();
+    forced_ = 0;
+  }
+  // x and u for the forced working set, then dual feasibility restored
+  // (the warm start's inequalities may come out with negative multipliers).
+  // The step from x0 leaves rounding relative to |x0 - x|, which is large
+  // where x0 is far (an LP's x0 = -g / eps): then a second step, as the one
+  // step per forced constraint used to start each from nearer.
+  QpStatus solve_forced() {
+    if (forced_ == 0) return QpStatus::kOptimal;
+    solve_working_set();
+    if (working_set_drift() > tol_dist()) kkt_correct();
     return restore_dual_feasibility(set_.multiplier_tol);
   }
 
@@ -1067,7 +1089,7 @@ class QpSolver {
       if (m0 == 0.0) return;
       x_save_ = x_;
       u_save_ = u_;
-      kkt_correct();
+      newton_step();  // from the residual kkt_measure left in tmp_
       const double m1 = kkt_measure();
       if (!(m1 < m0)) {
         x_ = x_save_;
@@ -1161,6 +1183,7 @@ class QpSolver {
   int max_iterations_ = 0;
   int iterations_ = 0;
   int q_ = 0;  // working-set size
+  int forced_ = 0;  // entries appended by add_equalities/add_warm_start, not yet solved for
   QpMatrix<kVars, kVars> J_;              // L^-T Q, n x n
   std::array<double, kPacked> rpack_{};    // R, q x q upper triangular, column-packed
   Vec x_, u_;          // iterate; multipliers u_[0..q) of the working set (GI sign, >= 0)
