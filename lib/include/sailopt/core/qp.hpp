@@ -50,8 +50,9 @@
 // Order of work: settings and input checks (NaN/inf in the read data ->
 // kNumericalFailure; empty intervals, all-zero rows excluding 0 ->
 // kInfeasible, each its own certificate); Cholesky; equalities and fixed
-// rows/bounds forced in and never dropped; warm-start constraints forced in,
-// the working-set KKT system re-solved, negative multipliers dropped; then the
+// rows/bounds forced in and never dropped, then the warm-start constraints,
+// each only appended to the factors (no step of its own); the working-set KKT
+// system solved once for x and u, negative multipliers dropped; then the
 // Goldfarb-Idnani loop on the most violated constraint; Newton refinement on
 // W; the certificate.
 //
@@ -70,6 +71,7 @@
 
 #include <Eigen/Core>
 
+#include "sailopt/core/probe.hpp"
 #include "sailopt/core/settings.hpp"
 
 namespace sailopt {
@@ -198,7 +200,8 @@ struct QpResult {
   double objective;  // 1/2 x'Hx + g'x at x
 };
 
-template <int kVars, int kEq, int kIneq>
+// Probe: a profiling build's counter of each step (core/probe.hpp).
+template <int kVars, int kEq, int kIneq, class Probe = NoProbe>
 class QpSolver {
   static_assert(kQpSizeValid<kVars, kEq, kIneq>,
                 "0 < kVars, 0 <= kEq <= kVars, 0 <= kIneq, and every index fits an int");
@@ -245,6 +248,7 @@ class QpSolver {
   static constexpr int kPacked = kVars * (kVars + 1) / 2;
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   using Vec = Eigen::Matrix<double, kVars, 1>;
+  using Scope = typename Probe::Scope;
 
   // Per-constraint state.
   static constexpr signed char kFree = 0;      // candidate for the dual loop
@@ -340,6 +344,7 @@ class QpSolver {
 
   // ---- set-up
   QpStatus check_inputs() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpChecks);
     const Problem& qp = *qp_;
     for (int j = 0; j < kVars; ++j)  // only the lower triangle of H is read
       for (int i = j; i < kVars; ++i)
@@ -370,6 +375,7 @@ class QpSolver {
   }
   // Absent (both sides infinite) and all-zero rows never take part.
   void reset_states() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpChecks);
     for (int id = 0; id < kCons; ++id) {
       const bool absent = lower_of(id) == -kInf && upper_of(id) == kInf;
       const bool zero = id < kRows && norm_[static_cast<std::size_t>(id)] == 0.0;
@@ -393,12 +399,16 @@ class QpSolver {
       prox_eps_ = proximal_eps();
       if (!factorize()) return QpStatus::kNumericalFailure;
     }
-    tmp_ = qp_->g + g_shift_;
-    x_.noalias() = J_.transpose() * tmp_;  // x0 = -H^-1 g = -J J' g
-    tmp_ = x_;
-    x_.noalias() = -J_ * tmp_;
+    {
+      [[maybe_unused]] const Scope probe(ProbePoint::kQpFormJ);
+      tmp_ = qp_->g + g_shift_;
+      x_.noalias() = J_.transpose() * tmp_;  // x0 = -H^-1 g = -J J' g
+      tmp_ = x_;
+      x_.noalias() = -J_ * tmp_;
+    }
     QpStatus status = add_equalities();
-    if (status == QpStatus::kOptimal && warm_start != nullptr) status = add_warm_start(*warm_start);
+    if (status == QpStatus::kOptimal && warm_start != nullptr) add_warm_start(*warm_start);
+    if (status == QpStatus::kOptimal) status = solve_forced();
     if (status == QpStatus::kOptimal) status = dual_loop();
     if (status != QpStatus::kOptimal) return status;
     return prox_eps_ > 0.0 ? proximal_loop() : certify_point();
@@ -417,6 +427,12 @@ class QpSolver {
   // H = L L' (lower triangle of H), then J = L^-T, all in J_. False if not
   // numerically positive definite.
   bool factorize() {
+    if (!cholesky()) return false;
+    invert_factor();
+    return true;
+  }
+  bool cholesky() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpCholesky);
     const auto& H = qp_->H;
     double hmax = 0.0;
     for (int i = 0; i < kVars; ++i) hmax = std::fmax(hmax, std::fabs(H(i, i) + prox_eps_));
@@ -434,6 +450,10 @@ class QpSolver {
         J_(i, j) = s / ljj;
       }
     }
+    return true;
+  }
+  void invert_factor() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpFormJ);
     // In place M = L^-1, column by column (column j needs L's columns > j only).
     for (int j = 0; j < kVars; ++j) {
       J_(j, j) = 1.0 / J_(j, j);
@@ -449,7 +469,6 @@ class QpSolver {
         J_(j, i) = J_(i, j);
         J_(i, j) = 0.0;
       }
-    return true;
   }
 
   double h_abs_max() const {
@@ -550,6 +569,7 @@ class QpSolver {
   // Append constraint (id, sigma) with multiplier u; d_ must hold J'n for the
   // current J. Rotations zero d[q+1..n-1] into d[q]: J <- J G, R(:,q) = d[0..q].
   void push_active(int id, int sigma, double u) {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpPush);
     if (q_ < 0 || q_ >= kVars) return;  // unreachable: dependent normals are never pushed
     for (int j = kVars - 1; j > q_; --j) {
       if (d_[j] == 0.0) continue;
@@ -571,6 +591,7 @@ class QpSolver {
   // triangle with rotations G_k..G_{q-2} on row pairs (m, m+1), applied to
   // J's column pairs in the same order (keeps J'N = [R; 0]).
   void drop_active(int k) {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpDrop);
     state_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(k)])] = kFree;
     for (int j = k; j < q_ - 1; ++j) {
       // column j takes old column j+1 (rows 0..j+1) with earlier rotations.
@@ -617,7 +638,12 @@ class QpSolver {
   // With H = L L', J = L^-T Q, L^-1 N = Q1 R:  w1 = R^-T e, w2 = -J2' rs,
   //   dx = J1 w1 + J2 w2,  du = R^-1 (w1 + J1' rs).
   void kkt_correct() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpKktSolve);
     stationarity_residual(tmp_);
+    newton_step();
+  }
+  // The same step with rs already in tmp_ (kkt_measure leaves it there).
+  void newton_step() {
     d_.noalias() = J_.transpose() * tmp_;
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
@@ -642,7 +668,8 @@ class QpSolver {
       add_row(active_id_[jj], -active_sigma_[jj] * u_[j], out);
     }
   }
-  // Scaled residual of the working-set KKT system (for accepting refinement).
+  // Scaled residual of the working-set KKT system (for accepting refinement);
+  // leaves the stationarity residual in tmp_.
   double kkt_measure() {
     stationarity_residual(tmp_);
     double gscale = 1.0 + qp_->g.template lpNorm<Eigen::Infinity>();
@@ -658,37 +685,44 @@ class QpSolver {
   }
 
   // ---- phases
-  // Equalities and fixed rows/bounds, forced in with either sign, never dropped.
+  // The forced constraints (equalities, fixed rows/bounds, the warm start)
+  // are only appended to the factors, J and R, with no primal or dual step
+  // each: x and u are then solved for once, on the whole forced working set
+  // (solve_forced), which is what the steps would reach, one by one. forced_
+  // counts the working-set entries not yet solved for.
+  // Equalities and fixed rows/bounds, with either sign (sigma = +1; u has
+  // any sign), never dropped. One that depends on those before it is checked
+  // at their minimiser: consistent -> settled, else infeasible (certified).
   QpStatus add_equalities() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpEqualities);
+    forced_ = 0;
     for (int id = 0; id < kCons; ++id) {
       const auto ii = static_cast<std::size_t>(id);
       if (state_[ii] != kFree || !is_equality(id)) continue;
-      const double s0 = row_dot(id, x_) - lower_of(id);
-      const int sigma = s0 > 0.0 ? -1 : 1;  // orient so that n'x - rhs <= 0
-      load_d(id, sigma);
+      load_d(id, 1);
       double dsq, d2sq;
       d_norms(dsq, d2sq);
       if (dependent(dsq, d2sq)) {  // in the span of earlier equalities
+        if (forced_ > 0) solve_working_set();
+        const double s0 = row_dot(id, x_) - lower_of(id);
         if (std::fabs(s0) > tol_dist() * norm_[ii]) {
+          const int sigma = s0 > 0.0 ? -1 : 1;  // orient so that n'x - rhs < 0
+          load_d(id, sigma);
           dual_direction();
           return infeasible_if_certified(id, sigma);
         }
         state_[ii] = kSettled;
         continue;
       }
-      dual_direction();
-      primal_direction();
-      const double t = -sigma * s0 / d2sq;  // >= 0
-      take_step(t, true);
-      push_active(id, sigma, t);
+      push_active(id, 1, 0.0);
+      ++forced_;
     }
     return QpStatus::kOptimal;
   }
 
-  // Force the warm-start constraints in (any sign), re-solve the working-set
-  // KKT system, then drop the most negative multiplier until dual feasible.
-  QpStatus add_warm_start(const WorkingSet& ws) {
-    bool added = false;
+  // The warm-start constraints (any sign), appended as the equalities are.
+  void add_warm_start(const WorkingSet& ws) {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpWarmStart);
     for (int id = kEq; id < kCons; ++id) {
       const auto ii = static_cast<std::size_t>(id);
       if (state_[ii] != kFree) continue;
@@ -702,15 +736,25 @@ class QpSolver {
       double dsq, d2sq;
       d_norms(dsq, d2sq);
       if (dependent(dsq, d2sq)) continue;
-      dual_direction();
-      primal_direction();
-      const double t = -slack(id, sigma) / d2sq;  // any sign
-      take_step(t, true);
-      push_active(id, sigma, t);
-      added = true;
+      push_active(id, sigma, 0.0);
+      ++forced_;
     }
-    if (!added) return QpStatus::kOptimal;
+  }
+  // From the unconstrained minimum (u = 0), one Newton step on the working
+  // set's KKT system is its solution (exact for a QP, up to rounding).
+  void solve_working_set() {
     kkt_correct();
+    forced_ = 0;
+  }
+  // x and u for the forced working set, then dual feasibility restored
+  // (the warm start's inequalities may come out with negative multipliers).
+  // The step from x0 leaves rounding relative to |x0 - x|, which is large
+  // where x0 is far (an LP's x0 = -g / eps): then a second step, as the one
+  // step per forced constraint used to start each from nearer.
+  QpStatus solve_forced() {
+    if (forced_ == 0) return QpStatus::kOptimal;
+    solve_working_set();
+    if (working_set_drift() > tol_dist()) kkt_correct();
     return restore_dual_feasibility(set_.multiplier_tol);
   }
 
@@ -780,6 +824,7 @@ class QpSolver {
 
   // Goldfarb-Idnani: bring violated constraints in one at a time.
   QpStatus dual_loop() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpDualLoop);
     bool refined = false;
     for (;;) {
       // Steps along z keep N_W'x = b_W only up to rounding (~eps*sqrt(cond H)
@@ -978,6 +1023,7 @@ class QpSolver {
 
   // The end of a strictly convex run: the certificate decides.
   QpStatus certify_point() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpCertify);
     fill_result(result_);
     return certified(result_) ? QpStatus::kOptimal : QpStatus::kNumericalFailure;
   }
@@ -1037,12 +1083,13 @@ class QpSolver {
   // Newton refinement on the final working set; keep a step only if the
   // scaled KKT residual drops (signs are restored by the caller).
   void refine() {
+    [[maybe_unused]] const Scope probe(ProbePoint::kQpRefine);
     double m0 = kkt_measure();
     for (int it = 0; it < set_.refinement_steps; ++it) {
       if (m0 == 0.0) return;
       x_save_ = x_;
       u_save_ = u_;
-      kkt_correct();
+      newton_step();  // from the residual kkt_measure left in tmp_
       const double m1 = kkt_measure();
       if (!(m1 < m0)) {
         x_ = x_save_;
@@ -1136,6 +1183,7 @@ class QpSolver {
   int max_iterations_ = 0;
   int iterations_ = 0;
   int q_ = 0;  // working-set size
+  int forced_ = 0;  // entries appended by add_equalities/add_warm_start, not yet solved for
   QpMatrix<kVars, kVars> J_;              // L^-T Q, n x n
   std::array<double, kPacked> rpack_{};    // R, q x q upper triangular, column-packed
   Vec x_, u_;          // iterate; multipliers u_[0..q) of the working set (GI sign, >= 0)
