@@ -150,6 +150,32 @@ TEST_CASE("sqp: a small dense NLP is solved") {
   CHECK(std::abs(r.y[0] + 1.0) <= 1e-12);  // grad f = -y grad c: 2 * 0.5 = -y
 }
 
+// sqp.hpp, "Starts in the interior": on SmallNlp (bounds [0, 10], width 10)
+// the defaults push a start 0.2 * 10 = 2 inside its bounds and cap each
+// step at 0.2 * 10 = 2 per variable, in the QP's direction.
+TEST_CASE("sqp: a start on its bounds is pushed inside them, and the steps are limited") {
+  SmallNlp nlp;
+  const Eigen::Vector2d on_bounds(0.0, 10.0);
+  SqpSettings s;
+  s.max_iterations = 0;  // returns the start as the SQP uses it
+  SmallSqp sqp(s);
+  CHECK((sqp.solve(nlp, on_bounds).x - Eigen::Vector2d(2.0, 8.0)).norm() <= 1e-15);
+  // From (2, 8) the QP's step to the optimum (0.5, 0.5) is (-1.5, -7.5):
+  // cut to t = 2 / 7.5, so one iteration ends at (1.6, 6).
+  s.max_iterations = 1;
+  sqp.set_settings(s);
+  CHECK((sqp.solve(nlp, on_bounds).x - Eigen::Vector2d(1.6, 6.0)).norm() <= 1e-12);
+  // Without the limit that step is the exact Newton step of this convex QP.
+  s.step_limit = 1.0;
+  sqp.set_settings(s);
+  CHECK((sqp.solve(nlp, on_bounds).x - Eigen::Vector2d(0.5, 0.5)).norm() <= 1e-12);
+  // Neither changes the solution.
+  SmallSqp defaults;
+  const auto& r = defaults.solve(nlp, on_bounds);
+  REQUIRE(r.status == SqpStatus::kSolved);
+  CHECK((r.x - Eigen::Vector2d(0.5, 0.5)).norm() <= 1e-12);
+}
+
 TEST_CASE("sqp: every failure status is reached on a problem built for it") {
   SECTION("iteration limit: tack10 with one iteration allowed") {
     SqpSettings s;
@@ -273,6 +299,11 @@ TEST_CASE("sqp: settings out of range are refused by name, and every loop is bou
       {[](SqpSettings& s) { s.convexity_pivot_tol = 1.0; }, InputError::kConvexityPivotTol},
       {[](SqpSettings& s) { s.stall_step = 0.0; }, InputError::kStallStep},
       {[](SqpSettings& s) { s.elastic_raises = 21; }, InputError::kElasticRaises},
+      // a push of half the width would cross the bounds' midpoint
+      {[](SqpSettings& s) { s.bound_push = 0.5; }, InputError::kBoundPush},
+      {[](SqpSettings& s) { s.bound_push = kNan; }, InputError::kBoundPush},
+      {[](SqpSettings& s) { s.step_limit = 0.0; }, InputError::kStepLimit},
+      {[](SqpSettings& s) { s.step_limit = 1.5; }, InputError::kStepLimit},
   };
   for (const Case& c : cases) {
     INFO("expected " << to_string(c.field));

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "robustness.hpp"
 
@@ -53,7 +54,23 @@ int trace(StartKind kind, int start, std::uint64_t seed) {
   return 0;
 }
 
+// --set NAME=VALUE: one of the SQP's globalisation settings, for experiments.
+bool set_setting(const char* arg) {
+  const char* eq = std::strchr(arg, '=');
+  if (!eq) return false;
+  const std::string name(arg, eq);
+  const double v = std::atof(eq + 1);
+  if (name == "bound_push") g_settings.bound_push = v;
+  else if (name == "step_limit") g_settings.step_limit = v;
+  else return false;
+  return true;
+}
+
 int main(int argc, char** argv) {
+  while (argc >= 3 && !std::strcmp(argv[argc - 2], "--set")) {
+    if (!set_setting(argv[argc - 1])) return 2;
+    argc -= 2;
+  }
   if (argc >= 3 && !std::strcmp(argv[argc - 2], "--max-restarts")) {
     g_settings.max_restarts = std::atoi(argv[argc - 1]);
     argc -= 2;

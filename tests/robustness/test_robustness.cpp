@@ -25,9 +25,19 @@ typename Ocp::Vector start_of(StartKind kind, int index) {
   return x;
 }
 
-// The start fails as found with `without` (the defaults but for the
-// mechanism that cures it), ending in `status`, and is solved with the
-// defaults, verified by the dense check.
+// The path on which the failure classes below were found: the defaults
+// before the starts in the interior (sqp.hpp), which change every path
+// from these starts.
+SqpSettings as_found() {
+  SqpSettings s;
+  s.bound_push = 0.0;
+  s.step_limit = 1.0;
+  return s;
+}
+
+// The start fails as found with `without` (as_found but for the mechanism
+// that cures it), ending in `status`, and is solved with as_found,
+// verified by the dense check.
 template <class Ocp>
 void check_cured(StartKind kind, int index, const SqpSettings& without, SqpStatus status) {
   Ocp ocp(0.3);
@@ -38,9 +48,9 @@ void check_cured(StartKind kind, int index, const SqpSettings& without, SqpStatu
                    << b.kkt.stationarity << ", feasibility " << b.kkt.feasibility << ", |y| "
                    << b.y.cwiseAbs().maxCoeff());
   CHECK(b.status == status);
-  auto after = std::make_unique<OcpSqp<Ocp>>();
+  auto after = std::make_unique<OcpSqp<Ocp>>(as_found());
   const auto& a = after->solve(ocp, x0);
-  INFO("with the defaults: " << to_string(a.status) << " after " << a.iterations);
+  INFO("with the mechanism: " << to_string(a.status) << " after " << a.iterations);
   REQUIRE(a.solved());
   const NlpKkt k = kkt_residuals(ocp, a.x, a.y, a.y_bound);
   CHECK(k.stationarity <= 1e-8);
@@ -49,7 +59,7 @@ void check_cured(StartKind kind, int index, const SqpSettings& without, SqpStatu
 }
 
 SqpSettings no_restarts() {
-  SqpSettings s;
+  SqpSettings s = as_found();
   s.max_restarts = 0;
   return s;
 }
@@ -75,6 +85,22 @@ TEST_CASE("robustness: a seeded quarter of the issue-13 sets converges, verified
   CHECK(converged >= 0.98 * starts);
 }
 
+// Issue 13's third target: the best-known optimum reached at least as
+// often as Ipopt from the same starts. Which local optimum a local method
+// reaches depends on its path; the starts in the interior (sqp.hpp) are
+// what makes the SQP's reach it this often. (A quarter of tack7's
+// consistent set; sqp_robustness 200 --ipopt measures all four sets.)
+TEST_CASE("robustness: the SQP reaches tack7's best-known optimum at least as often as Ipopt") {
+  constexpr int kStarts = 50;
+  SetStats ipopt;
+  const SetStats sqp = run_set<Tack7>(StartKind::kConsistent, kStarts, kSeed, {}, &ipopt);
+  INFO("best-known optimum: SQP " << sqp.best << ", Ipopt " << ipopt.best << " of " << kStarts);
+  CHECK(sqp.best >= ipopt.best);
+  const SetStats before = run_set<Tack7>(StartKind::kConsistent, kStarts, kSeed, as_found());
+  INFO("before the starts in the interior: " << before.best);
+  CHECK(before.best < ipopt.best);  // the missed target they were made for
+}
+
 // Failure class 1: runaway multipliers. Each QP's multipliers absorb its
 // regularisation delta d, the next Hessian built with them needs a larger
 // delta, so |y| grows geometrically; the merit weights follow, and the line
@@ -96,7 +122,7 @@ TEST_CASE("robustness: runaway multipliers ending in a QP failure are cured by t
 // percent, iteration after iteration, until the iteration limit (stationarity
 // still ~1e-2). (Start 152 of tack7's consistent set.)
 TEST_CASE("robustness: a crawl of short steps is cured by the stall restart") {
-  SqpSettings s;
+  SqpSettings s = as_found();
   s.stall_steps = 0;
   check_cured<Tack7>(StartKind::kConsistent, 152, s, SqpStatus::kIterationLimit);
 }
@@ -107,7 +133,7 @@ TEST_CASE("robustness: a crawl of short steps is cured by the stall restart") {
 // violation's): the QP prefers the objective, xi = 1. (Start 106 of tack7's
 // infeasible set.)
 TEST_CASE("robustness: a false local-infeasibility claim is cured by raising the elastic weight") {
-  SqpSettings s;
+  SqpSettings s = as_found();
   s.elastic_raises = 0;
   check_cured<Tack7>(StartKind::kInfeasible, 106, s, SqpStatus::kLocallyInfeasible);
 }

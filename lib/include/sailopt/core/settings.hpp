@@ -129,6 +129,19 @@ struct SqpSettings {
   int elastic_raises = 4;
   double infeasible_xi = 1.0 - 1e-7;   // elastic relaxation this close to 1: no linearised progress, in (0, 1]
   bool second_order_correction = true;
+  // The path from a far start (sqp.hpp, "Starts in the interior"). The
+  // start is moved at least bound_push times each two-sided bound's width
+  // (xu - xl) inside it, in [0, 0.5), 0: not moved (Ipopt's bound_frac,
+  // default 0.01). No step moves a variable with two-sided bounds by more
+  // than step_limit times their width, in (0, 1], 1: no limit (within its
+  // bounds no step moves further). Measured on issue 13's 200-start sets
+  // (seed 13, table in sqp.hpp): the starts reaching the best-known tack7
+  // optimum rise from 21.5% / 14.0% (consistent / infeasible) to 94.0% /
+  // 94.5% (Ipopt 38.5% / 38.5%), tack10's from 20.5% / 13.5% to 73.5% /
+  // 74.5% (Ipopt 30.5%); a push of 0.2 alone ends the paper's tack7 guess
+  // at another optimum, the step limit keeps it at the best one.
+  double bound_push = 0.2;
+  double step_limit = 0.2;
   QpSettings qp{};
 };
 
@@ -138,6 +151,7 @@ enum class InputError : unsigned char {
   kMaxIterations, kHessian, kStationarityTol, kFeasibilityTol, kComplementarityTol, kArmijo,
   kBacktrack, kMinStep, kMaxStepTrials, kRegularisationStart, kRegularisationGrowth,
   kRegularisationMax, kMaxConvexifyAttempts, kConvexityPivotTol, kMaxRestarts, kMultiplierMax, kStallSteps, kStallStep, kElasticWeight, kElasticRaises, kInfeasibleXi,
+  kBoundPush, kStepLimit,
   kQpFeasibilityTol, kQpMultiplierTol, kQpDependencyTol, kQpHessianPivotTol, kQpRefinementSteps,
   kQpRefinementSignTol, kQpCertifyTol, kQpSemidefiniteTol, kQpProximalWeight, kQpRayTol,
   kProblemData,    // the problem's own check() refused its data (its status says why)
@@ -169,6 +183,8 @@ constexpr const char* to_string(InputError e) {
     case InputError::kElasticRaises: return "elastic_raises";
     case InputError::kElasticWeight: return "elastic_weight";
     case InputError::kInfeasibleXi: return "infeasible_xi";
+    case InputError::kBoundPush: return "bound_push";
+    case InputError::kStepLimit: return "step_limit";
     case InputError::kQpFeasibilityTol: return "qp.feasibility_tol";
     case InputError::kQpMultiplierTol: return "qp.multiplier_tol";
     case InputError::kQpDependencyTol: return "qp.dependency_tol";
@@ -237,6 +253,8 @@ constexpr InputError check_settings(const SqpSettings& s) {
   if (!in_open(s.elastic_weight, 0.0, kHuge)) return InputError::kElasticWeight;
   if (!(s.elastic_raises >= 0 && s.elastic_raises <= 20)) return InputError::kElasticRaises;
   if (!(s.infeasible_xi > 0.0 && s.infeasible_xi <= 1.0)) return InputError::kInfeasibleXi;
+  if (!(s.bound_push >= 0.0 && s.bound_push < 0.5)) return InputError::kBoundPush;
+  if (!(s.step_limit > 0.0 && s.step_limit <= 1.0)) return InputError::kStepLimit;
   return check_settings(s.qp);
 }
 

@@ -21,6 +21,41 @@
 // costs one factorisation, not a QP solve: a QP is solved once per
 // subproblem unless its own pivot test disagrees (then the next value).
 //
+// Starts in the interior (push_into_bounds, first_step). Which local
+// optimum a local method reaches from a far start depends on its path.
+// The first QPs at such a start take steps across the whole box of the
+// controls (the convexified Hessian there says little about the problem),
+// and a start on its bounds (perturbed controls are clamped there) begins
+// its first QP at a vertex of them: both pick a basin before the
+// linearisation has been refreshed. Ipopt's barrier keeps its first
+// iterates away from the bounds. So, before the first linearisation, each
+// variable with two-sided bounds is moved bound_push times their width
+// inside them (Ipopt's bound_frac), and each line search starts at the
+// largest t <= 1 with which no such variable moves more than step_limit
+// times its bounds' width (a step-length limit along the QP's direction;
+// near a solution the steps are shorter and it never binds; the
+// second-order correction, which assumes a full step, is tried only after
+// a rejected full step). Measured on issue 13's seeded sets (200 starts
+// each, seed 13, sqp_robustness 200 --ipopt), starts that reach the
+// best-known optimum:
+//
+//   set                 before   push 0.2 + limit 0.2   Ipopt
+//   tack7 consistent     21.5%          94.0%           38.5%
+//   tack7 infeasible     14.0%          94.5%           38.5%
+//   tack10 consistent    20.5%          73.5%           30.5%
+//   tack10 infeasible    TBD            74.5%           TBD
+//
+// with convergence 99-100% on every set and no more iterations from the
+// paper's guesses (14 / 13 -> 13 / 12). Each alone helps less (push 0.1:
+// 50.0 / 36.0 / 36.0 / 29.0%; a limit of 0.1 in the first 3 iterations:
+// 27.5 / 27.0 / 29.5 / 29.0%), and a push of 0.2 alone ends the paper's
+// tack7 guess at another optimum. Two alternatives did not help: a trust
+// region as QP bounds tightened to x +- 0.1..0.2 widths in the first 3..10
+// iterations (the best optimum no more often, convergence down to 93-95%
+// on tack7), and a proximal term on the first 3..5 QPs (a few more starts
+// at the best optimum, convergence below 98%). A warm start near a
+// solution (the controller) turns both off.
+//
 // Restarts (restart). Far from a solution the QP's multipliers feed a
 // runaway: a large |y| makes the next Hessian strongly indefinite, its
 // delta large, and the QP's multipliers, which absorb delta d, larger still
@@ -212,6 +247,7 @@ class Sqp {
     if (r.invalid_input != InputError::kNone) return r;
     Vector& x = r.x;
     x = x.cwiseMax(xl_).cwiseMin(xu_);
+    push_into_bounds(x);
     double f;
     ConVector c;
     if (!evaluate(nlp, x, f, c)) return fail_evaluation(nlp);
@@ -260,7 +296,7 @@ class Sqp {
       // linearised violation by the factor xi.
       const double slope = sub_.objective_slope(d) - (1.0 - xi) * weighted_violation(c);
 
-      double t = 1.0, f_trial = f;
+      double t = first_step(d), f_trial = f;
       ConVector c_trial;
       Vector x_trial;
       bool accepted = false;
@@ -331,6 +367,31 @@ class Sqp {
     nlp.inequality_bounds(cl_, cu_);
     if (!(xl_.array() <= xu_.array()).all() || !(cl_.array() <= cu_.array()).all()) return InputError::kBounds;
     return InputError::kNone;
+  }
+
+  // The start moved bound_push times each two-sided bound's width inside
+  // it (header comment, "Starts in the interior").
+  void push_into_bounds(Vector& x) const {
+    if (settings_.bound_push <= 0.0) return;
+    for (int j = 0; j < kVars; ++j) {
+      const double width = xu_[j] - xl_[j];
+      if (!(width > 0.0 && width < std::numeric_limits<double>::infinity())) continue;
+      const double push = settings_.bound_push * width;
+      x[j] = std::clamp(x[j], xl_[j] + push, xu_[j] - push);
+    }
+  }
+  // The line search's first step length: the largest t <= 1 with
+  // |t d_j| <= step_limit times the width of each two-sided bound (header
+  // comment, "Starts in the interior").
+  double first_step(const Vector& d) const {
+    double t = 1.0;
+    for (int j = 0; j < kVars; ++j) {
+      const double width = xu_[j] - xl_[j];
+      if (!(width > 0.0 && width < std::numeric_limits<double>::infinity())) continue;
+      const double cap = settings_.step_limit * width;
+      if (std::abs(d[j]) > cap) t = std::min(t, cap / std::abs(d[j]));
+    }
+    return t;
   }
 
   const Result& fail(SqpStatus status) {

@@ -80,9 +80,15 @@ struct ControllerSettings {
   // solution's to ~1e-6 (rad, rad/s), far below any actuator's resolution,
   // and a warm step needs one Newton iteration less (measured: 4 -> 3 on
   // about 40% of the channel beat's steady steps, the same track).
+  // The start is the shifted plan, a point near a solution whose active
+  // bounds are information, and a call has a few iterations: it is neither
+  // pushed off its bounds nor held to short steps (sqp.hpp, "Starts in
+  // the interior"), which serve far starts.
   SqpSettings sqp = [] {
     SqpSettings q;
     q.stationarity_tol = q.feasibility_tol = q.complementarity_tol = 1e-6;
+    q.bound_push = 0.0;
+    q.step_limit = 1.0;
     return q;
   }();
   // RTI: a QP Hessian that is not positive definite gets delta I, delta from
