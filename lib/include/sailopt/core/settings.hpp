@@ -134,13 +134,15 @@ struct SqpSettings {
   // (xu - xl) inside it, in [0, 0.5), 0: not moved (Ipopt's bound_frac,
   // default 0.01). No step moves a variable with two-sided bounds by more
   // than step_limit times their width, in (0, 1], 1: no limit (within its
-  // bounds no step moves further). Measured on issue 13's 200-start sets
-  // (seed 13, table in sqp.hpp): the starts reaching the best-known tack7
-  // optimum rise from 21.5% / 14.0% (consistent / infeasible) to 94.0% /
-  // 94.5% (Ipopt 38.5% / 38.5%), tack10's from 20.5% / 13.5% to 73.5% /
-  // 74.5% (Ipopt 30.5%); a push of 0.2 alone ends the paper's tack7 guess
-  // at another optimum, the step limit keeps it at the best one.
-  double bound_push = 0.2;
+  // bounds no step moves further). Chosen by measurement on issue 13's
+  // 200-start sets (seed 13, table in sqp.hpp): with 0.25 and 0.2 the
+  // starts reaching the best-known optima rise from 21.5% / 14.0% (tack7
+  // consistent / infeasible) to 97.5% / 98.0% and from 20.5% / 19.0%
+  // (tack10) to 80.5% / 82.0%, convergence 98.5-100%, the paper's guesses
+  // in 13 / 13 iterations. Pushes of 0.15 and 0.3 (limit 0.2) end the
+  // tack7 guess after 50 and 29 iterations; limits of 0.15 and 0.25 cost
+  // that guess iterations or reach the best optima less often.
+  double bound_push = 0.25;
   double step_limit = 0.2;
   QpSettings qp{};
 };

@@ -30,26 +30,30 @@
 // linearisation has been refreshed. Ipopt's barrier keeps its first
 // iterates away from the bounds. So, before the first linearisation, each
 // variable with two-sided bounds is moved bound_push times their width
-// inside them (Ipopt's bound_frac), and each line search starts at the
+// inside them (Ipopt's bound_frac; not a warm start, whose multipliers say
+// it is near a solution and its active bounds are information), and each
+// line search starts at the
 // largest t <= 1 with which no such variable moves more than step_limit
 // times its bounds' width (a step-length limit along the QP's direction;
 // near a solution the steps are shorter and it never binds; the
 // second-order correction, which assumes a full step, is tried only after
 // a rejected full step). Measured on issue 13's seeded sets (200 starts
-// each, seed 13, sqp_robustness 200 --ipopt), starts that reach the
-// best-known optimum:
+// each, seed 13, sqp_robustness 200 --ipopt; Ipopt with solve_with_ipopt's
+// default options), starts that reach the best-known optimum:
 //
-//   set                 before   push 0.2 + limit 0.2   Ipopt
-//   tack7 consistent     21.5%          94.0%           38.5%
-//   tack7 infeasible     14.0%          94.5%           38.5%
-//   tack10 consistent    20.5%          73.5%           30.5%
-//   tack10 infeasible    TBD            74.5%           TBD
+//   set                 before   push 0.25, limit 0.2   Ipopt
+//   tack7 consistent     21.5%          97.5%           38.5%
+//   tack7 infeasible     14.0%          98.0%           38.5%
+//   tack10 consistent    20.5%          80.5%           30.5%
+//   tack10 infeasible    19.0%          82.0%           27.5%
 //
-// with convergence 99-100% on every set and no more iterations from the
-// paper's guesses (14 / 13 -> 13 / 12). Each alone helps less (push 0.1:
+// with convergence 98.5-100% on every set and no more iterations from the
+// paper's guesses (14 / 13 -> 13 / 13). Each alone helps less (push 0.1:
 // 50.0 / 36.0 / 36.0 / 29.0%; a limit of 0.1 in the first 3 iterations:
-// 27.5 / 27.0 / 29.5 / 29.0%), and a push of 0.2 alone ends the paper's
-// tack7 guess at another optimum. Two alternatives did not help: a trust
+// 27.5 / 27.0 / 29.5 / 29.0%); a push of 0.2 alone ends the paper's
+// tack7 guess at another optimum, and pushes of 0.15 and 0.3 with the
+// limit take 50 and 29 iterations from it: the path from that guess is
+// sensitive to both. Two alternatives did not help: a trust
 // region as QP bounds tightened to x +- 0.1..0.2 widths in the first 3..10
 // iterations (the best optimum no more often, convergence down to 93-95%
 // on tack7), and a proximal term on the first 3..5 QPs (a few more starts
@@ -247,7 +251,7 @@ class Sqp {
     if (r.invalid_input != InputError::kNone) return r;
     Vector& x = r.x;
     x = x.cwiseMax(xl_).cwiseMin(xu_);
-    push_into_bounds(x);
+    if ((y0.array() == 0.0).all() && (y_bound0.array() == 0.0).all()) push_into_bounds(x);
     double f;
     ConVector c;
     if (!evaluate(nlp, x, f, c)) return fail_evaluation(nlp);
