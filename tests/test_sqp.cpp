@@ -150,13 +150,16 @@ TEST_CASE("sqp: a small dense NLP is solved") {
   CHECK(std::abs(r.y[0] + 1.0) <= 1e-12);  // grad f = -y grad c: 2 * 0.5 = -y
 }
 
-// sqp.hpp, "Starts in the interior": on SmallNlp (bounds [0, 10], width 10)
-// the defaults push a start 0.2 * 10 = 2 inside its bounds and cap each
-// step at 0.2 * 10 = 2 per variable, in the QP's direction.
+// sqp.hpp, "Starts in the interior": on SmallNlp (bounds [0, 10], width
+// 10) bound_push 0.2 moves a start 0.2 * 10 = 2 inside its bounds and
+// step_limit 0.2 caps each step at 0.2 * 10 = 2 per variable, in the QP's
+// direction.
 TEST_CASE("sqp: a start on its bounds is pushed inside them, and the steps are limited") {
   SmallNlp nlp;
   const Eigen::Vector2d on_bounds(0.0, 10.0);
   SqpSettings s;
+  s.bound_push = 0.2;
+  s.step_limit = 0.2;
   s.max_iterations = 0;  // returns the start as the SQP uses it
   SmallSqp sqp(s);
   CHECK((sqp.solve(nlp, on_bounds).x - Eigen::Vector2d(2.0, 8.0)).norm() <= 1e-15);
@@ -170,8 +173,10 @@ TEST_CASE("sqp: a start on its bounds is pushed inside them, and the steps are l
   sqp.set_settings(s);
   CHECK((sqp.solve(nlp, on_bounds).x - Eigen::Vector2d(0.5, 0.5)).norm() <= 1e-12);
   // Neither changes the solution.
-  SmallSqp defaults;
-  const auto& r = defaults.solve(nlp, on_bounds);
+  s.step_limit = 0.2;
+  s.max_iterations = SqpSettings{}.max_iterations;
+  sqp.set_settings(s);
+  const auto& r = sqp.solve(nlp, on_bounds);
   REQUIRE(r.status == SqpStatus::kSolved);
   CHECK((r.x - Eigen::Vector2d(0.5, 0.5)).norm() <= 1e-12);
 }

@@ -34,6 +34,8 @@ SqpSettings as_found() {
   s.step_limit = 1.0;
   return s;
 }
+// The starts in the interior at the measured values (settings.hpp).
+SqpSettings interior() { return far_start_settings(); }
 
 // The start fails as found with `without` (as_found but for the mechanism
 // that cures it), ending in `status`, and is solved with as_found,
@@ -93,7 +95,7 @@ TEST_CASE("robustness: a seeded quarter of the issue-13 sets converges, verified
 TEST_CASE("robustness: the SQP reaches tack7's best-known optimum at least as often as Ipopt") {
   constexpr int kStarts = 50;
   SetStats ipopt;
-  const SetStats sqp = run_set<Tack7>(StartKind::kConsistent, kStarts, kSeed, {}, &ipopt);
+  const SetStats sqp = run_set<Tack7>(StartKind::kConsistent, kStarts, kSeed, interior(), &ipopt);
   INFO("best-known optimum: SQP " << sqp.best << ", Ipopt " << ipopt.best << " of " << kStarts);
   CHECK(sqp.best >= ipopt.best);
   const SetStats before = run_set<Tack7>(StartKind::kConsistent, kStarts, kSeed, as_found());
@@ -151,10 +153,9 @@ TEST_CASE("robustness: the SQP multistart keeps the best-known tack7 optimum, cr
   CHECK(std::abs(best.vmg - best_known_vmg<Tack7>()) <= 1e-5);
   int solved = 0;
   for (const auto& t : result.trials) solved += t.solved ? 1 : 0;
-  // 10 of 11: issue 13's 98% is a rate over 200 starts; here start 8
-  // ends at the iteration limit, crawling next to the best optimum (vmg
-  // 4.157823, stationarity 38; sqp_robustness --trace tack7 consistent 8),
-  // one of the 3 iteration-limit failures of the 200 (sqp.hpp).
+  // 10 of 11 at least: issue 13's 98% is a rate over 200 starts. (With
+  // the starts in the interior start 8 ends at the iteration limit,
+  // crawling next to the best optimum: vmg 4.157823, stationarity 38.)
   CHECK(solved >= static_cast<int>(result.trials.size()) - 1);
   const auto ipopt = solve_with_ipopt(ocp, best.x, IpoptOptions::crosscheck());
   REQUIRE(ipopt.success);

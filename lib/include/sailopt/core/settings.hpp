@@ -141,11 +141,23 @@ struct SqpSettings {
   // (tack10) to 80.5% / 82.0%, convergence 98.5-100%, the paper's guesses
   // in 13 / 13 iterations. Pushes of 0.15 and 0.3 (limit 0.2) end the
   // tack7 guess after 50 and 29 iterations; limits of 0.15 and 0.25 cost
-  // that guess iterations or reach the best optima less often.
-  double bound_push = 0.25;
-  double step_limit = 0.2;
+  // that guess iterations or reach the best optima less often. Off by
+  // default: with 0.25 and 0.2 the close-hauled guess takes 19 iterations
+  // (14 without, budget 16; test "sqp: close-hauled reproduces..."). A
+  // caller solving from far starts uses far_start_settings() (below).
+  double bound_push = 0.0;
+  double step_limit = 1.0;
   QpSettings qp{};
 };
+
+// The defaults with the starts in the interior at their measured values
+// (bound_push, step_limit above): for solves from far starts (a multistart).
+constexpr SqpSettings far_start_settings() {
+  SqpSettings s;
+  s.bound_push = 0.25;
+  s.step_limit = 0.2;
+  return s;
+}
 
 // The setting (or other input) Sqp::solve refused with kInvalidInput.
 enum class InputError : unsigned char {

@@ -58,7 +58,8 @@
 // iterations (the best optimum no more often, convergence down to 93-95%
 // on tack7), and a proximal term on the first 3..5 QPs (a few more starts
 // at the best optimum, convergence below 98%). A warm start near a
-// solution (the controller) turns both off.
+// solution (the controller) turns both off. Both are off by default
+// (settings.hpp): with them the close-hauled guess takes 19 iterations.
 //
 // Restarts (restart). Far from a solution the QP's multipliers feed a
 // runaway: a large |y| makes the next Hessian strongly indefinite, its
@@ -388,6 +389,7 @@ class Sqp {
   // |t d_j| <= step_limit times the width of each two-sided bound (header
   // comment, "Starts in the interior").
   double first_step(const Vector& d) const {
+    if (settings_.step_limit >= 1.0) return 1.0;  // no limit: exactly the full step
     double t = 1.0;
     for (int j = 0; j < kVars; ++j) {
       const double width = xu_[j] - xl_[j];
