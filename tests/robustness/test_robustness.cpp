@@ -68,11 +68,15 @@ SqpSettings no_restarts() {
 
 }  // namespace
 
+// With far_start_settings(), the SQP as a caller from far starts sets it up
+// (sqp_multistart, the bench's robustness table). With the defaults this
+// sample converges from 194 of 200 (measured at ea9a4fb): the defaults keep
+// the paper's guesses on their shortest paths, not the far starts.
 TEST_CASE("robustness: a seeded quarter of the issue-13 sets converges, verified independently") {
   constexpr int kStarts = 50;
   int converged = 0, starts = 0;
   const auto run = [&]<class Ocp>(StartKind kind) {
-    const SetStats s = run_set<Ocp>(kind, kStarts, kSeed);
+    const SetStats s = run_set<Ocp>(kind, kStarts, kSeed, interior());
     INFO("tack N=" << Ocp::kN << ' ' << to_string(kind) << ": " << s.converged << " of " << s.starts);
     CHECK(s.starts == kStarts);  // every perturbed start simulates
     CHECK(s.wrong_claims == 0);  // never "solved" where the dense check disagrees
