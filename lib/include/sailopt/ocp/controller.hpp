@@ -346,7 +346,9 @@ class Controller {
     prepared_alternative_ = false;
     const double objective = advance_plan();
     if constexpr (detail::ProposesAlternative<P, StateVec, Controls>) {
-      prepared_alternative_ = try_alternative(Nlp::state(plan_.x, 0), p, objective, prepared_iterations_);
+      const auto* a = try_alternative(Nlp::state(plan_.x, 0), p, objective, prepared_iterations_);
+      if (a != nullptr) take_plan(*a);
+      prepared_alternative_ = a != nullptr;
     }
     if (engine_.prepare(nlp_, plan_)) return;
     // The full steps led where the model fails: make the plan consistent
@@ -400,9 +402,8 @@ class Controller {
     }
     take(s, r);
     if constexpr (detail::ProposesAlternative<P, StateVec, Controls>) {
-      if (try_alternative(x0, p, s.objective, r.iterations)) {
-        r.status = ControlStatus::kConverged;
-        r.kkt = alternative_kkt_;
+      if (const auto* a = try_alternative(x0, p, s.objective, r.iterations)) {
+        take(*a, r);
         r.alternative = true;
       }
     }
@@ -418,15 +419,8 @@ class Controller {
     requires(kMode == ControllerMode::kRti)
   {
     if (settings_.rti_preparation_iterations > 0) {
-      Sqp_& engine = sqp();
-      SqpSettings q = engine.settings();
-      const int cap = q.max_iterations;
-      q.max_iterations = settings_.rti_preparation_iterations;
-      engine.set_settings(q);
-      if (plan_.has_working_set) engine.warm_start_working_set(plan_.working_set);
-      const auto& s = engine.solve(nlp_, plan_.x, plan_.y, plan_.y_bound);
-      q.max_iterations = cap;
-      engine.set_settings(q);
+      if (plan_.has_working_set) sqp().warm_start_working_set(plan_.working_set);
+      const auto& s = capped_solve(plan_.x, settings_.rti_preparation_iterations);
       prepared_iterations_ += s.iterations;
       if (s.status == SqpStatus::kSolved || s.status == SqpStatus::kIterationLimit) {
         take_plan(s);
@@ -448,29 +442,36 @@ class Controller {
   // its simulated controls with the plan's multipliers (the costates of
   // progress and speed hardly depend on the board: the sailboat's worst step
   // 19 -> 17 iterations, measured) and an empty working set, under its own
-  // cap; it becomes the plan if it converges to a lower objective than
-  // `objective` by more than alternative_margin (true). Its iterations are
+  // cap; if it converges to a lower objective than `objective` by more than
+  // alternative_margin, its solve is returned for the caller to take as the
+  // plan (valid until the next solve), else nullptr. Its iterations are
   // added to `iterations`.
-  bool try_alternative(const StateVec& x0, const Params& p, double objective, int& iterations) {
+  const typename Sqp_::Result* try_alternative(const StateVec& x0, const Params& p, double objective,
+                                               int& iterations) {
     Controls u{};
-    if (!nlp_.problem().alternative_guess(x0, p, u)) return false;
+    if (!nlp_.problem().alternative_guess(x0, p, u)) return nullptr;
     typename Nlp::Vector x = plan_.x;
     Nlp::state(x, 0) = x0;
     for (int i = 0; i < Nlp::kN; ++i) Nlp::control(x, i) = u[i];
-    if (!nlp_.simulate(x)) return false;
+    if (!nlp_.simulate(x)) return nullptr;
+    const auto& s = capped_solve(x, settings_.alternative_max_iterations);
+    iterations += s.iterations;
+    if (!s.solved() || !(s.objective < objective - settings_.alternative_margin)) return nullptr;
+    return &s;
+  }
+
+  // The SQP from x with the plan's multipliers, under a cap of its own (the
+  // SQP's settings are restored after it).
+  const typename Sqp_::Result& capped_solve(const typename Nlp::Vector& x, int cap) {
     Sqp_& engine = sqp();
     SqpSettings q = engine.settings();
-    const int cap = q.max_iterations;
-    q.max_iterations = settings_.alternative_max_iterations;
-    engine.set_settings(q);
-    const auto& s = engine.solve(nlp_, x, plan_.y, plan_.y_bound);
+    const int own_cap = q.max_iterations;
     q.max_iterations = cap;
     engine.set_settings(q);
-    iterations += s.iterations;
-    if (!s.solved() || !(s.objective < objective - settings_.alternative_margin)) return false;
-    take_plan(s);
-    alternative_kkt_ = s.kkt;
-    return true;
+    const auto& s = engine.solve(nlp_, x, plan_.y, plan_.y_bound);
+    q.max_iterations = own_cap;
+    engine.set_settings(q);
+    return s;
   }
 
   // The solve s becomes the plan and r's status and residuals.
@@ -574,7 +575,6 @@ class Controller {
   Nlp nlp_;
   Engine engine_;
   Plan<Nlp> plan_;
-  KktResiduals alternative_kkt_{};    // of the last alternative taken
   typename Nlp::ConVector scratch_c_ = Nlp::ConVector::Zero();  // RTI: advance_plan's constraint values
   int prepared_iterations_ = 0;      // RTI: the preparation's SQP iterations (the alternative's)
   bool prepared_alternative_ = false;  // RTI: the preparation took the alternative
