@@ -183,12 +183,12 @@ MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOption
 // The multistart with sailopt's SQP: a trial is solved when the SQP reports
 // a KKT point and the independent check on the dense NLP (kkt.hpp) finds
 // every residual within the SQP's tolerances.
-// Its settings by default: far_start_settings(), the starts in the
-// interior (sqp.hpp), with which the SQP reaches the best-known tack optima
-// from most perturbed starts (issue 13).
+// Its settings by default: the SQP's, whose starts in the interior
+// (sqp.hpp) reach the best-known tack optima from most perturbed starts
+// (issue 13).
 template <class Ocp>
 MultistartResult<Ocp> sqp_multistart(Ocp& ocp, const MultistartOptions& options = {},
-                                     const SqpSettings& settings = far_start_settings()) {
+                                     const SqpSettings& settings = {}) {
   auto sqp = std::make_unique<OcpSqp<Ocp>>(settings);  // large workspace: not on the stack
   const auto solve = [&sqp, &settings](Ocp& o, const typename Ocp::Vector& x0, typename Ocp::Vector& x) {
     const auto& r = sqp->solve(o, x0);

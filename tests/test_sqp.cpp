@@ -45,6 +45,10 @@ KktResiduals dense_kkt(Ocp& ocp, const typename OcpSqp<Ocp>::Result& r) {
   return k;
 }
 
+// Iterations from the paper's guesses when issue 13 was filed.
+template <class Ocp>
+constexpr int kRound2Iterations = Ocp::kN == 1 ? 14 : Ocp::kN == 7 ? 14 : 13;
+
 template <class Ocp>
 void check_verified_kkt_point(const Scenario& s) {
   Ocp ocp(s.dt);
@@ -60,8 +64,10 @@ void check_verified_kkt_point(const Scenario& s) {
   CHECK(k.stationarity <= 1e-8);
   CHECK(k.feasibility <= 1e-9);
   CHECK(k.complementarity <= 1e-9);
-  // The target: fewer iterations than fmincon's in the paper.
+  // The targets: fewer iterations than fmincon's in the paper, and issue
+  // 13's budget for the globalisation: round 2's 14 / 14 / 13 plus 2.
   CHECK(r.iterations < s.paper_iterations);
+  CHECK(r.iterations <= kRound2Iterations<Ocp> + 2);
 }
 
 // min x0^2 + x1^2 subject to x0 + x1 = rhs, 0 <= x <= upper: optimum (0.5, 0.5)
@@ -80,7 +86,7 @@ struct SmallNlp {
   double upper = 10.0;            // bound on both variables
   bool nan_jacobian = false;      // derivatives poisoned
   bool evaluable_only_at_start = false;
-  Vector start{2.0, 3.0};
+  Vector start{3.0, 4.0};  // inside the SQP's default bound_push (0.25 widths: [2.5, 7.5]), so used as is
 
   void bounds(Vector& l, Vector& u) const {
     l.setZero();
@@ -145,21 +151,22 @@ TEST_CASE("sqp: a small dense NLP is solved") {
   SmallSqp sqp;
   const auto& r = sqp.solve(nlp, nlp.start);
   REQUIRE(r.status == SqpStatus::kSolved);
-  // Convex QP: one exact Newton step from any start, then the check.
+  // Convex QP: exact Newton directions (the first steps limited), then the check.
   CHECK((r.x - Eigen::Vector2d(0.5, 0.5)).norm() <= 1e-12);
   CHECK(std::abs(r.y[0] + 1.0) <= 1e-12);  // grad f = -y grad c: 2 * 0.5 = -y
 }
 
 // sqp.hpp, "Starts in the interior": on SmallNlp (bounds [0, 10], width
 // 10) bound_push 0.2 moves a start 0.2 * 10 = 2 inside its bounds and
-// step_limit 0.2 caps each step at 0.2 * 10 = 2 per variable, in the QP's
-// direction.
+// step_limit 0.2 caps the first step at 0.2 * 10 = 2 per variable, in the
+// QP's direction; step_limit_growth 1.5 widens the cap of the next to 3.
 TEST_CASE("sqp: a start on its bounds is pushed inside them, and the steps are limited") {
   SmallNlp nlp;
   const Eigen::Vector2d on_bounds(0.0, 10.0);
   SqpSettings s;
   s.bound_push = 0.2;
   s.step_limit = 0.2;
+  s.step_limit_growth = 1.5;
   s.max_iterations = 0;  // returns the start as the SQP uses it
   SmallSqp sqp(s);
   CHECK((sqp.solve(nlp, on_bounds).x - Eigen::Vector2d(2.0, 8.0)).norm() <= 1e-15);
@@ -168,6 +175,10 @@ TEST_CASE("sqp: a start on its bounds is pushed inside them, and the steps are l
   s.max_iterations = 1;
   sqp.set_settings(s);
   CHECK((sqp.solve(nlp, on_bounds).x - Eigen::Vector2d(1.6, 6.0)).norm() <= 1e-12);
+  // From (1.6, 6) the step (-1.1, -5.5) is cut to 3 / 5.5: (1, 3).
+  s.max_iterations = 2;
+  sqp.set_settings(s);
+  CHECK((sqp.solve(nlp, on_bounds).x - Eigen::Vector2d(1.0, 3.0)).norm() <= 1e-12);
   // Without the limit that step is the exact Newton step of this convex QP.
   s.step_limit = 1.0;
   sqp.set_settings(s);
@@ -309,6 +320,9 @@ TEST_CASE("sqp: settings out of range are refused by name, and every loop is bou
       {[](SqpSettings& s) { s.bound_push = kNan; }, InputError::kBoundPush},
       {[](SqpSettings& s) { s.step_limit = 0.0; }, InputError::kStepLimit},
       {[](SqpSettings& s) { s.step_limit = 1.5; }, InputError::kStepLimit},
+      // a growth below 1 would narrow the limit to nothing
+      {[](SqpSettings& s) { s.step_limit_growth = 0.5; }, InputError::kStepLimitGrowth},
+      {[](SqpSettings& s) { s.step_limit_growth = kNan; }, InputError::kStepLimitGrowth},
   };
   for (const Case& c : cases) {
     INFO("expected " << to_string(c.field));

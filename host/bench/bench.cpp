@@ -69,8 +69,8 @@ bool timing(int sqp_repeats, int peer_repeats) {
 }
 
 // ---- robustness (issue 13's table) ----
-// The SQP with far_start_settings() (settings.hpp: the start pushed into
-// its bounds, the steps limited), as sqp_multistart uses it; Ipopt and
+// The SQP with its defaults (settings.hpp: the start pushed into its
+// bounds, the first steps limited), as sqp_multistart uses it; Ipopt and
 // SLSQP with their own users' options.
 
 // Converged: the solver says so and the independent check on the dense NLP
@@ -122,7 +122,7 @@ void robustness_set(const Scenario& s, double best_vmg, bool infeasible, int sta
     if (!ocp.initial_guess(guess) || !generator.perturb(ocp, guess, options, x0)) continue;  // counts as failed
     ++simulated;
     const PrimalDual<Ocp> start = primal_start<Ocp>(x0);
-    const auto a = run_sqp<Ocp>(s, start, 1, far_start_settings());  // as a caller from far starts sets it up
+    const auto a = run_sqp<Ocp>(s, start);
     sqp.add(a.report, sqp_verified(a.report), best_vmg);
     const auto b = run_ipopt<Ocp>(s, start, false, 1, ipopt_user_options<Ocp>());
     ipopt.add(b.report, constraint_violation(ocp, b.solution.x) <= kMaxViolation, best_vmg);

@@ -34,8 +34,6 @@ SqpSettings as_found() {
   s.step_limit = 1.0;
   return s;
 }
-// The starts in the interior at the measured values (settings.hpp).
-SqpSettings interior() { return far_start_settings(); }
 
 // The start fails as found with `without` (as_found but for the mechanism
 // that cures it), ending in `status`, and is solved with as_found,
@@ -68,15 +66,13 @@ SqpSettings no_restarts() {
 
 }  // namespace
 
-// With far_start_settings(), the SQP as a caller from far starts sets it up
-// (sqp_multistart, the bench's robustness table). With the defaults this
-// sample converges from 194 of 200 (measured at ea9a4fb): the defaults keep
-// the paper's guesses on their shortest paths, not the far starts.
+// The SQP's defaults (with its starts in the interior, sqp.hpp), as
+// sqp_multistart and the bench's robustness table use them.
 TEST_CASE("robustness: a seeded quarter of the issue-13 sets converges, verified independently") {
   constexpr int kStarts = 50;
   int converged = 0, starts = 0;
   const auto run = [&]<class Ocp>(StartKind kind) {
-    const SetStats s = run_set<Ocp>(kind, kStarts, kSeed, interior());
+    const SetStats s = run_set<Ocp>(kind, kStarts, kSeed);
     INFO("tack N=" << Ocp::kN << ' ' << to_string(kind) << ": " << s.converged << " of " << s.starts);
     CHECK(s.starts == kStarts);  // every perturbed start simulates
     CHECK(s.wrong_claims == 0);  // never "solved" where the dense check disagrees
@@ -99,7 +95,7 @@ TEST_CASE("robustness: a seeded quarter of the issue-13 sets converges, verified
 TEST_CASE("robustness: the SQP reaches tack7's best-known optimum at least as often as Ipopt") {
   constexpr int kStarts = 50;
   SetStats ipopt;
-  const SetStats sqp = run_set<Tack7>(StartKind::kConsistent, kStarts, kSeed, interior(), &ipopt);
+  const SetStats sqp = run_set<Tack7>(StartKind::kConsistent, kStarts, kSeed, SqpSettings{}, &ipopt);
   INFO("best-known optimum: SQP " << sqp.best << ", Ipopt " << ipopt.best << " of " << kStarts);
   CHECK(sqp.best >= ipopt.best);
   const SetStats before = run_set<Tack7>(StartKind::kConsistent, kStarts, kSeed, as_found());

@@ -132,32 +132,19 @@ struct SqpSettings {
   // The path from a far start (sqp.hpp, "Starts in the interior"). The
   // start is moved at least bound_push times each two-sided bound's width
   // (xu - xl) inside it, in [0, 0.5), 0: not moved (Ipopt's bound_frac,
-  // default 0.01). No step moves a variable with two-sided bounds by more
-  // than step_limit times their width, in (0, 1], 1: no limit (within its
-  // bounds no step moves further). Chosen by measurement on issue 13's
-  // 200-start sets (seed 13, table in sqp.hpp): with 0.25 and 0.2 the
-  // starts reaching the best-known optima rise from 21.5% / 14.0% (tack7
-  // consistent / infeasible) to 97.5% / 98.0% and from 20.5% / 19.0%
-  // (tack10) to 80.5% / 82.0%, convergence 98.5-100%, the paper's guesses
-  // in 13 / 13 iterations. Pushes of 0.15 and 0.3 (limit 0.2) end the
-  // tack7 guess after 50 and 29 iterations; limits of 0.15 and 0.25 cost
-  // that guess iterations or reach the best optima less often. Off by
-  // default: with 0.25 and 0.2 the close-hauled guess takes 19 iterations
-  // (14 without, budget 16; test "sqp: close-hauled reproduces..."). A
-  // caller solving from far starts uses far_start_settings() (below).
-  double bound_push = 0.0;
-  double step_limit = 1.0;
+  // default 0.01). The first step moves no variable with two-sided bounds
+  // by more than step_limit times their width, in (0, 1], 1: no limit
+  // (within its bounds no step moves further); each accepted step that the
+  // limit cut widens it by step_limit_growth, in [1, 10] (1: a fixed
+  // limit). Chosen by measurement on issue 13's 200-start sets (table in
+  // sqp.hpp). A warm start (non-zero multipliers) is not moved; a caller
+  // whose start is near a solution (the controller) sets bound_push 0 and
+  // step_limit 1.
+  double bound_push = 0.25;
+  double step_limit = 0.2;
+  double step_limit_growth = 1.3;
   QpSettings qp{};
 };
-
-// The defaults with the starts in the interior at their measured values
-// (bound_push, step_limit above): for solves from far starts (a multistart).
-constexpr SqpSettings far_start_settings() {
-  SqpSettings s;
-  s.bound_push = 0.25;
-  s.step_limit = 0.2;
-  return s;
-}
 
 // The setting (or other input) Sqp::solve refused with kInvalidInput.
 enum class InputError : unsigned char {
@@ -165,7 +152,7 @@ enum class InputError : unsigned char {
   kMaxIterations, kHessian, kStationarityTol, kFeasibilityTol, kComplementarityTol, kArmijo,
   kBacktrack, kMinStep, kMaxStepTrials, kRegularisationStart, kRegularisationGrowth,
   kRegularisationMax, kMaxConvexifyAttempts, kConvexityPivotTol, kMaxRestarts, kMultiplierMax, kStallSteps, kStallStep, kElasticWeight, kElasticRaises, kInfeasibleXi,
-  kBoundPush, kStepLimit,
+  kBoundPush, kStepLimit, kStepLimitGrowth,
   kQpFeasibilityTol, kQpMultiplierTol, kQpDependencyTol, kQpHessianPivotTol, kQpRefinementSteps,
   kQpRefinementSignTol, kQpCertifyTol, kQpSemidefiniteTol, kQpProximalWeight, kQpRayTol,
   kProblemData,    // the problem's own check() refused its data (its status says why)
@@ -199,6 +186,7 @@ constexpr const char* to_string(InputError e) {
     case InputError::kInfeasibleXi: return "infeasible_xi";
     case InputError::kBoundPush: return "bound_push";
     case InputError::kStepLimit: return "step_limit";
+    case InputError::kStepLimitGrowth: return "step_limit_growth";
     case InputError::kQpFeasibilityTol: return "qp.feasibility_tol";
     case InputError::kQpMultiplierTol: return "qp.multiplier_tol";
     case InputError::kQpDependencyTol: return "qp.dependency_tol";
@@ -269,6 +257,7 @@ constexpr InputError check_settings(const SqpSettings& s) {
   if (!(s.infeasible_xi > 0.0 && s.infeasible_xi <= 1.0)) return InputError::kInfeasibleXi;
   if (!(s.bound_push >= 0.0 && s.bound_push < 0.5)) return InputError::kBoundPush;
   if (!(s.step_limit > 0.0 && s.step_limit <= 1.0)) return InputError::kStepLimit;
+  if (!in_closed(s.step_limit_growth, 1.0, 10.0)) return InputError::kStepLimitGrowth;
   return check_settings(s.qp);
 }
 

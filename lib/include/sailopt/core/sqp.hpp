@@ -32,34 +32,45 @@
 // variable with two-sided bounds is moved bound_push times their width
 // inside them (Ipopt's bound_frac; not a warm start, whose multipliers say
 // it is near a solution and its active bounds are information), and each
-// line search starts at the
-// largest t <= 1 with which no such variable moves more than step_limit
-// times its bounds' width (a step-length limit along the QP's direction;
-// near a solution the steps are shorter and it never binds; the
-// second-order correction, which assumes a full step, is tried only after
-// a rejected full step). Measured on issue 13's seeded sets (200 starts
-// each, seed 13, sqp_robustness 200 --ipopt; Ipopt with solve_with_ipopt's
-// default options), starts that reach the best-known optimum:
+// line search starts at the largest t <= 1 with which no such variable
+// moves more than the step limit times its bounds' width (a step-length
+// limit along the QP's direction; the second-order correction, which
+// assumes a full step, is tried only after a rejected full step). The
+// limit starts at step_limit and widens by step_limit_growth after each
+// accepted step it cut, as a trust region grows on success: the first
+// QPs choose the basin, the later ones, from a refreshed linearisation,
+// converge in it with full steps (0.2 * 1.3^6 > 1: no limit after six).
+// Measured on issue 13's seeded sets (200 starts each, seed 13,
+// sqp_robustness 200 --ipopt; Ipopt with solve_with_ipopt's default
+// options), starts converged / at the best-known optimum, and the
+// iterations from the paper's three guesses:
 //
-//   set                 before   push 0.25, limit 0.2   Ipopt
-//   tack7 consistent     21.5%          97.5%           38.5%
-//   tack7 infeasible     14.0%          98.0%           38.5%
-//   tack10 consistent    20.5%          80.5%           30.5%
-//   tack10 infeasible    19.0%          82.0%           27.5%
+//   set                 before         fixed limit 0.2   growing 0.2 x 1.3   Ipopt
+//   tack7 consistent    98.5 / 21.5%   98.0 / 97.0%      99.5 / 86.5%        97.0 / 38.5%
+//   tack10 consistent   99.5 / 20.5%   100 / 80.5%       100 / 53.5%         81.5 / 30.5%
+//   tack7 infeasible    98.0 / 14.0%   100 / 98.0%       100 / 82.5%         94.0 / 38.5%
+//   tack10 infeasible   100 / 19.0%    100 / 82.0%       99.5 / 57.5%        83.0 / 27.5%
+//   paper's guesses     14 / 14 / 13   19 / 13 / 13      15 / 15 / 12
 //
-// with convergence 98.5-100% on every set and no more iterations from the
-// paper's guesses (14 / 13 -> 13 / 13). Each alone helps less (push 0.1:
-// 50.0 / 36.0 / 36.0 / 29.0%; a limit of 0.1 in the first 3 iterations:
-// 27.5 / 27.0 / 29.5 / 29.0%); a push of 0.2 alone ends the paper's
-// tack7 guess at another optimum, and pushes of 0.15 and 0.3 with the
-// limit take 50 and 29 iterations from it: the path from that guess is
-// sensitive to both. Two alternatives did not help: a trust
-// region as QP bounds tightened to x +- 0.1..0.2 widths in the first 3..10
-// iterations (the best optimum no more often, convergence down to 93-95%
-// on tack7), and a proximal term on the first 3..5 QPs (a few more starts
-// at the best optimum, convergence below 98%). A warm start near a
-// solution (the controller) turns both off. Both are off by default
-// (settings.hpp): with them the close-hauled guess takes 19 iterations.
+// (bound_push 0.25 in both; seeds 14 and 15 give 98.0-100% converged
+// with the growing limit.) The fixed limit reaches the best optima more
+// often but costs the close-hauled guess 19 iterations (issue 13's budget:
+// 16 / 16 / 15); the growing limit meets all three targets and is the
+// default. Of the growths measured in [1.15, 1.35], 1.3 keeps every guess
+// inside the budget with a margin and every set at >= 98% (1.15 and 1.2:
+// tack7's guess 37 and 38 iterations; 1.25: 15 / 16 / 12, at the budget's
+// edge; 1.35: 15 / 14 / 12, tack7 infeasible 97.5%). Each mechanism
+// alone helps less (push 0.1: 50.0 / 36.0 / 36.0 / 29.0% at the best; a
+// limit of 0.1 in the first 3 iterations: 27.5 / 27.0 / 29.5 / 29.0%), and
+// the path from the guesses is sensitive to both (fixed limits of 0.25,
+// 0.3, 0.35 with push 0.25: tack7's guess 25, 15, 39 iterations). Two
+// alternatives did not help: a trust region as QP bounds tightened to
+// x +- 0.1..0.2 widths in the first 3..10 iterations (the best optimum no
+// more often, convergence down to 93-95% on tack7), and a proximal term on
+// the first 3..5 QPs (a few more starts at the best optimum, convergence
+// below 98%); nor did damping the multipliers by the step length (tack7's
+// guess 20 iterations, tack7 93.5% converged). A warm start near a
+// solution (the controller) turns push and limit off.
 //
 // Restarts (restart). Far from a solution the QP's multipliers feed a
 // runaway: a large |y| makes the next Hessian strongly indefinite, its
@@ -262,6 +273,7 @@ class Sqp {
     weights_.setZero();
     last_rho_ = last_delta_ = 0.0;
     restarts_ = short_steps_ = 0;
+    step_limit_ = settings_.step_limit;
     for (r.iterations = 0;; ++r.iterations) {
       r.objective = f;
       r.kkt = residuals(x, c, r.y, r.y_bound);
@@ -301,7 +313,8 @@ class Sqp {
       // linearised violation by the factor xi.
       const double slope = sub_.objective_slope(d) - (1.0 - xi) * weighted_violation(c);
 
-      double t = first_step(d), f_trial = f;
+      const double t_limit = first_step(d);
+      double t = t_limit, f_trial = f;
       ConVector c_trial;
       Vector x_trial;
       bool accepted = false;
@@ -348,6 +361,7 @@ class Sqp {
         r.y = y;
         r.y_bound = y_bound;
       }
+      if (t_limit < 1.0) step_limit_ = std::min(1.0, step_limit_ * settings_.step_limit_growth);
       short_steps_ = t < settings_.stall_step ? short_steps_ + 1 : 0;
       if (stalled() && restart(nlp, x)) continue;
       if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
@@ -386,15 +400,15 @@ class Sqp {
     }
   }
   // The line search's first step length: the largest t <= 1 with
-  // |t d_j| <= step_limit times the width of each two-sided bound (header
+  // |t d_j| <= step_limit_ times the width of each two-sided bound (header
   // comment, "Starts in the interior").
   double first_step(const Vector& d) const {
-    if (settings_.step_limit >= 1.0) return 1.0;  // no limit: exactly the full step
+    if (step_limit_ >= 1.0) return 1.0;  // no limit: exactly the full step
     double t = 1.0;
     for (int j = 0; j < kVars; ++j) {
       const double width = xu_[j] - xl_[j];
       if (!(width > 0.0 && width < std::numeric_limits<double>::infinity())) continue;
-      const double cap = settings_.step_limit * width;
+      const double cap = step_limit_ * width;
       if (std::abs(d[j]) > cap) t = std::min(t, cap / std::abs(d[j]));
     }
     return t;
@@ -630,6 +644,7 @@ class Sqp {
   typename Subproblem::QpData qp_;
   QpWorkingSet<Subproblem::kQpVars, kQpIneq> working_set_;
   bool keep_working_set_ = false;
+  double step_limit_ = 1.0;  // this solve's step limit (first_step), widened by step_limit_growth
   int restarts_ = 0, short_steps_ = 0;  // restarts of this solve; consecutive short steps
   double last_rho_ = 0.0, last_delta_ = 0.0;  // the last QP's regularisation: the next one starts at a tenth
   ConVector weights_;  // merit function weights, one per constraint
