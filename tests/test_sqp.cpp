@@ -227,24 +227,10 @@ TEST_CASE("sqp: every failure status is reached on a problem built for it") {
   }
 }
 
-// The convexity test factorises in place and restores the matrix exactly.
-// Eigenvalues: 1 and 3 (definite), -1 and 3 (indefinite), 0 and 2 (singular:
-// its second pivot is 0, not above the tolerance).
-TEST_CASE("sqp: the convexity test tells definite from indefinite and singular, and restores H") {
-  Eigen::Matrix3d definite, indefinite, singular;
-  definite << 2, 1, 0, 1, 2, 0, 0, 0, 1;
-  indefinite << 1, 2, 0, 2, 1, 0, 0, 0, 1;
-  singular << 1, 1, 0, 1, 1, 0, 0, 0, 1;
-  for (const auto& [m, expected] : {std::pair{definite, true}, {indefinite, false}, {singular, false}}) {
-    Eigen::Matrix3d h = m;
-    CHECK(positive_definite(h, 1e-10) == expected);
-    CHECK(h == m);
-  }
-}
-
 // Issue 12: 50 of tack10's 71 QP solves ended non-convex and were thrown
-// away. The convexity of each QP's Hessian is now tested by a Cholesky
-// factorisation before the QP, so a QP is solved once per subproblem: at
+// away. The convexity of each QP's Hessian is now tested by the QP's own
+// Cholesky factorisation, before any working-set work (a failed test is
+// not a QP solve), so a QP is solved once per subproblem: at
 // most one per iteration, one more per second-order correction (each
 // iteration tries at most one), and one more for an elastic QP (none here:
 // the paper's guess is consistent, every linearisation feasible).
@@ -257,7 +243,7 @@ TEST_CASE("sqp: the paper's tack10 takes one QP per subproblem, none thrown away
   REQUIRE(r.status == SqpStatus::kSolved);
   INFO(r.qp_solves << " QP solves, " << r.factorisations << " factorisations, " << r.iterations << " iterations");
   CHECK(r.qp_solves <= 2 * r.iterations);
-  CHECK(r.factorisations >= r.qp_solves);  // every QP after its test
+  CHECK(r.factorisations >= r.qp_solves);  // every QP solve passed its test
 }
 
 TEST_CASE("sqp: a full tack10 solve does not touch the heap") {

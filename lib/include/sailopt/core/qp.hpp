@@ -49,7 +49,9 @@
 //
 // Order of work: settings and input checks (NaN/inf in the read data ->
 // kNumericalFailure; empty intervals, all-zero rows excluding 0 ->
-// kInfeasible, each its own certificate); Cholesky; equalities and fixed
+// kInfeasible, each its own certificate); Cholesky (with definite_only
+// before the input checks: a caller that convexifies learns first that H
+// is not positive definite, kNonConvex); equalities and fixed
 // rows/bounds forced in and never dropped, then the warm-start constraints,
 // each only appended to the factors (no step of its own); the working-set KKT
 // system solved once for x and u, negative multipliers dropped; then the
@@ -221,6 +223,16 @@ class QpSolver {
     if (!qp_settings_valid(settings)) return finish(QpStatus::kInvalidSettings);
     max_iterations_ = settings.max_iterations > 0 ? settings.max_iterations
                                                   : qp_auto_max_iterations(kVars, kEq, kIneq);
+    // definite_only: the convexity test first, one (partial) Cholesky
+    // factorisation, so that a caller that convexifies H and tries again
+    // (the SQP) pays no input checks for a failed test; the first run goes
+    // on with its factor. A non-finite H fails it (NaN and inf reach a pivot).
+    have_cholesky_ = false;
+    if (settings.definite_only) {
+      prox_eps_ = 0.0;
+      if (!cholesky()) return finish(hessian_finite() ? QpStatus::kNonConvex : QpStatus::kNumericalFailure);
+      have_cholesky_ = true;
+    }
     QpStatus status = check_inputs();
     if (status != QpStatus::kOptimal) return finish(status);
     // Runs until one ends with a verified outcome: warm (if given), cold,
@@ -346,9 +358,7 @@ class QpSolver {
   QpStatus check_inputs() {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpChecks);
     const Problem& qp = *qp_;
-    for (int j = 0; j < kVars; ++j)  // only the lower triangle of H is read
-      for (int i = j; i < kVars; ++i)
-        if (!std::isfinite(qp.H(i, j))) return QpStatus::kNumericalFailure;
+    if (!hessian_finite()) return QpStatus::kNumericalFailure;
     if (!qp.g.allFinite() || !qp.A.allFinite() || !qp.b.allFinite() || !qp.C.allFinite())
       return QpStatus::kNumericalFailure;
     for (int id = 0; id < kCons; ++id) {
@@ -372,6 +382,12 @@ class QpSolver {
       if (lo > up || lo == kInf || up == -kInf) status = QpStatus::kInfeasible;  // its own certificate
     }
     return status;
+  }
+  bool hessian_finite() const {
+    for (int j = 0; j < kVars; ++j)  // only the lower triangle of H is read
+      for (int i = j; i < kVars; ++i)
+        if (!std::isfinite(qp_->H(i, j))) return false;
+    return true;
   }
   // Absent (both sides infinite) and all-zero rows never take part.
   void reset_states() {
@@ -424,10 +440,13 @@ class QpSolver {
     return 0.0;
   }
 
-  // H = L L' (lower triangle of H), then J = L^-T, all in J_. False if not
-  // numerically positive definite.
+  // H = L L' (lower triangle of H; solve's convexity test may have left L
+  // in J_ already), then J = L^-T, all in J_. False if not numerically
+  // positive definite.
   bool factorize() {
-    if (!cholesky()) return false;
+    const bool factored = have_cholesky_;
+    have_cholesky_ = false;
+    if (!factored && !cholesky()) return false;
     invert_factor();
     return true;
   }
@@ -1193,6 +1212,7 @@ class QpSolver {
   Vec x_save_, u_save_;
   Vec xc_, g_shift_;   // proximal centre x_k and the linear term -eps x_k
   double prox_eps_ = 0.0;  // eps of the proximal term, 0 when H is definite
+  bool have_cholesky_ = false;  // J_ holds H's Cholesky factor L (solve's definite_only test)
   std::array<int, kVars> active_id_{};
   std::array<signed char, kVars> active_sigma_{};
   std::array<signed char, kCons> state_{};

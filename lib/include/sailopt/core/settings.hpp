@@ -68,6 +68,8 @@ struct QpSettings {
   // true: H must be positive definite (Cholesky with hessian_pivot_tol), a
   // semidefinite H is kNonConvex as well, with no proximal iterations: for
   // callers that convexify H themselves and want a unique step (the SQP).
+  // The factorisation comes before the input checks: a non-definite H is
+  // kNonConvex (a non-finite one kNumericalFailure) whatever else is wrong.
   bool definite_only = false;
 };
 
@@ -98,16 +100,17 @@ struct SqpSettings {
   // solve_qp): the first rho of rho |a'd - b|^2 and delta of delta I,
   // relative to (1 + |H|max) / (1 + max |a|^2) and to 1 + |H|max, > 0; the
   // growth per failed attempt, > 1; and the relative size beyond which it is
-  // kQpFailure, >= regularisation_start. At most max_convexify_attempts QP
-  // solves per subproblem, in [1, 1000].
+  // kQpFailure, >= regularisation_start. At most max_convexify_attempts
+  // convexity tests (QP calls) per subproblem, in [1, 1000].
   double regularisation_start = 1e-8;
   double regularisation_growth = 10.0;
   double regularisation_max = 1e4;
   int max_convexify_attempts = 60;
-  // The convexity test of a regularised QP Hessian (sqp.hpp, convexify):
-  // every Cholesky pivot above this times its largest diagonal entry, in
-  // (0, 1). 1e3 x QpSettings::hessian_pivot_tol, so that the QP's own test
-  // passes on what this one accepts.
+  // The convexity test of a regularised QP Hessian (sqp.hpp, solve_qp):
+  // the QP's own Cholesky factorisation, every pivot above this times its
+  // largest diagonal entry (or above qp.hessian_pivot_tol times it, if that
+  // is larger), in (0, 1). 1e3 x QpSettings::hessian_pivot_tol: cond(H) up
+  // to ~1e10 is accepted.
   double convexity_pivot_tol = 1e-10;
   // Restarts per solve (sqp.hpp): after a failed line search or QP, or
   // when a multiplier exceeds multiplier_max, the SQP starts again at its

@@ -10,16 +10,19 @@
 // the violation the point is reported locally infeasible. Bounds hold at
 // every iterate.
 //
-// Convexification (solve_qp, convexify). The exact Hessian of the
-// Lagrangian is indefinite away from a minimum. Before each QP, a Cholesky
-// factorisation of the QP's Hessian tests it; while it fails, the Hessian
-// is augmented by rho/2 |a'd - b|^2 over the equality rows and the rows and
-// bounds the last QP ended active on (Finsler: positive definite for large
-// rho where H is so on their null space, and the QP's solution unchanged
-// where that prediction holds), then by delta/2 |d|^2, each growing by
+// Convexification (solve_qp). The exact Hessian of the Lagrangian is
+// indefinite away from a minimum. The QP's own Cholesky factorisation of
+// its Hessian is the test (definite_only, its pivots above
+// convexity_pivot_tol times the largest diagonal entry: kNonConvex before
+// any working-set work); while it fails, the Hessian is augmented by
+// rho/2 |a'd - b|^2 over the equality rows and the rows and bounds the last
+// QP ended active on (Finsler: positive definite for large rho where H is
+// so on their null space, and the QP's solution unchanged where that
+// prediction holds), then by delta/2 |d|^2, each growing by
 // regularisation_growth from a tenth of the last QP's value. A failed test
-// costs one factorisation, not a QP solve: a QP is solved once per
-// subproblem unless its own pivot test disagrees (then the next value).
+// costs one (partial) factorisation (the QP's first step, before its input
+// checks), not a QP solve, and the factor that passes is the one the QP
+// goes on with.
 //
 // Starts in the interior (push_into_bounds, first_step). Which local
 // optimum a local method reaches from a far start depends on its path.
@@ -157,8 +160,8 @@ struct [[nodiscard]] SqpResult {
   InputError invalid_input = InputError::kNone;  // the refused setting or input (kInvalidInput)
   int iterations = 0;
   int qp_iterations = 0;
-  int qp_solves = 0;       // QP solves, elastic and second-order correction ones included
-  int factorisations = 0;  // convexity tests (Cholesky factorisations of a QP's Hessian)
+  int qp_solves = 0;       // QP solves past their convexity test, elastic and second-order correction ones included
+  int factorisations = 0;  // convexity tests (QP calls: each starts with the Cholesky factorisation of its Hessian)
   double objective = std::numeric_limits<double>::quiet_NaN();
   KktResiduals kkt;
   Eigen::Matrix<double, kVars, 1> x = Eigen::Matrix<double, kVars, 1>::Zero();  // last iterate
@@ -166,35 +169,6 @@ struct [[nodiscard]] SqpResult {
   Eigen::Matrix<double, kVars, 1> y_bound = Eigen::Matrix<double, kVars, 1>::Zero();  // bound multipliers
   bool solved() const { return status == SqpStatus::kSolved; }
 };
-
-// Whether the symmetric matrix h is positive definite by a Cholesky
-// factorisation whose every pivot must exceed pivot_tol times the largest
-// diagonal entry. The factor is built in h's lower triangle and h restored
-// from its upper triangle and a copy of its diagonal: no n x n workspace.
-template <class Matrix>
-bool positive_definite(Matrix& h, double pivot_tol) {
-  constexpr int n = Matrix::RowsAtCompileTime;
-  const Eigen::Matrix<double, n, 1> diagonal = h.diagonal();
-  const double pivot_min = pivot_tol * diagonal.cwiseAbs().maxCoeff();
-  bool definite = pivot_min > 0.0;
-  for (int j = 0; j < n && definite; ++j) {
-    double pivot = diagonal[j];
-    for (int k = 0; k < j; ++k) pivot -= h(j, k) * h(j, k);
-    definite = pivot > pivot_min;
-    if (!definite) break;
-    h(j, j) = std::sqrt(pivot);
-    for (int i = j + 1; i < n; ++i) {
-      double v = h(j, i);
-      for (int k = 0; k < j; ++k) v -= h(i, k) * h(j, k);
-      h(i, j) = v / h(j, j);
-    }
-  }
-  for (int j = 0; j < n; ++j) {
-    for (int i = j + 1; i < n; ++i) h(i, j) = h(j, i);
-  }
-  h.diagonal() = diagonal;
-  return definite;
-}
 
 template <DenseNlp Nlp, QpSubproblemFor<Nlp> Subproblem>
 class Sqp {
@@ -488,32 +462,29 @@ class Sqp {
     return k;
   }
 
-  // Solves the QP subproblem, convexified first (convexify) so that the QP
-  // sees a positive definite Hessian. Should the QP still find it not
-  // definite (its pivot test is relative to other scales), the
-  // regularisation grows by one step and the QP is solved again, at most
-  // max_convexify_attempts times.
+  // Solves the QP subproblem, convexified (header comment): from no
+  // regularisation each QP, the first of the sequence (grow) with which the
+  // QP finds its Hessian positive definite, at most max_convexify_attempts
+  // tests. Leaves qp_.H and qp_.g augmented by it.
   QpStatus solve_qp(Nlp& nlp, const Vector& x, const ConVector& c, double elastic_weight, Vector& d,
                     ConVector& y, Vector& y_bound, double& xi) {
     sub_.assemble(nlp, x, c, xl_, xu_, elastic_weight, qp_);
     Convexification cv = convexification_scales();
-    cv.rho = last_rho_ / settings_.regularisation_growth;
-    cv.delta = last_delta_ / settings_.regularisation_growth;
-    if (cv.rho < cv.rho_start) cv.rho = 0.0;
-    if (cv.delta < cv.delta_start) cv.delta = 0.0;
-    if (!convexify(cv)) return QpStatus::kNonConvex;
+    QpSettings qp_settings = settings_.qp;
+    qp_settings.definite_only = true;  // singular H is convexified here
+    // The QP's test is the convexity test (the stricter of the two pivot tolerances).
+    qp_settings.hessian_pivot_tol = std::max(qp_settings.hessian_pivot_tol, settings_.convexity_pivot_tol);
     for (int attempt = 0; attempt < settings_.max_convexify_attempts; ++attempt) {
-      QpSettings qp_settings = settings_.qp;
-      qp_settings.definite_only = true;  // singular H is convexified here
+      augment(cv.rho, cv.delta);
+      ++result_.factorisations;
       const auto& out = qp_solver_.solve(qp_, qp_settings, &working_set_);
-      result_.qp_iterations += out.iterations;
-      ++result_.qp_solves;
-      if (out.status == QpStatus::kNonConvex || out.status == QpStatus::kUnbounded) {
+      if (out.status == QpStatus::kNonConvex) {  // its factorisation failed: no QP iterations
         augment(-cv.rho, -cv.delta);
         if (!grow(cv)) return QpStatus::kNonConvex;
-        augment(cv.rho, cv.delta);
         continue;
       }
+      result_.qp_iterations += out.iterations;
+      ++result_.qp_solves;
       last_rho_ = cv.rho;
       last_delta_ = cv.delta;
       if (out.status != QpStatus::kOptimal) {
@@ -528,8 +499,9 @@ class Sqp {
   }
 
   // The regularisation of one QP: rho of rho/2 |a'd - b|^2 over the
-  // predicted active rows, delta of delta/2 |d|^2, with their first values
-  // and largest ones for this QP's scales (SqpSettings).
+  // predicted active rows, delta of delta/2 |d|^2, with their smallest and
+  // largest values for this QP's scales (SqpSettings), starting at a tenth
+  // of the last QP's (none below the smallest).
   struct Convexification {
     double rho = 0.0, delta = 0.0;
     double rho_start, rho_max, delta_start, delta_max;
@@ -544,6 +516,10 @@ class Sqp {
     cv.rho_max = settings_.regularisation_max * h_scale / a_scale;
     cv.delta_start = settings_.regularisation_start * h_scale;
     cv.delta_max = settings_.regularisation_max * h_scale;
+    cv.rho = last_rho_ / settings_.regularisation_growth;
+    cv.delta = last_delta_ / settings_.regularisation_growth;
+    if (cv.rho < cv.rho_start) cv.rho = 0.0;
+    if (cv.delta < cv.delta_start) cv.delta = 0.0;
     return cv;
   }
   // The next regularisation: rho first (up to rho_max), then delta; false
@@ -556,31 +532,16 @@ class Sqp {
     cv.delta = cv.delta == 0.0 ? cv.delta_start : cv.delta * settings_.regularisation_growth;
     return cv.delta <= cv.delta_max;
   }
-  // From no regularisation each QP, the first of the sequence (grow) with
-  // which a Cholesky factorisation of the QP's H finds it positive definite
-  // (pivots above convexity_pivot_tol times the largest diagonal entry);
-  // leaves qp_.H and qp_.g augmented by it. A failed test costs one
-  // factorisation, not a QP solve.
-  bool convexify(Convexification& cv) {
-    for (int attempt = 0; attempt < settings_.max_convexify_attempts; ++attempt) {
-      augment(cv.rho, cv.delta);
-      ++result_.factorisations;
-      if (positive_definite(qp_.H, settings_.convexity_pivot_tol)) return true;
-      augment(-cv.rho, -cv.delta);
-      if (!grow(cv)) return false;
-    }
-    return false;
-  }
-
   // Adds rho/2 |a'd - b|^2 over the equality rows and the working set, and
-  // delta/2 |d|^2, to the QP's objective (negative values undo it).
+  // delta/2 |d|^2, to the QP's objective (negative values undo it). H gains
+  // rho A'A and rho c c' on its lower triangle only, the one the QP reads.
   void augment(double rho, double delta) {
     if (delta != 0.0) qp_.H.diagonal().array() += delta;
     if (rho == 0.0) return;
     if constexpr (kQpEq > 0) {
-      // lazyProduct: coefficient-wise, never Eigen's blocked GEMM, whose
-      // generic path references the heap (and fails the firmware's link).
-      qp_.H.noalias() += rho * qp_.A.transpose().lazyProduct(qp_.A);
+      for (int j = 0; j < Subproblem::kQpVars; ++j) {
+        for (int i = j; i < Subproblem::kQpVars; ++i) qp_.H(i, j) += rho * qp_.A.col(i).dot(qp_.A.col(j));
+      }
       qp_.g.noalias() -= rho * (qp_.A.transpose() * qp_.b);
     }
     if constexpr (kQpIneq > 0) {
@@ -588,7 +549,7 @@ class Sqp {
         if (working_set_.rows[i] == 0) continue;
         const double target = working_set_.rows[i] < 0 ? qp_.cl[i] : qp_.cu[i];
         if (!std::isfinite(target)) continue;
-        qp_.H.noalias() += rho * qp_.C.row(i).transpose().lazyProduct(qp_.C.row(i));
+        add_row_curvature(qp_.C.row(i), rho);
         qp_.g.noalias() -= (rho * target) * qp_.C.row(i).transpose();
       }
     }
@@ -598,6 +559,18 @@ class Sqp {
       if (!std::isfinite(target)) continue;
       qp_.H(j, j) += rho;
       qp_.g[j] -= rho * target;
+    }
+  }
+  // H += rho c c' on the lower triangle, over c's nonzero entries only (a
+  // condensed state row of node k is zero beyond the controls before it;
+  // the entries skipped would gain rho (c_i c_j) = 0).
+  template <class Row>
+  void add_row_curvature(const Row& c, double rho) {
+    for (int j = 0; j < Subproblem::kQpVars; ++j) {
+      if (c[j] == 0.0) continue;
+      for (int i = j; i < Subproblem::kQpVars; ++i) {
+        if (c[i] != 0.0) qp_.H(i, j) += rho * (c[i] * c[j]);
+      }
     }
   }
 
