@@ -185,7 +185,7 @@ static void test_close_hauled_solves(void) {
   int cold_iterations;
   CHECK(sailopt_close_hauled_init(mem, SAILOPT_CLOSE_HAULED_STORAGE_BYTES, &h) == SAILOPT_OK, "enough storage");
 
-  CHECK(sailopt_close_hauled_solve(h) == SAILOPT_OK, "the paper's guess converges (README: 14 iterations)");
+  CHECK(sailopt_close_hauled_solve(h) == SAILOPT_OK, "the paper's guess converges (README: 15 iterations)");
   CHECK(sailopt_close_hauled_result(h, &r) == SAILOPT_OK && r.status == SAILOPT_OK, "the result is the solve's");
   CHECK(fabs(r.vmg - 4.6432) < 5e-5, "v_x = 4.6432 m/s, the paper's (37) to its printed digits");
   CHECK(fabs(r.objective + r.vmg) < 1e-12, "the objective is -v_{z,x,N} (32)");
@@ -203,7 +203,7 @@ static void test_close_hauled_solves(void) {
   CHECK(sailopt_close_hauled_set_guess(h, xs, kStates, us, kControls) == SAILOPT_OK, "the solution as a guess");
   CHECK(sailopt_close_hauled_solve(h) == SAILOPT_OK, "a warm start at the solution stays solved");
   CHECK(sailopt_close_hauled_result(h, &r) == SAILOPT_OK && r.iterations <= 3 && r.iterations < cold_iterations,
-        "from the solution only the multipliers (which start at zero) are to find: 2 iterations here, 14 cold");
+        "from the solution only the multipliers (which start at zero) are to find: 2 iterations here, 15 cold");
 
   CHECK(sailopt_close_hauled_clear_guess(h) == SAILOPT_OK, "back to the paper's guess");
   CHECK(sailopt_close_hauled_set_max_iterations(h, 1) == SAILOPT_OK, "a limit of one iteration");

@@ -28,10 +28,12 @@
 // and a start on its bounds (perturbed controls are clamped there) begins
 // its first QP at a vertex of them: both pick a basin before the
 // linearisation has been refreshed. Ipopt's barrier keeps its first
-// iterates away from the bounds. So, before the first linearisation, each
-// variable with two-sided bounds is moved bound_push times their width
-// inside them (Ipopt's bound_frac; not a warm start, whose multipliers say
-// it is near a solution and its active bounds are information), and each
+// iterates away from the bounds. So a far start, one whose first QP step
+// the step limit below would cut (the probe costs one QP; a start near a
+// solution, e.g. a solution given back as a guess, is used as it is), has
+// each variable with two-sided bounds moved bound_push times their width
+// inside them (Ipopt's bound_frac; never a warm start, whose multipliers
+// say it is near a solution and its active bounds are information), and each
 // line search starts at the largest t <= 1 with which no such variable
 // moves more than the step limit times its bounds' width (a step-length
 // limit along the QP's direction; the second-order correction, which
@@ -263,17 +265,21 @@ class Sqp {
     if (r.invalid_input != InputError::kNone) return r;
     Vector& x = r.x;
     x = x.cwiseMax(xl_).cwiseMin(xu_);
-    if ((y0.array() == 0.0).all() && (y_bound0.array() == 0.0).all()) push_into_bounds(x);
     double f;
     ConVector c;
-    if (!evaluate(nlp, x, f, c)) return fail_evaluation(nlp);
     sub_.reset_quasi_newton();
-    if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
+    step_limit_ = settings_.step_limit;
+    const bool cold = (y0.array() == 0.0).all() && (y_bound0.array() == 0.0).all();
+    bool evaluated = evaluate(nlp, x, f, c) && sub_.linearise(nlp, x, r.y, settings_.hessian);
+    if (cold && settings_.bound_push > 0.0 && (!evaluated || far_start(nlp, x, c))) {
+      push_into_bounds(x);
+      evaluated = evaluate(nlp, x, f, c) && sub_.linearise(nlp, x, r.y, settings_.hessian);
+    }
+    if (!evaluated) return fail_evaluation(nlp);
     if (!keep_working_set) working_set_.clear();
     weights_.setZero();
     last_rho_ = last_delta_ = 0.0;
     restarts_ = short_steps_ = 0;
-    step_limit_ = settings_.step_limit;
     for (r.iterations = 0;; ++r.iterations) {
       r.objective = f;
       r.kkt = residuals(x, c, r.y, r.y_bound);
@@ -388,6 +394,18 @@ class Sqp {
     return InputError::kNone;
   }
 
+  // A cold start is far from a solution when the step limit would cut its
+  // first QP step (or that QP fails); the probe leaves the working set as
+  // it was (header comment, "Starts in the interior").
+  bool far_start(Nlp& nlp, const Vector& x, const ConVector& c) {
+    const WorkingSet kept = working_set_;
+    Vector d, y_bound;
+    ConVector y;
+    double xi = 0.0;
+    const bool far = solve_qp(nlp, x, c, 0.0, d, y, y_bound, xi) != QpStatus::kOptimal || first_step(d) < 1.0;
+    working_set_ = kept;
+    return far;
+  }
   // The start moved bound_push times each two-sided bound's width inside
   // it (header comment, "Starts in the interior").
   void push_into_bounds(Vector& x) const {
@@ -627,7 +645,7 @@ class Sqp {
     Vector d2, yb2;
     ConVector y2;
     double xi2 = 0.0;
-    const QpWorkingSet<Subproblem::kQpVars, kQpIneq> kept = working_set_;
+    const WorkingSet kept = working_set_;
     if (solve_qp(nlp, x, shifted, 0.0, d2, y2, yb2, xi2) != QpStatus::kOptimal) {
       working_set_ = kept;
       return false;
