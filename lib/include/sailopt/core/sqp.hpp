@@ -233,131 +233,13 @@ class Sqp {
     return solve(nlp, x0, ConVector::Zero(), Vector::Zero());
   }
   // Warm start: from x0 with multiplier estimates y0, y_bound0 (the exact
-  // Hessian of the first QP uses them).
+  // Hessian of the first QP uses them). Defined after the class, so that it is
+  // not implicitly inline: a program that compiles Sqp<...> once, with an
+  // explicit instantiation, can then declare it `extern template` elsewhere,
+  // and those translation units instantiate none of the solve (GCC and Clang
+  // instantiate inline members of an extern template anyway, to inline them).
   [[nodiscard]] const Result& solve(Nlp& nlp, const Vector& x0, const ConVector& y0,
-                                    const Vector& y_bound0) {
-    Result& r = result_;
-    const bool keep_working_set = keep_working_set_;
-    keep_working_set_ = false;
-    r.status = SqpStatus::kInvalidInput;
-    r.qp_status = QpStatus::kOptimal;
-    r.eval_status = Nlp::EvalStatus::kOk;
-    r.iterations = r.qp_iterations = r.qp_solves = r.factorisations = 0;
-    r.objective = std::numeric_limits<double>::quiet_NaN();
-    r.kkt = KktResiduals{};
-    r.x = x0;
-    r.y = y0;
-    r.y_bound = y_bound0;
-    r.invalid_input = check_input(nlp, x0, y0, y_bound0);
-    if (r.invalid_input != InputError::kNone) return r;
-    Vector& x = r.x;
-    x = x.cwiseMax(xl_).cwiseMin(xu_);
-    if ((y0.array() == 0.0).all() && (y_bound0.array() == 0.0).all()) push_into_bounds(x);
-    double f;
-    ConVector c;
-    if (!evaluate(nlp, x, f, c)) return fail_evaluation(nlp);
-    sub_.reset_quasi_newton();
-    if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
-    if (!keep_working_set) working_set_.clear();
-    weights_.setZero();
-    last_rho_ = last_delta_ = 0.0;
-    restarts_ = short_steps_ = 0;
-    for (r.iterations = 0;; ++r.iterations) {
-      r.objective = f;
-      r.kkt = residuals(x, c, r.y, r.y_bound);
-      if (r.kkt.stationarity <= settings_.stationarity_tol &&
-          r.kkt.feasibility <= settings_.feasibility_tol &&
-          r.kkt.complementarity <= settings_.complementarity_tol) {
-        r.status = SqpStatus::kSolved;
-        return r;
-      }
-      if (r.iterations >= settings_.max_iterations) return fail(SqpStatus::kIterationLimit);
-
-      // The QP step, elastic if the linearisation is infeasible.
-      Vector d, y_bound;
-      ConVector y;
-      double xi = 0.0;
-      QpStatus qs = solve_qp(nlp, x, c, 0.0, d, y, y_bound, xi);
-      const bool elastic = qs == QpStatus::kInfeasible;
-      if (elastic) {
-        qs = solve_elastic(nlp, x, c, d, y, y_bound, xi);
-        if (qs == QpStatus::kOptimal && xi >= settings_.infeasible_xi) {
-          return fail(SqpStatus::kLocallyInfeasible);
-        }
-      }
-      if (qs != QpStatus::kOptimal) {
-        if (restart(nlp, x)) continue;
-        result_.qp_status = qs;
-        return fail(SqpStatus::kQpFailure);
-      }
-
-      // l1 merit with one weight per constraint, Powell's rule
-      // w_i = max(|y_i|, (w_i + |y_i|) / 2): never below the multiplier, so
-      // d is a descent direction, but free to fall again after a spike. (The
-      // elastic QP's multipliers scale with its weight: they are not used.)
-      if (!elastic) weights_ = y.cwiseAbs().cwiseMax(0.5 * (weights_ + y.cwiseAbs()));
-      const double merit = f + weighted_violation(c);
-      // Directional derivative of the merit along d: the QP reduces the
-      // linearised violation by the factor xi.
-      const double slope = sub_.objective_slope(d) - (1.0 - xi) * weighted_violation(c);
-
-      double t = first_step(d), f_trial = f;
-      ConVector c_trial;
-      Vector x_trial;
-      bool accepted = false;
-      bool tried_correction = !settings_.second_order_correction;
-      for (int trial = 0; trial < settings_.max_step_trials && t >= settings_.min_step; ++trial) {
-        x_trial = (x + t * d).cwiseMax(xl_).cwiseMin(xu_);
-        if (evaluate(nlp, x_trial, f_trial, c_trial)) {
-          const double merit_trial = f_trial + weighted_violation(c_trial);
-          if (merit_trial <= merit + settings_.armijo * t * slope ||
-              slope > -64 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(merit))) {
-            accepted = true;
-            break;
-          }
-          if (!tried_correction && t == 1.0) {
-            tried_correction = true;
-            Vector x_soc;
-            double f_soc;
-            ConVector c_soc;
-            if (second_order_correction(nlp, x, c_trial, d, merit, slope, x_soc, f_soc, c_soc)) {
-              x_trial = x_soc;
-              f_trial = f_soc;
-              c_trial = c_soc;
-              accepted = true;
-              break;
-            }
-          }
-        }
-        t *= settings_.backtrack;
-      }
-      if (!accepted) {
-        if (restart(nlp, x)) continue;
-        return fail(SqpStatus::kLineSearchFailure);
-      }
-
-      // New multipliers are the QP's (full step in the dual variables),
-      // except the elastic QP's, which scale with its weight.
-      Vector grad_old;
-      if (settings_.hessian == HessianMode::kBfgs) sub_.lagrangian_gradient(y, grad_old);
-      const Vector s = x_trial - x;
-      x = x_trial;
-      f = f_trial;
-      c = c_trial;
-      if (!elastic) {
-        r.y = y;
-        r.y_bound = y_bound;
-      }
-      short_steps_ = t < settings_.stall_step ? short_steps_ + 1 : 0;
-      if (stalled() && restart(nlp, x)) continue;
-      if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
-      if (settings_.hessian == HessianMode::kBfgs) {
-        Vector grad_new;
-        sub_.lagrangian_gradient(y, grad_new);
-        sub_.bfgs_update(s, grad_new - grad_old);
-      }
-    }
-  }
+                                    const Vector& y_bound0);
 
  private:
   // The settings, the problem's own data check, the start and the bounds
@@ -637,5 +519,131 @@ class Sqp {
   Eigen::Matrix<double, kIneq, 1> cl_, cu_;
   Result result_;
 };
+
+template <DenseNlp Nlp, QpSubproblemFor<Nlp> Subproblem>
+auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0, const Vector& y_bound0)
+    -> const Result& {
+  Result& r = result_;
+  const bool keep_working_set = keep_working_set_;
+  keep_working_set_ = false;
+  r.status = SqpStatus::kInvalidInput;
+  r.qp_status = QpStatus::kOptimal;
+  r.eval_status = Nlp::EvalStatus::kOk;
+  r.iterations = r.qp_iterations = r.qp_solves = r.factorisations = 0;
+  r.objective = std::numeric_limits<double>::quiet_NaN();
+  r.kkt = KktResiduals{};
+  r.x = x0;
+  r.y = y0;
+  r.y_bound = y_bound0;
+  r.invalid_input = check_input(nlp, x0, y0, y_bound0);
+  if (r.invalid_input != InputError::kNone) return r;
+  Vector& x = r.x;
+  x = x.cwiseMax(xl_).cwiseMin(xu_);
+  if ((y0.array() == 0.0).all() && (y_bound0.array() == 0.0).all()) push_into_bounds(x);
+  double f;
+  ConVector c;
+  if (!evaluate(nlp, x, f, c)) return fail_evaluation(nlp);
+  sub_.reset_quasi_newton();
+  if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
+  if (!keep_working_set) working_set_.clear();
+  weights_.setZero();
+  last_rho_ = last_delta_ = 0.0;
+  restarts_ = short_steps_ = 0;
+  for (r.iterations = 0;; ++r.iterations) {
+    r.objective = f;
+    r.kkt = residuals(x, c, r.y, r.y_bound);
+    if (r.kkt.stationarity <= settings_.stationarity_tol &&
+        r.kkt.feasibility <= settings_.feasibility_tol &&
+        r.kkt.complementarity <= settings_.complementarity_tol) {
+      r.status = SqpStatus::kSolved;
+      return r;
+    }
+    if (r.iterations >= settings_.max_iterations) return fail(SqpStatus::kIterationLimit);
+
+    // The QP step, elastic if the linearisation is infeasible.
+    Vector d, y_bound;
+    ConVector y;
+    double xi = 0.0;
+    QpStatus qs = solve_qp(nlp, x, c, 0.0, d, y, y_bound, xi);
+    const bool elastic = qs == QpStatus::kInfeasible;
+    if (elastic) {
+      qs = solve_elastic(nlp, x, c, d, y, y_bound, xi);
+      if (qs == QpStatus::kOptimal && xi >= settings_.infeasible_xi) {
+        return fail(SqpStatus::kLocallyInfeasible);
+      }
+    }
+    if (qs != QpStatus::kOptimal) {
+      if (restart(nlp, x)) continue;
+      result_.qp_status = qs;
+      return fail(SqpStatus::kQpFailure);
+    }
+
+    // l1 merit with one weight per constraint, Powell's rule
+    // w_i = max(|y_i|, (w_i + |y_i|) / 2): never below the multiplier, so
+    // d is a descent direction, but free to fall again after a spike. (The
+    // elastic QP's multipliers scale with its weight: they are not used.)
+    if (!elastic) weights_ = y.cwiseAbs().cwiseMax(0.5 * (weights_ + y.cwiseAbs()));
+    const double merit = f + weighted_violation(c);
+    // Directional derivative of the merit along d: the QP reduces the
+    // linearised violation by the factor xi.
+    const double slope = sub_.objective_slope(d) - (1.0 - xi) * weighted_violation(c);
+
+    double t = first_step(d), f_trial = f;
+    ConVector c_trial;
+    Vector x_trial;
+    bool accepted = false;
+    bool tried_correction = !settings_.second_order_correction;
+    for (int trial = 0; trial < settings_.max_step_trials && t >= settings_.min_step; ++trial) {
+      x_trial = (x + t * d).cwiseMax(xl_).cwiseMin(xu_);
+      if (evaluate(nlp, x_trial, f_trial, c_trial)) {
+        const double merit_trial = f_trial + weighted_violation(c_trial);
+        if (merit_trial <= merit + settings_.armijo * t * slope ||
+            slope > -64 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(merit))) {
+          accepted = true;
+          break;
+        }
+        if (!tried_correction && t == 1.0) {
+          tried_correction = true;
+          Vector x_soc;
+          double f_soc;
+          ConVector c_soc;
+          if (second_order_correction(nlp, x, c_trial, d, merit, slope, x_soc, f_soc, c_soc)) {
+            x_trial = x_soc;
+            f_trial = f_soc;
+            c_trial = c_soc;
+            accepted = true;
+            break;
+          }
+        }
+      }
+      t *= settings_.backtrack;
+    }
+    if (!accepted) {
+      if (restart(nlp, x)) continue;
+      return fail(SqpStatus::kLineSearchFailure);
+    }
+
+    // New multipliers are the QP's (full step in the dual variables),
+    // except the elastic QP's, which scale with its weight.
+    Vector grad_old;
+    if (settings_.hessian == HessianMode::kBfgs) sub_.lagrangian_gradient(y, grad_old);
+    const Vector s = x_trial - x;
+    x = x_trial;
+    f = f_trial;
+    c = c_trial;
+    if (!elastic) {
+      r.y = y;
+      r.y_bound = y_bound;
+    }
+    short_steps_ = t < settings_.stall_step ? short_steps_ + 1 : 0;
+    if (stalled() && restart(nlp, x)) continue;
+    if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
+    if (settings_.hessian == HessianMode::kBfgs) {
+      Vector grad_new;
+      sub_.lagrangian_gradient(y, grad_new);
+      sub_.bfgs_update(s, grad_new - grad_old);
+    }
+  }
+}
 
 }  // namespace sailopt
