@@ -8,6 +8,15 @@ add_library(sailopt_test_main OBJECT main.cpp)
 target_compile_options(sailopt_test_main PRIVATE -O0)
 target_link_libraries(sailopt_test_main PUBLIC Catch2::Catch2)
 
+# The SQPs of the paper's three problems, compiled once for the test
+# executables that solve them (instances.hpp declares them extern): -O2, with
+# assertions and Eigen's runtime allocation check on, which every executable
+# that links it then has too.
+add_library(sailopt_test_instances STATIC instances.cpp)
+target_compile_definitions(sailopt_test_instances PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(sailopt_test_instances PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_test_instances PUBLIC sailopt::sailopt)
+
 # One executable; every TEST_CASE becomes a CTest test. It is built with
 # Eigen's runtime allocation check compiled in, and with assertions on in
 # every build type (the check is an eigen_assert), so that tests can forbid
@@ -25,7 +34,7 @@ target_include_directories(sailopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # -O1: the tests are dominated by compile time (Eigen fixed-size templates);
 # the timed figures come from the host programs, built -O3.
 target_compile_options(sailopt_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
-target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main sailopt_test_instances)
 target_link_libraries(sailopt_tests PRIVATE sailopt::host)
 catch_discover_tests(sailopt_tests)
 
@@ -35,6 +44,7 @@ catch_discover_tests(sailopt_tests)
 add_executable(sailopt_host_tests test_structure.cpp)
 if(TARGET sailopt_ipopt)
   target_sources(sailopt_host_tests PRIVATE test_ipopt.cpp test_crosscheck.cpp test_ocp_layer.cpp)
+  target_link_libraries(sailopt_host_tests PRIVATE sailopt_test_instances)
 endif()
 if(TARGET sailopt_nlopt)
   target_sources(sailopt_host_tests PRIVATE test_nlopt.cpp)
@@ -197,7 +207,8 @@ if(TARGET sailopt_ipopt)
   # (-O2: about 10 s).
   add_executable(sailopt_robustness_tests robustness/test_robustness.cpp)
   target_include_directories(sailopt_robustness_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(sailopt_robustness_tests PRIVATE sailopt::ipopt Catch2::Catch2 sailopt_test_main)
+  target_link_libraries(sailopt_robustness_tests PRIVATE sailopt::ipopt Catch2::Catch2 sailopt_test_main
+    sailopt_test_instances)
   target_compile_options(sailopt_robustness_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
   catch_discover_tests(sailopt_robustness_tests)
 endif()

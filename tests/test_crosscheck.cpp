@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "instances.hpp"
 #include "solvers.hpp"
 
 using namespace sailopt;

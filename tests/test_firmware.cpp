@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "instances.hpp"
 #include "solvers.hpp"
 
 using namespace sailopt;

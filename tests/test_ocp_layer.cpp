@@ -6,6 +6,7 @@
 #include <memory>
 #include <random>
 
+#include "instances.hpp"
 #include "ipopt_solver.hpp"
 #include "kkt.hpp"
 #include "models/unicycle.hpp"

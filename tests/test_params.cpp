@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 
+#include "instances.hpp"
 #include "sailopt/models/sailboat/channel_beat.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 
+#include "instances.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 
 using namespace sailopt;

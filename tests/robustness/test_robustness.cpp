@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <memory>
 
+#include "instances.hpp"
 #include "robustness/robustness.hpp"
 
 using namespace sailopt;
