@@ -6,9 +6,11 @@
 # QP's regression tests under ASan + UBSan and the QP and SQP fuzz targets.
 set -eu
 cd "$(dirname "$0")/.."
-.ci/build.sh
+# The host build has the reliability block's sanitized QP tests too, built
+# with the rest on both cores (not alone on one, afterwards); they run below.
+.ci/build.sh -DSAILOPT_QP_SANITIZE=ON
 ctest --test-dir build/firmware --output-on-failure
-ctest --test-dir build/host --output-on-failure -j"$(nproc)"
+ctest --test-dir build/host --output-on-failure -j"$(nproc)" -E '^qp_sanitized$'
 # The host without Ipopt (SAILOPT_WITH_IPOPT=OFF, Ipopt installed but not
 # used): only the CLI and the peer-free host tests are built, the cheap part
 # of that configuration (the library itself is checked by the full build),
@@ -25,8 +27,6 @@ ctest --test-dir build/host-noipopt --output-on-failure -R '^(cli\.|structure: |
 # (tests/fuzz/run.sh; the SQP target runs the model, the OCP layer and the
 # SQP under the sanitizers too).
 echo "== QP regression tests under ASan + UBSan"
-cmake -S . -B build/host -DSAILOPT_QP_SANITIZE=ON >/dev/null
-cmake --build build/host --target sailopt_qp_tests_sanitized -j"$(nproc)"
 ctest --test-dir build/host --output-on-failure -R '^qp_sanitized$'
 echo "== fuzz targets (QP, SQP), 60 s each"
 tests/fuzz/run.sh 60
