@@ -9,6 +9,9 @@ cd "$(dirname "$0")/.."
 # The host build has the reliability block's sanitized QP tests too, built
 # with the rest on both cores (not alone on one, afterwards); they run below.
 .ci/build.sh -DSAILOPT_QP_SANITIZE=ON
+# The fuzz targets (reliability block, below) are built beside the firmware
+# tests (QEMU, one core) and the host tests; they are run alone, below.
+tests/fuzz/run.sh --build >build/fuzz-build.log 2>&1 & fuzz_build=$!
 ctest --test-dir build/firmware --output-on-failure
 ctest --test-dir build/host --output-on-failure -j"$(nproc)" -E '^qp_sanitized$'
 # The host without Ipopt (SAILOPT_WITH_IPOPT=OFF, Ipopt installed but not
@@ -29,5 +32,6 @@ ctest --test-dir build/host-noipopt --output-on-failure -R '^(cli\.|structure: |
 echo "== QP regression tests under ASan + UBSan"
 ctest --test-dir build/host --output-on-failure -R '^qp_sanitized$'
 echo "== fuzz targets (QP, SQP), 60 s each"
-tests/fuzz/run.sh 60
+wait $fuzz_build || { cat build/fuzz-build.log; exit 1; }
+tests/fuzz/run.sh --run 60
 # ---- end: reliability (issue 17) ---------------------------------------

@@ -5,9 +5,17 @@
 # core each). Exits non-zero if either has a finding (a crash, a failed
 # invariant = abort, or a hang beyond 10 s on one input); the reproducer is
 # left in build/fuzz/<qp|sqp>/ and the end of the target's log is printed.
-#   tests/fuzz/run.sh [SECONDS]
+#   tests/fuzz/run.sh [SECONDS]          build both, then run both
+#   tests/fuzz/run.sh --build            build both only
+#   tests/fuzz/run.sh --run [SECONDS]    run both as built before
+# (.ci/test.sh builds them beside the QEMU and host tests, and runs them alone.)
 set -eu
 cd "$(dirname "$0")/../.."
+phase=all
+case ${1:-} in
+  --build) phase=build; shift ;;
+  --run) phase=run; shift ;;
+esac
 seconds=${1:-60}
 out=build/fuzz
 flags="-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
@@ -35,10 +43,13 @@ report() {  # target, exit status of its run
 }
 
 mkdir -p "$out"
-build qp "-lgmpxx -lgmp" & qp=$!
-build sqp "" & sqp=$!
-wait $qp
-wait $sqp
+if [ "$phase" != run ]; then
+  build qp "-lgmpxx -lgmp" & qp=$!
+  build sqp "" & sqp=$!
+  wait $qp
+  wait $sqp
+fi
+[ "$phase" != build ] || exit 0
 (run qp) & qp=$!
 (run sqp) & sqp=$!
 qp_status=0 sqp_status=0
