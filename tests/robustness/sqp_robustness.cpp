@@ -62,6 +62,7 @@ bool set_setting(const char* arg) {
   const double v = std::atof(eq + 1);
   if (name == "bound_push") g_settings.bound_push = v;
   else if (name == "step_limit") g_settings.step_limit = v;
+  else if (name == "step_limit_growth") g_settings.step_limit_growth = v;
   else return false;
   return true;
 }

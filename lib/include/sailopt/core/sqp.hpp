@@ -44,10 +44,11 @@
 // limit starts at step_limit and widens by step_limit_growth after each
 // accepted step it cut, as a trust region grows on success: the first
 // QPs choose the basin, the later ones, from a refreshed linearisation,
-// converge in it with full steps (0.2 * 1.3^6 > 1: no limit after six).
+// converge in it with full steps (0.2 * 1.3^7 > 1: no limit after seven).
 // Measured on issue 13's seeded sets (200 starts each, seed 13,
-// sqp_robustness 200 --ipopt; Ipopt with solve_with_ipopt's default
-// options), starts converged / at the best-known optimum, and the
+// sqp_robustness 200 [--ipopt] [--set step_limit_growth=1 for the fixed
+// limit]; Ipopt with solve_with_ipopt's default options, "before" the SQP
+// of 887b791), starts converged / at the best-known optimum, and the
 // iterations from the paper's three guesses:
 //
 //   set                 before         fixed limit 0.2   growing 0.2 x 1.3   Ipopt
@@ -74,7 +75,9 @@
 // more often, convergence down to 93-95% on tack7), and a proximal term on
 // the first 3..5 QPs (a few more starts at the best optimum, convergence
 // below 98%); nor did damping the multipliers by the step length (tack7's
-// guess 20 iterations, tack7 93.5% converged). A warm start near a
+// guess 20 iterations, tack7 93.5% converged), nor pushing only the
+// variables on their bounds (the guesses 15 / 23 / 24 iterations, the best
+// optima 44.5 / 36.5 / 47.0 / 34.5%). A warm start near a
 // solution (the controller) turns push and limit off.
 //
 // Restarts (restart). Far from a solution the QP's multipliers feed a
