@@ -512,6 +512,31 @@ TEST_CASE("qp: infeasible problems are detected", "[qp]") {
   }
 }
 
+// definite_only (the SQP's convexity test, settings.hpp): H's Cholesky
+// factorisation comes first. Eigenvalues 1 and 3: definite; 3 and -1:
+// indefinite; 2 and 0: singular (its second pivot is 0, not above the
+// tolerance). A NaN in H's lower triangle fails the factorisation as a
+// numerical failure, and an indefinite H is kNonConvex whatever else is
+// wrong (here crossed bounds).
+TEST_CASE("qp: definite_only tells definite from indefinite and singular H before the input checks", "[qp]") {
+  QpSettings s;
+  s.definite_only = true;
+  DynQp qp = unconstrained_box(2, 0, 1, 1.0);
+  qp.H << 2, 1, 1, 2;
+  CHECK(solve_small(qp, s).status == QpStatus::kOptimal);
+  qp.H << 1, 2, 2, 1;
+  CHECK(solve_small(qp, s).status == QpStatus::kNonConvex);
+  qp.H << 1, 1, 1, 1;
+  CHECK(solve_small(qp, s).status == QpStatus::kNonConvex);
+  CHECK(solve_small(qp).status != QpStatus::kNonConvex);  // semidefinite H is allowed without it
+  qp.H << 1, 0, std::numeric_limits<double>::quiet_NaN(), 1;
+  CHECK(solve_small(qp, s).status == QpStatus::kNumericalFailure);
+  qp.H << 1, 2, 2, 1;
+  qp.xl[0] = 1.0;
+  qp.xu[0] = -1.0;
+  CHECK(solve_small(qp, s).status == QpStatus::kNonConvex);
+}
+
 TEST_CASE("qp: non-convex Hessian", "[qp]") {
   DynQp qp = unconstrained_box(2, 0, 1, 1.0);
   qp.H << 1, 0, 0, -1;

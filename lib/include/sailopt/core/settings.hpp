@@ -140,7 +140,8 @@ struct SqpSettings {
   // (within its bounds no step moves further); each accepted step that the
   // limit cut widens it by step_limit_growth, in [1, 10] (1: a fixed
   // limit). Chosen by measurement on issue 13's 200-start sets (table in
-  // sqp.hpp). A warm start (non-zero multipliers) is not moved; a caller
+  // sqp.hpp). Only a far cold start is moved (one whose first QP step the
+  // limit would cut), never a warm start (non-zero multipliers); a caller
   // whose start is near a solution (the controller) sets bound_push 0 and
   // step_limit 1.
   double bound_push = 0.25;
