@@ -16,7 +16,7 @@ endif()
 # 24 KiB of RAM and 96 KiB of flash (README, Firmware).
 set(SAILOPT_FW_STACK_BYTES 51200 CACHE STRING "Stack reserved for sailopt_fw, bytes")
 set(SAILOPT_FW_RAM_BUDGET_BYTES 53248 CACHE STRING "RAM sailopt_fw may use: stack + .data + .bss, bytes")
-set(SAILOPT_FW_FLASH_BUDGET_BYTES 169984 CACHE STRING "Flash sailopt_fw may use: .isr_vector .. .data, bytes")
+set(SAILOPT_FW_FLASH_BUDGET_BYTES 163840 CACHE STRING "Flash sailopt_fw may use: .isr_vector .. .data, bytes")
 # Images without budgets of their own (target properties SAILOPT_STACK_BYTES,
 # SAILOPT_RAM_BUDGET_BYTES, SAILOPT_FLASH_BUDGET_BYTES) reserve 64 KiB of
 # stack within 80 KiB of RAM, and may fill the flash region.
@@ -70,15 +70,20 @@ endif()
 
 # The controller's closed loop (issue 11), full SQP and real-time iteration.
 # Its controller lives in .bss (56 KB), so it reserves less stack than the
-# paper image, and its own RAM budget.
+# paper image, and its own RAM budget. The full-SQP image has issue 12's
+# flash budget, 96 KiB (checked at link time and by mpc_firmware_size); the
+# RTI image, which also carries the RTI's phases and the blocks'
+# eigen-decompositions, may fill the flash region.
 set(SAILOPT_MPC_FW_STACK_BYTES 57344)  # bytes
 set(SAILOPT_MPC_FW_RAM_BUDGET_BYTES 122880)  # bytes
+set(SAILOPT_MPC_FW_FLASH_BUDGET_BYTES 98304)  # bytes
 foreach(variant sailopt_mpc_fw sailopt_mpc_rti_fw)
   sailopt_firmware_image(${variant} mpc_main.cpp)
   target_link_libraries(${variant} PRIVATE sailopt::sailopt)
   set_target_properties(${variant} PROPERTIES SAILOPT_STACK_BYTES ${SAILOPT_MPC_FW_STACK_BYTES}
                                               SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_MPC_FW_RAM_BUDGET_BYTES})
 endforeach()
+set_target_properties(sailopt_mpc_fw PROPERTIES SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES})
 target_compile_definitions(sailopt_mpc_rti_fw PRIVATE SAILOPT_MPC_RTI)
 
 sailopt_firmware_image(firmware_selftest selftest.cpp)
@@ -129,7 +134,8 @@ if(SAILOPT_BUILD_TESTS)
     ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900)
   add_test(NAME mpc_firmware_size
     COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_mpc_fw>
-            -DRAM_BUDGET=${SAILOPT_MPC_FW_RAM_BUDGET_BYTES} -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
+            -DFLASH_BUDGET=${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES} -DRAM_BUDGET=${SAILOPT_MPC_FW_RAM_BUDGET_BYTES}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 
   # The budgets once more from the linked image; firmware_runs checks the RAM
   # used (static + the measured peak stack) against the same budget.

@@ -32,6 +32,7 @@
 
 namespace {
 
+using sailopt::QpHessian;
 using sailopt::QpProblem;
 using sailopt::QpSettings;
 using sailopt::QpSolver;
@@ -234,9 +235,9 @@ void to_fixed(const DynQp& d, QpProblem<kVars, kEq, kIneq>& qp) {
 
 // Solve a dynamic problem with the solver of the matching size (static
 // objects: a <26,4,10> solver is ~10 KiB, the test's stack stays small).
-template <int kVars, int kEq, int kIneq>
+template <int kVars, int kEq, int kIneq, QpHessian kHessian = QpHessian::kSemidefinite>
 DynResult solve(const DynQp& d, const QpSettings& settings = {}, const DynWs* warm = nullptr) {
-  static QpSolver<kVars, kEq, kIneq> solver;
+  static QpSolver<kVars, kEq, kIneq, sailopt::NoProbe, kHessian> solver;
   static QpProblem<kVars, kEq, kIneq> qp;
   static QpWorkingSet<kVars, kIneq> ws;
   to_fixed(d, qp);
@@ -535,6 +536,40 @@ TEST_CASE("qp: definite_only tells definite from indefinite and singular H befor
   qp.xl[0] = 1.0;
   qp.xu[0] = -1.0;
   CHECK(solve_small(qp, s).status == QpStatus::kNonConvex);
+}
+
+// A solver type of QpHessian::kDefinite (the SQP's and the RTI
+// controller's) has the definite_only contract on every solve, without the
+// semidefinite code. On definite H it runs the same operations as the
+// semidefinite type with definite_only, so its result is bitwise that one
+// (and the generator's known optimum, to the QP's certify tolerance over
+// cond(H) = 1e3); on a singular H it is kNonConvex even without
+// definite_only, where the semidefinite type solves (H = diag(1, 0), g = 0,
+// x_2 in [-1, 1]: optimum 0).
+TEST_CASE("qp: a kDefinite solver is definite_only on every solve", "[qp]") {
+  QpSettings definite;
+  definite.definite_only = true;
+  GenOptions opt;
+  opt.cond = 1e3;
+  for (unsigned seed = 0; seed < 5; ++seed) {
+    const DynGen k = make_qp(20, 4, 7, 900 + seed, opt);
+    const DynResult a = solve<20, 4, 7>(k.qp, definite);
+    const DynResult b = solve<20, 4, 7, QpHessian::kDefinite>(k.qp);
+    REQUIRE(a.status == QpStatus::kOptimal);
+    CHECK(b.status == QpStatus::kOptimal);
+    CHECK(b.iterations == a.iterations);
+    CHECK(dinf(b.x, a.x) == 0.0);
+    CHECK(dinf(b.y_ineq, a.y_ineq) == 0.0);
+    CHECK(dinf(b.x, k.x_star) <= 1e-6 * (1.0 + ninf(k.x_star)));
+  }
+  DynQp singular = unconstrained_box(2, 1, 3, 0.0);
+  singular.H << 1, 0, 0, 0;
+  singular.xl[1] = -1.0;
+  singular.xu[1] = 1.0;
+  const DynResult semidefinite = solve<2, 1, 3>(singular);
+  REQUIRE(semidefinite.status == QpStatus::kOptimal);
+  CHECK(ninf(semidefinite.x) <= 1e-9);
+  CHECK(solve<2, 1, 3, QpHessian::kDefinite>(singular).status == QpStatus::kNonConvex);
 }
 
 TEST_CASE("qp: non-convex Hessian", "[qp]") {

@@ -23,7 +23,7 @@ class DenseSubproblem {
   static constexpr int kQpVars = kVars + 1, kQpIneq = kIneq;
   using Vector = Eigen::Matrix<double, kVars, 1>;
   using ConVector = Eigen::Matrix<double, kCons, 1>;
-  using Qp = QpSolver<kQpVars, kEq, kIneq>;
+  using Qp = QpSolver<kQpVars, kEq, kIneq, NoProbe, QpHessian::kDefinite>;  // the SQP convexifies
   using QpData = QpProblem<kQpVars, kEq, kIneq>;
   using QpOut = QpResult<kQpVars, kEq, kIneq>;
 

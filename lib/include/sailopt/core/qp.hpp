@@ -20,7 +20,9 @@
 // problem x_{k+1} - x_k tends to a ray of descent, which is verified and
 // reported as kUnbounded. Semidefiniteness is decided by pivoted Cholesky
 // (semidefinite_tol); an indefinite H is kNonConvex. definite_only keeps the
-// old contract (semidefinite H -> kNonConvex) for callers that convexify.
+// old contract (semidefinite H -> kNonConvex) for callers that convexify; a
+// solver type of QpHessian::kDefinite has that contract for every solve and
+// leaves the semidefinite machinery out of its code.
 //
 // Certified statuses: kOptimal only after the scaled KKT check on the
 // original problem passes at the returned point (certify_tol, `certified`);
@@ -202,11 +204,21 @@ struct QpResult {
   double objective;  // 1/2 x'Hx + g'x at x
 };
 
+// The Hessians a solver type takes. kSemidefinite: any positive
+// semidefinite H (singular H by the proximal-point iterations, LPs included;
+// definite_only per solve). kDefinite: positive definite H only, every solve
+// as with definite_only; the semidefinite test, the proximal loop and the ray
+// check are not compiled in, so a caller that convexifies H itself (the SQP,
+// the RTI controller) does not carry code it never runs (about 3.8 KB of
+// Cortex-M7 flash per solver size).
+enum class QpHessian : unsigned char { kSemidefinite, kDefinite };
+
 // Probe: a profiling build's counter of each step (core/probe.hpp).
-template <int kVars, int kEq, int kIneq, class Probe = NoProbe>
+template <int kVars, int kEq, int kIneq, class Probe = NoProbe, QpHessian kHessian = QpHessian::kSemidefinite>
 class QpSolver {
   static_assert(kQpSizeValid<kVars, kEq, kIneq>,
                 "0 < kVars, 0 <= kEq <= kVars, 0 <= kIneq, and every index fits an int");
+  static constexpr bool kProximal = kHessian == QpHessian::kSemidefinite;
 
  public:
   using Problem = QpProblem<kVars, kEq, kIneq>;
@@ -228,7 +240,7 @@ class QpSolver {
     // (the SQP) pays no input checks for a failed test; the first run goes
     // on with its factor. A non-finite H fails it (NaN and inf reach a pivot).
     have_cholesky_ = false;
-    if (settings.definite_only) {
+    if (definite_only()) {
       prox_eps_ = 0.0;
       if (!cholesky()) return finish(hessian_finite() ? QpStatus::kNonConvex : QpStatus::kNumericalFailure);
       have_cholesky_ = true;
@@ -246,7 +258,7 @@ class QpSolver {
       used += iterations_;
       if (status != QpStatus::kIterationLimit && status != QpStatus::kNumericalFailure) break;
       // After the cold run only a numerical failure of the plain method is retried.
-      if (attempt == 1 && (status == QpStatus::kIterationLimit || prox_eps_ > 0.0 || settings.definite_only)) break;
+      if (attempt == 1 && (status == QpStatus::kIterationLimit || prox_eps_ > 0.0 || definite_only())) break;
     }
     iterations_ = used;
     return finish(status);
@@ -261,6 +273,8 @@ class QpSolver {
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   using Vec = Eigen::Matrix<double, kVars, 1>;
   using Scope = typename Probe::Scope;
+
+  bool definite_only() const { return !kProximal || set_.definite_only; }
 
   // Per-constraint state.
   static constexpr signed char kFree = 0;      // candidate for the dual loop
@@ -410,10 +424,14 @@ class QpSolver {
     g_shift_.setZero();
     prox_eps_ = 0.0;
     reset_states();
-    if (proximal || !factorize()) {
-      if (set_.definite_only || !semidefinite()) return QpStatus::kNonConvex;
-      prox_eps_ = proximal_eps();
-      if (!factorize()) return QpStatus::kNumericalFailure;
+    if ((kProximal && proximal) || !factorize()) {
+      if constexpr (kProximal) {
+        if (set_.definite_only || !semidefinite()) return QpStatus::kNonConvex;
+        prox_eps_ = proximal_eps();
+        if (!factorize()) return QpStatus::kNumericalFailure;
+      } else {
+        return QpStatus::kNonConvex;
+      }
     }
     {
       [[maybe_unused]] const Scope probe(ProbePoint::kQpFormJ);
@@ -427,7 +445,10 @@ class QpSolver {
     if (status == QpStatus::kOptimal) status = solve_forced();
     if (status == QpStatus::kOptimal) status = dual_loop();
     if (status != QpStatus::kOptimal) return status;
-    return prox_eps_ > 0.0 ? proximal_loop() : certify_point();
+    if constexpr (kProximal) {
+      if (prox_eps_ > 0.0) return proximal_loop();
+    }
+    return certify_point();
   }
   double row_norm_eq(int i) const {
     if constexpr (kEq > 0) return qp_->A.row(i).norm();

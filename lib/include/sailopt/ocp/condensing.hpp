@@ -55,7 +55,7 @@ class CondensedSubproblem {
   static constexpr int kQpIneq = kStateRows + kNg * kN;
   using Vector = Eigen::Matrix<double, kVars, 1>;
   using ConVector = Eigen::Matrix<double, kCons, 1>;
-  using Qp = QpSolver<kQpVars, kNc, kQpIneq, Probe>;
+  using Qp = QpSolver<kQpVars, kNc, kQpIneq, Probe, QpHessian::kDefinite>;  // the SQP convexifies
   using QpData = QpProblem<kQpVars, kNc, kQpIneq>;
   using QpOut = QpResult<kQpVars, kNc, kQpIneq>;
   using StateVec = Eigen::Matrix<double, kNx, 1>;
