@@ -173,6 +173,11 @@ Jet<kDim, kSo, kC> square(const Jet<kDim, kSo, kC>& a) {
   for (int i = 0; i < kDim; ++i) r.g[i] = twice * ag[i];
   return r;
 }
+// y = a * b into y's storage (an assignment from a * b copies a temporary jet).
+template <int kDim, bool kSo, int kC>
+void assign_product(Jet<kDim, kSo, kC>& y, const Jet<kDim, kSo, kC>& a, const Jet<kDim, kSo, kC>& b) {
+  product_into<0>(y, a, b);
+}
 template <int kDim, bool kSo, int kC>
 void add_product(Jet<kDim, kSo, kC>& y, const Jet<kDim, kSo, kC>& a, const Jet<kDim, kSo, kC>& b) {
   product_into<1>(y, a, b);
@@ -301,6 +306,7 @@ inline double square(double x) { return x * x; }
 inline float square(float x) { return x * x; }
 template <std::floating_point T> void add_scaled(T& y, double s, T x) { y += s * x; }
 template <std::floating_point T> void assign_scaled_sum(T& y, T a, double s, T x) { y = a + s * x; }
+template <std::floating_point T> void assign_product(T& y, T a, T b) { y = a * b; }
 template <std::floating_point T> void add_product(T& y, T a, T b) { y += a * b; }
 template <std::floating_point T> void subtract_product(T& y, T a, T b) { y -= a * b; }
 

@@ -478,14 +478,18 @@ class QpSolver {
     for (int i = 0; i < kVars; ++i) hmax = std::fmax(hmax, std::fabs(H(i, i) + prox_eps_));
     const double pivot_min = set_.hessian_pivot_tol * hmax;
     if (!(hmax > 0.0)) return false;
+    // The inner products unrolled (at -O2 GCC keeps them as loops, whose
+    // overhead on the Cortex-M7 is most of their cost; the same sums).
     for (int j = 0; j < kVars; ++j) {  // column Cholesky
       double djj = H(j, j) + prox_eps_;
+      #pragma GCC unroll 4
       for (int k = 0; k < j; ++k) djj -= J_(j, k) * J_(j, k);
       if (!(djj > pivot_min)) return false;
       const double ljj = std::sqrt(djj);
       J_(j, j) = ljj;
       for (int i = j + 1; i < kVars; ++i) {
         double s = H(i, j);
+        #pragma GCC unroll 4
         for (int k = 0; k < j; ++k) s -= J_(i, k) * J_(j, k);
         J_(i, j) = s / ljj;
       }
@@ -499,6 +503,7 @@ class QpSolver {
       J_(j, j) = 1.0 / J_(j, j);
       for (int i = j + 1; i < kVars; ++i) {
         double s = 0.0;
+        #pragma GCC unroll 4  // as in cholesky
         for (int k = j; k < i; ++k) s += J_(i, k) * J_(k, j);  // L(i,k) M(k,j); (i,j) read before write
         J_(i, j) = -s / J_(i, i);                              // L(i,i) not yet overwritten
       }

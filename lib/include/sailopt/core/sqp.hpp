@@ -380,6 +380,7 @@ class Sqp {
                     ConVector& y, Vector& y_bound, double& xi) {
     sub_.assemble(nlp, x, c, xl_, xu_, elastic_weight, qp_);
     Convexification cv = convexification_scales();
+    store_equality_products();
     QpSettings qp_settings = settings_.qp;
     qp_settings.definite_only = true;  // singular H is convexified here
     // The QP's test is the convexity test (the stricter of the two pivot tolerances).
@@ -450,7 +451,8 @@ class Sqp {
     if (rho == 0.0) return;
     if constexpr (kQpEq > 0) {
       for (int j = 0; j < Subproblem::kQpVars; ++j) {
-        for (int i = j; i < Subproblem::kQpVars; ++i) qp_.H(i, j) += rho * qp_.A.col(i).dot(qp_.A.col(j));
+        qp_.H(j, j) += rho * qp_.A.col(j).squaredNorm();
+        for (int i = j + 1; i < Subproblem::kQpVars; ++i) qp_.H(i, j) += rho * qp_.H(j, i);  // a_i'a_j
       }
       qp_.g.noalias() -= rho * (qp_.A.transpose() * qp_.b);
     }
@@ -469,6 +471,18 @@ class Sqp {
       if (!std::isfinite(target)) continue;
       qp_.H(j, j) += rho;
       qp_.g[j] -= rho * target;
+    }
+  }
+  // A'A's products a_i'a_j (i > j, a_i the columns of A) in H's strict upper
+  // triangle: augment adds rho A'A and takes it off again at each
+  // convexification attempt, and A does not change between them, so they are
+  // formed once per QP. The QP reads only H's lower triangle (QpProblem), and
+  // the assembly's symmetric copy is not read after convexification_scales.
+  void store_equality_products() {
+    if constexpr (kQpEq > 0) {
+      for (int j = 0; j < Subproblem::kQpVars; ++j) {
+        for (int i = j + 1; i < Subproblem::kQpVars; ++i) qp_.H(j, i) = qp_.A.col(i).dot(qp_.A.col(j));
+      }
     }
   }
   // H += rho c c' on the lower triangle, over c's nonzero entries only (a

@@ -143,13 +143,13 @@ template <typename T>
   }
   {
     const T cl = lift_coefficient(alpha, p);
-    f.sail_lift = air * cl;
-    f.sail_drag = air * drag_coefficient(cl);
+    assign_product(f.sail_lift, air, cl);
+    assign_product(f.sail_drag, air, drag_coefficient(cl));
   }
   {
     const T cl = lift_coefficient(gamma, p);
-    f.keel_lift = water * cl;
-    f.keel_drag = water * drag_coefficient(cl);
+    assign_product(f.keel_lift, water, cl);
+    assign_product(f.keel_drag, water, drag_coefficient(cl));
   }
   return ModelStatus::kOk;
 }
@@ -184,13 +184,13 @@ template <typename T>
     // Accumulated in place, without temporary products.
     const double inv_mass = 1.0 / p.mass;
     T& ax = xdot[kVx];
-    ax = a.sail_lift * a.sy;
+    assign_product(ax, a.sail_lift, a.sy);
     add_product(ax, a.sail_drag, a.sx);
     subtract_product(ax, a.keel_lift, vy);
     subtract_product(ax, a.keel_drag, vx);
     ax *= inv_mass;
     T& ay = xdot[kVy];
-    ay = a.sail_drag * a.sy;
+    assign_product(ay, a.sail_drag, a.sy);
     subtract_product(ay, a.sail_lift, a.sx);
     add_product(ay, a.keel_lift, vx);
     subtract_product(ay, a.keel_drag, vy);
