@@ -232,6 +232,11 @@ class Sqp {
                                     const Vector& y_bound0);
 
  private:
+  // The two halves of an iteration after its QP (defined after the class).
+  bool line_search(Nlp& nlp, const Vector& x, const Vector& d, double merit, double slope, double& t,
+                   Vector& x_trial, double& f_trial, ConVector& c_trial);
+  bool take_step(Nlp& nlp, const Vector& x_trial, double f_trial, const ConVector& c_trial, const ConVector& y,
+                 Vector& x, double& f, ConVector& c);
   // The settings, the problem's own data check, the start and the bounds
   // (NaN bounds count as crossed).
   InputError check_input(Nlp& nlp, const Vector& x0, const ConVector& y0, const Vector& y_bound0) {
@@ -610,63 +615,83 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
     const double slope = sub_.objective_slope(d) - (1.0 - xi) * weighted_violation(c);
 
     const double t_limit = first_step(d);
-    double t = t_limit, f_trial = f;
-    ConVector c_trial;
+    double t = t_limit;
     Vector x_trial;
-    bool accepted = false;
-    bool tried_correction = !settings_.second_order_correction;
-    for (int trial = 0; trial < settings_.max_step_trials && t >= settings_.min_step; ++trial) {
-      x_trial = (x + t * d).cwiseMax(xl_).cwiseMin(xu_);
-      if (evaluate(nlp, x_trial, f_trial, c_trial)) {
-        const double merit_trial = f_trial + weighted_violation(c_trial);
-        if (merit_trial <= merit + settings_.armijo * t * slope ||
-            slope > -64 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(merit))) {
-          accepted = true;
-          break;
-        }
-        if (!tried_correction && t == 1.0) {
-          tried_correction = true;
-          Vector x_soc;
-          double f_soc;
-          ConVector c_soc;
-          if (second_order_correction(nlp, x, c_trial, d, merit, slope, x_soc, f_soc, c_soc)) {
-            x_trial = x_soc;
-            f_trial = f_soc;
-            c_trial = c_soc;
-            accepted = true;
-            break;
-          }
-        }
-      }
-      t *= settings_.backtrack;
-    }
-    if (!accepted) {
+    double f_trial = f;
+    ConVector c_trial;
+    if (!line_search(nlp, x, d, merit, slope, t, x_trial, f_trial, c_trial)) {
       if (restart(nlp, x)) continue;
       return fail(SqpStatus::kLineSearchFailure);
     }
-
+    if (t_limit < 1.0) step_limit_ = std::min(1.0, step_limit_ * settings_.step_limit_growth);
+    short_steps_ = t < settings_.stall_step ? short_steps_ + 1 : 0;
     // New multipliers are the QP's (full step in the dual variables),
     // except the elastic QP's, which scale with its weight.
-    Vector grad_old;
-    if (settings_.hessian == HessianMode::kBfgs) sub_.lagrangian_gradient(y, grad_old);
-    const Vector s = x_trial - x;
-    x = x_trial;
-    f = f_trial;
-    c = c_trial;
     if (!elastic) {
       r.y = y;
       r.y_bound = y_bound;
     }
-    if (t_limit < 1.0) step_limit_ = std::min(1.0, step_limit_ * settings_.step_limit_growth);
-    short_steps_ = t < settings_.stall_step ? short_steps_ + 1 : 0;
-    if (stalled() && restart(nlp, x)) continue;
-    if (!sub_.linearise(nlp, x, r.y, settings_.hessian)) return fail_evaluation(nlp);
-    if (settings_.hessian == HessianMode::kBfgs) {
-      Vector grad_new;
-      sub_.lagrangian_gradient(y, grad_new);
-      sub_.bfgs_update(s, grad_new - grad_old);
-    }
+    if (!take_step(nlp, x_trial, f_trial, c_trial, y, x, f, c)) return fail_evaluation(nlp);
   }
+}
+
+// Backtracking from t on the l1 merit (Armijo), with one second-order
+// correction after a rejected full step; the accepted point in x_trial,
+// f_trial, c_trial and its t. False when no trial is accepted.
+template <DenseNlp Nlp, QpSubproblemFor<Nlp> Subproblem>
+bool Sqp<Nlp, Subproblem>::line_search(Nlp& nlp, const Vector& x, const Vector& d, double merit, double slope,
+                                       double& t, Vector& x_trial, double& f_trial, ConVector& c_trial) {
+  bool tried_correction = !settings_.second_order_correction;
+  for (int trial = 0; trial < settings_.max_step_trials && t >= settings_.min_step; ++trial) {
+    x_trial = (x + t * d).cwiseMax(xl_).cwiseMin(xu_);
+    if (evaluate(nlp, x_trial, f_trial, c_trial)) {
+      const double merit_trial = f_trial + weighted_violation(c_trial);
+      if (merit_trial <= merit + settings_.armijo * t * slope ||
+          slope > -64 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(merit))) {
+        return true;
+      }
+      if (!tried_correction && t == 1.0) {
+        tried_correction = true;
+        Vector x_soc;
+        double f_soc;
+        ConVector c_soc;
+        if (second_order_correction(nlp, x, c_trial, d, merit, slope, x_soc, f_soc, c_soc)) {
+          x_trial = x_soc;
+          f_trial = f_soc;
+          c_trial = c_soc;
+          return true;
+        }
+      }
+    }
+    t *= settings_.backtrack;
+  }
+  return false;
+}
+
+// Moves the iterate (x, f, c) to the accepted trial point and linearises
+// there (a restart instead if the steps have stalled); a BFGS Hessian is
+// updated with the step and the change of the Lagrangian's gradient at the
+// QP's multipliers y. False when the linearisation fails.
+template <DenseNlp Nlp, QpSubproblemFor<Nlp> Subproblem>
+bool Sqp<Nlp, Subproblem>::take_step(Nlp& nlp, const Vector& x_trial, double f_trial, const ConVector& c_trial,
+                                     const ConVector& y, Vector& x, double& f, ConVector& c) {
+  const bool bfgs = settings_.hessian == HessianMode::kBfgs;
+  Vector grad_old, s;
+  if (bfgs) {
+    sub_.lagrangian_gradient(y, grad_old);
+    s = x_trial - x;
+  }
+  x = x_trial;
+  f = f_trial;
+  c = c_trial;
+  if (stalled() && restart(nlp, x)) return true;  // restarted: linearised, quasi-Newton reset
+  if (!sub_.linearise(nlp, x, result_.y, settings_.hessian)) return false;
+  if (bfgs) {
+    Vector grad_new;
+    sub_.lagrangian_gradient(y, grad_new);
+    sub_.bfgs_update(s, grad_new - grad_old);
+  }
+  return true;
 }
 
 }  // namespace sailopt

@@ -159,24 +159,28 @@ class CondensedSubproblem {
     StateVec e = StateVec::Zero();
     for (int i = 0; i < kN; ++i) {
       if (i > 0) set_state_rows(i, z, e, x, xl, xu, qp);
+      // W_i is zero beyond the columns of dx_0, du_0..du_i, and xi: W_i's
+      // copies and products run over those (the same sums, the rest zero).
+      const int active = kZ0 + kNu * (i + 1);
       StageSensitivity wi = StageSensitivity::Zero();
       StageVec ei = StageVec::Zero();
       {
         [[maybe_unused]] const Scope probe(ProbePoint::kCondenseSensitivity);
-        wi.template topRows<kNx>() = z;
+        wi.template topRows<kNx>().leftCols(active) = z.leftCols(active);
+        wi.template topRows<kNx>().col(kXi) = z.col(kXi);
         for (int k = 0; k < kNu; ++k) wi(kNx + k, kZ0 + kNu * i + k) = 1.0;
         ei.template head<kNx>() = e;
       }
-      // W_i is zero beyond the columns of dx_0, du_0..du_i, and xi.
-      add_curvature(stage_[i].hessian, seeded_rows(wi), seeded_part(ei), kZ0 + kNu * (i + 1), qp);
+      add_curvature(stage_[i].hessian, seeded_rows(wi), seeded_part(ei), active, qp);
       {
         [[maybe_unused]] const Scope probe(ProbePoint::kCondenseCurvature);
         qp.g.noalias() += wi.transpose() * stage_[i].cost_gradient;
       }
-      set_path_rows(nlp, i, wi, ei, c, qp);
+      set_path_rows(nlp, i, wi, ei, active, c, qp);
       [[maybe_unused]] const Scope probe(ProbePoint::kCondenseSensitivity);
       const StateVec ci = c.template segment<kNx>(kNx * i);
-      z.noalias() = stage_[i].jacobian.lazyProduct(wi);
+      z.leftCols(active).noalias() = stage_[i].jacobian.lazyProduct(wi.leftCols(active));
+      z.col(kXi).noalias() = stage_[i].jacobian.lazyProduct(wi.col(kXi));
       z.col(kXi) -= ci;
       e = stage_[i].jacobian * ei + ci;
     }
@@ -313,8 +317,9 @@ class CondensedSubproblem {
     }
   }
 
-  // gl <= g_i + D_i (W_i w + E_i) + xi shift <= gu.
-  void set_path_rows(const Nlp& nlp, int i, const StageSensitivity& wi, const StageVec& ei,
+  // gl <= g_i + D_i (W_i w + E_i) + xi shift <= gu; W_i zero beyond its
+  // first `active` columns and xi.
+  void set_path_rows(const Nlp& nlp, int i, const StageSensitivity& wi, const StageVec& ei, int active,
                      const ConVector& c, QpData& qp) const {
     [[maybe_unused]] const Scope probe(ProbePoint::kCondenseRows);
     if constexpr (kNg > 0) {
@@ -325,8 +330,9 @@ class CondensedSubproblem {
       for (int j = 0; j < kNg; ++j) {
         const int row = kStateRows + kNg * i + j;
         const double gj = c[kEq + kNg * i + j];
-        qp.C.row(row) = s.g_jacobian.row(j).lazyProduct(wi);
-        qp.C(row, kXi) += violation_shift(gj, lo[j], up[j]);
+        qp.C.row(row).setZero();
+        qp.C.row(row).leftCols(active) = s.g_jacobian.row(j).lazyProduct(wi.leftCols(active));
+        qp.C(row, kXi) = s.g_jacobian.row(j).dot(wi.col(kXi)) + violation_shift(gj, lo[j], up[j]);
         qp.cl[row] = lo[j] - gj - offset[j];
         qp.cu[row] = up[j] - gj - offset[j];
       }

@@ -202,8 +202,14 @@ ClosedLoopSummary run_channel_beat(Controller& controller, const ClosedLoopSetti
 
   SplitMix64 noise(s.noise_seed);
   detail::TackCounter tacks;
+  // Per step, for the medians: iterations and clock ticks, the ticks held in
+  // 32 bits (saturated: 4.3 s at the host's nanoseconds, 4.3e9 instructions on
+  // the target), half the stack of 64-bit ones.
   std::array<std::uint8_t, ClosedLoopSettings::kMaxSteps> iterations{};
-  std::array<std::uint64_t, ClosedLoopSettings::kMaxSteps> costs{}, feedback_costs{};
+  std::array<std::uint32_t, ClosedLoopSettings::kMaxSteps> costs{}, feedback_costs{};
+  const auto ticks = [](std::uint64_t t) {
+    return static_cast<std::uint32_t>(std::min<std::uint64_t>(t, std::numeric_limits<std::uint32_t>::max()));
+  };
   ClosedLoopSummary sum;
   const int steps = std::min(s.steps, ClosedLoopSettings::kMaxSteps);
   for (int k = 0; k < steps; ++k) {
@@ -238,10 +244,11 @@ ClosedLoopSummary run_channel_beat(Controller& controller, const ClosedLoopSetti
     sum.alternatives += r.alternative ? 1 : 0;
     sum.unsafe += r.safe ? 0 : 1;
     iterations[k] = static_cast<std::uint8_t>(r.iterations);
-    costs[k] = (t1 - t0) + (t3 - t2);
-    feedback_costs[k] = t3 - t2;
+    const std::uint64_t cost = (t1 - t0) + (t3 - t2), feedback_cost = t3 - t2;
+    costs[k] = ticks(cost);
+    feedback_costs[k] = ticks(feedback_cost);
     sink(StepRecord{k, t, x, u, w, r.status, r.eval_status, r.sqp_status, r.iterations, r.warm_iterations,
-                    r.fallback, r.safe, r.alternative, costs[k], feedback_costs[k]});
+                    r.fallback, r.safe, r.alternative, cost, feedback_cost});
     sum.steps = k + 1;
   }
   sum.tacks = tacks.tacks;
