@@ -6,14 +6,19 @@
 # invariant = abort, or a hang beyond 10 s on one input); the reproducer is
 # left in build/fuzz/<qp|sqp>/ and the end of the target's log is printed.
 #   tests/fuzz/run.sh [SECONDS]          build both, then run both
-#   tests/fuzz/run.sh --build            build both only
+#   tests/fuzz/run.sh --build [qp|sqp]   build both (or the one named) only
 #   tests/fuzz/run.sh --run [SECONDS]    run both as built before
-# (.ci/test.sh builds them beside the QEMU and host tests, and runs them alone.)
+# (.ci/test.sh builds them one each beside its other builds, .ci/builds.mk,
+# and runs them alone.)
 set -eu
 cd "$(dirname "$0")/../.."
 phase=all
+only=""
 case ${1:-} in
-  --build) phase=build; shift ;;
+  --build)
+    phase=build
+    shift
+    case ${1:-} in qp | sqp) only=$1; shift ;; esac ;;
   --run) phase=run; shift ;;
 esac
 seconds=${1:-60}
@@ -43,9 +48,14 @@ report() {  # target, exit status of its run
 }
 
 mkdir -p "$out"
+libs_qp="-lgmpxx -lgmp" libs_sqp=""
+case $only in
+  qp) build qp "$libs_qp"; exit 0 ;;
+  sqp) build sqp "$libs_sqp"; exit 0 ;;
+esac
 if [ "$phase" != run ]; then
-  build qp "-lgmpxx -lgmp" & qp=$!
-  build sqp "" & sqp=$!
+  build qp "$libs_qp" & qp=$!
+  build sqp "$libs_sqp" & sqp=$!
   wait $qp
   wait $sqp
 fi
