@@ -3,13 +3,34 @@
 # and the host (build/host: library checks, sailopt CLI, tests, Ipopt
 # cross-check), the host tests knowing where the firmware image is.
 # Arguments are added to the host's configuration (.ci/test.sh:
-# -DSAILOPT_QP_SANITIZE=ON).
+# -DSAILOPT_QP_SANITIZE=ON). With --test first (.ci/test.sh), it also
+# configures the host build without Ipopt (build/host-noipopt) and builds its
+# CLI and peer-free tests and the fuzz targets. The trees are configured side
+# by side (a configuration is one process) and built by one make
+# (.ci/builds.mk), all sharing nproc job slots.
 set -eu
 cd "$(dirname "$0")/.."
+test_builds=false
+if [ "${1:-}" = --test ]; then
+  test_builds=true
+  shift
+fi
 .ci/packages.sh
 jobs=$(nproc)
-cmake --preset firmware >/dev/null
-cmake --build build/firmware -j"$jobs"
-cmake --preset host -DSAILOPT_FIRMWARE_ELF="$PWD/build/firmware/firmware/sailopt_fw.elf" \
-  -DSAILOPT_MPC_FIRMWARE_ELF="$PWD/build/firmware/firmware/sailopt_mpc_fw.elf" "$@" >/dev/null
-cmake --build build/host -j"$jobs"
+fw=$PWD/build/firmware/firmware
+cmake --preset firmware >/dev/null & firmware=$!
+cmake --preset host -DSAILOPT_FIRMWARE_ELF="$fw/sailopt_fw.elf" \
+  -DSAILOPT_MPC_FIRMWARE_ELF="$fw/sailopt_mpc_fw.elf" "$@" >/dev/null & host=$!
+targets="firmware host"
+if $test_builds; then
+  # The host without Ipopt (SAILOPT_WITH_IPOPT=OFF, Ipopt installed but not
+  # used), at -O0 (the test executables set their own -O1).
+  cmake -S . -B build/host-noipopt -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_C_FLAGS_DEBUG=-O0 \
+    -DSAILOPT_WITH_IPOPT=OFF >/dev/null & noipopt=$!
+  wait $noipopt
+  targets="$targets noipopt fuzz_qp fuzz_sqp"
+fi
+wait $firmware
+wait $host
+# shellcheck disable=SC2086
+make --no-print-directory -f .ci/builds.mk -j"$jobs" $targets
