@@ -126,7 +126,8 @@ if(SAILOPT_BUILD_TESTS)
   add_test(NAME mpc_firmware_runs COMMAND sailopt_mpc_fw)
   set_tests_properties(mpc_firmware_runs PROPERTIES
     PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900
-    ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900)
+    ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900
+    COST 5)  # the longest of these tests (seconds): ctest -j starts it first
   add_test(NAME mpc_firmware_size
     COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_mpc_fw>
             -DRAM_BUDGET=${SAILOPT_MPC_FW_RAM_BUDGET_BYTES} -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)

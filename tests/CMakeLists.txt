@@ -83,7 +83,8 @@ add_executable(sailopt_mpc_tests test_mpc.cpp)
 target_compile_definitions(sailopt_mpc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(sailopt_mpc_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_mpc_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
-catch_discover_tests(sailopt_mpc_tests)
+# COST (see the consumer test below): its firmware test runs QEMU for ~10 s.
+catch_discover_tests(sailopt_mpc_tests PROPERTIES COST 10)
 
 set(SAILOPT_MPC_FIRMWARE_ELF "" CACHE FILEPATH "Controller firmware image to compare with the host's closed loop (optional)")
 if(SAILOPT_MPC_FIRMWARE_ELF)
@@ -122,7 +123,7 @@ if(TARGET sailopt_polar)
   target_include_directories(sailopt_polar_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(sailopt_polar_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
   target_link_libraries(sailopt_polar_tests PRIVATE sailopt_polar Catch2::Catch2 sailopt_test_main)
-  catch_discover_tests(sailopt_polar_tests)
+  catch_discover_tests(sailopt_polar_tests PROPERTIES COST 4)  # ~4 s each (COST: see the consumer test)
 endif()
 
 # The firmware image against the host build (needs a firmware build tree).
@@ -188,7 +189,10 @@ add_test(NAME readme_shows_the_storage_sizes
 add_test(NAME consumer_uses_the_installed_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
           -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
-set_tests_properties(consumer_uses_the_installed_package PROPERTIES TIMEOUT 600)
+# COST: ctest -j starts the most costly tests first; without the measured
+# costs of an earlier run (a fresh clone), it has only these, so the longest
+# tests (seconds, measured) do not start last and run alone at the end.
+set_tests_properties(consumer_uses_the_installed_package PROPERTIES TIMEOUT 600 COST 30)
 # The README shows the consumer's files as they are.
 foreach(snippet CMakeLists.txt main.c pkgconfig.sh)
   string(MAKE_C_IDENTIFIER ${snippet} name)
