@@ -8,8 +8,7 @@ target_link_libraries(sailopt INTERFACE Eigen3::Eigen)
 target_compile_features(sailopt INTERFACE cxx_std_20)
 
 # Instantiates every template for N = 1, 7, 10 with warnings as errors;
-# nothing links it. The SQPs' solve it leaves to firmware/main.cpp, which
-# compiles it for the same sizes with the same flags (src/instantiate.cpp). Built by the firmware build only: the target's compiler
+# nothing links it. Built by the firmware build only: the target's compiler
 # and flags are the ones that matter, and the host's g++ (the same GCC 12)
 # took 110 CPU-s more at -O3 for the same warnings.
 if(CMAKE_CROSSCOMPILING)
