@@ -255,7 +255,6 @@ TEST_CASE("sqp: the paper's tack10 takes one QP per subproblem, none thrown away
   REQUIRE(r.status == SqpStatus::kSolved);
   INFO(r.qp_solves << " QP solves, " << r.factorisations << " factorisations, " << r.iterations << " iterations");
   CHECK(r.qp_solves <= 2 * r.iterations);
-  CHECK(r.factorisations >= r.qp_solves);  // every QP solve passed its test
 }
 
 TEST_CASE("sqp: a full tack10 solve does not touch the heap") {

@@ -377,10 +377,11 @@ class Sqp {
     return k;
   }
 
-  // Solves the QP subproblem, convexified (header comment): from no
-  // regularisation each QP, the first of the sequence (grow) with which the
-  // QP finds its Hessian positive definite, at most max_convexify_attempts
-  // tests. Leaves qp_.H and qp_.g augmented by it.
+  // Solves the QP subproblem, convexified (header comment): from a tenth of
+  // the last QP's regularisation (convexification_scales), the first of the
+  // sequence (grow) with which the QP finds its Hessian positive definite,
+  // at most max_convexify_attempts tests. Leaves qp_.H and qp_.g augmented
+  // by it.
   QpStatus solve_qp(Nlp& nlp, const Vector& x, const ConVector& c, double elastic_weight, Vector& d,
                     ConVector& y, Vector& y_bound, double& xi) {
     sub_.assemble(nlp, x, c, xl_, xu_, elastic_weight, qp_);
