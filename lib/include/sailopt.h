@@ -56,10 +56,10 @@ extern "C" {
  * (x86-64 host, Cortex-M7), checked against sizeof at compile time
  * (lib/capi/instance.hpp) and by init at run time. */
 #define SAILOPT_STORAGE_ALIGN 16
-#define SAILOPT_CLOSE_HAULED_STORAGE_BYTES 5888
-#define SAILOPT_TACK7_STORAGE_BYTES 22816
-#define SAILOPT_TACK10_STORAGE_BYTES 34048
-#define SAILOPT_CONTROLLER_STORAGE_BYTES 56832
+#define SAILOPT_CLOSE_HAULED_STORAGE_BYTES 3584
+#define SAILOPT_TACK7_STORAGE_BYTES 14848
+#define SAILOPT_TACK10_STORAGE_BYTES 21760
+#define SAILOPT_CONTROLLER_STORAGE_BYTES 40192
 
 typedef enum sailopt_status {
   /* The call succeeded; after solve: a KKT point within the tolerances. */

@@ -212,10 +212,9 @@ class Sqp {
     keep_working_set_ = true;
   }
 
-  // The subproblem and the QP's workspace, for a caller that runs its own
+  // The subproblem and the QP's data, for a caller that runs its own
   // iteration on them (the controller's real-time iteration) between solves.
   Subproblem& subproblem() { return sub_; }
-  typename Subproblem::Qp& qp_solver() { return qp_solver_; }
   typename Subproblem::QpData& qp_data() { return qp_; }
 
   // Solves from x0; the result lives in this object until the next solve.
@@ -385,6 +384,15 @@ class Sqp {
   QpStatus solve_qp(Nlp& nlp, const Vector& x, const ConVector& c, double elastic_weight, Vector& d,
                     ConVector& y, Vector& y_bound, double& xi) {
     sub_.assemble(nlp, x, c, xl_, xu_, elastic_weight, qp_);
+    return solve_convexified(c, d, y, y_bound, xi);
+  }
+  // The QP solver's workspace (its n x n factor, R, vectors) lives in this
+  // frame only, not in the Sqp: it is dead outside the QP, so the deepest
+  // other call chains (the AD's, the condensing's) do not stack on it.
+  // noinline keeps it out of solve_qp's frame, which is live during assemble.
+  [[gnu::noinline]] QpStatus solve_convexified(const ConVector& c, Vector& d, ConVector& y, Vector& y_bound,
+                                               double& xi) {
+    typename Subproblem::Qp qp_solver;
     Convexification cv = convexification_scales();
     store_equality_products();
     QpSettings qp_settings = settings_.qp;
@@ -394,7 +402,7 @@ class Sqp {
     for (int attempt = 0; attempt < settings_.max_convexify_attempts; ++attempt) {
       augment(cv.rho, cv.delta);
       ++result_.factorisations;
-      const auto& out = qp_solver_.solve(qp_, qp_settings, &working_set_);
+      const auto& out = qp_solver.solve(qp_, qp_settings, &working_set_);
       if (out.status == QpStatus::kNonConvex) {  // its factorisation failed: no QP iterations
         augment(-cv.rho, -cv.delta);
         if (!grow(cv)) return QpStatus::kNonConvex;
@@ -506,13 +514,14 @@ class Sqp {
 
   // Maratos effect: when the full step x + d is rejected, solve the QP at x
   // again with the constraint values c(x + d) - J d, which corrects d for the
-  // constraints' curvature (Nocedal & Wright, section 18.3).
-  bool second_order_correction(Nlp& nlp, const Vector& x, const ConVector& c_full, const Vector& d,
-                               double merit, double slope, Vector& x_out,
-                               double& f_out, ConVector& c_out) {
-    ConVector jd;
-    sub_.jacobian_times(d, jd);
-    const ConVector shifted = c_full - jd;
+  // constraints' curvature (Nocedal & Wright, section 18.3). c_trial holds
+  // c(x + d) on entry and the corrected point's values on return (x_trial
+  // and f_trial its point and objective), accepted or not.
+  bool second_order_correction(Nlp& nlp, const Vector& x, const Vector& d, double merit, double slope,
+                               Vector& x_trial, double& f_trial, ConVector& c_trial) {
+    ConVector shifted;
+    sub_.jacobian_times(d, shifted);
+    shifted = c_trial - shifted;
     Vector d2, yb2;
     ConVector y2;
     double xi2 = 0.0;
@@ -522,14 +531,13 @@ class Sqp {
       return false;
     }
     working_set_ = kept;
-    x_out = (x + d2).cwiseMax(xl_).cwiseMin(xu_);
-    return evaluate(nlp, x_out, f_out, c_out) &&
-           f_out + weighted_violation(c_out) <= merit + settings_.armijo * slope;
+    x_trial = (x + d2).cwiseMax(xl_).cwiseMin(xu_);
+    return evaluate(nlp, x_trial, f_trial, c_trial) &&
+           f_trial + weighted_violation(c_trial) <= merit + settings_.armijo * slope;
   }
 
   SqpSettings settings_;
   Subproblem sub_;
-  typename Subproblem::Qp qp_solver_;
   typename Subproblem::QpData qp_;
   QpWorkingSet<Subproblem::kQpVars, kQpIneq> working_set_;
   bool keep_working_set_ = false;
@@ -653,15 +661,8 @@ bool Sqp<Nlp, Subproblem>::line_search(Nlp& nlp, const Vector& x, const Vector& 
       }
       if (!tried_correction && t == 1.0) {
         tried_correction = true;
-        Vector x_soc;
-        double f_soc;
-        ConVector c_soc;
-        if (second_order_correction(nlp, x, c_trial, d, merit, slope, x_soc, f_soc, c_soc)) {
-          x_trial = x_soc;
-          f_trial = f_soc;
-          c_trial = c_soc;
-          return true;
-        }
+        // The next trial overwrites x_trial, f_trial and c_trial if it fails.
+        if (second_order_correction(nlp, x, d, merit, slope, x_trial, f_trial, c_trial)) return true;
       }
     }
     t *= settings_.backtrack;

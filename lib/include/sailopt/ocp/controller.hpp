@@ -214,8 +214,8 @@ concept ChecksMeasurement = requires(const P& p, const StateVec& x0, const Value
   { p.check_measurement(x0, par) } -> std::same_as<typename P::Status>;
 };
 
-// The RTI's iteration, on the SQP's own subproblem and QP workspace (one
-// copy of each in memory): the SQP itself gives the cold start.
+// The RTI's iteration, on the SQP's own subproblem and QP data (one copy
+// of each in memory): the SQP itself gives the cold start.
 template <class Nlp>
 class RtiIteration {
  public:
@@ -265,7 +265,8 @@ class RtiIteration {
     const auto* warm = plan.has_working_set ? &plan.working_set : nullptr;
     QpSettings qs = settings_.sqp.qp;
     qs.definite_only = true;  // positive definite by construction: one factorisation
-    const auto& out = sqp_.qp_solver().solve(sqp_.qp_data(), qs, warm);
+    typename Sub::Qp qp_solver;  // its workspace lives in this frame only, as in the SQP's QPs
+    const auto& out = qp_solver.solve(sqp_.qp_data(), qs, warm);
     if (out.status != QpStatus::kOptimal) return out.status;
     Vector d, y_bound;
     ConVector y;
