@@ -14,8 +14,8 @@ endif()
 # the measured peak stack against the RAM budget: main.cpp), and by the test
 # firmware_size. They stand where this tree's image fits, not yet at issue 12's
 # 24 KiB of RAM and 96 KiB of flash (README, Firmware).
-set(SAILOPT_FW_STACK_BYTES 51200 CACHE STRING "Stack reserved for sailopt_fw, bytes")
-set(SAILOPT_FW_RAM_BUDGET_BYTES 53248 CACHE STRING "RAM sailopt_fw may use: stack + .data + .bss, bytes")
+set(SAILOPT_FW_STACK_BYTES 43008 CACHE STRING "Stack reserved for sailopt_fw, bytes")
+set(SAILOPT_FW_RAM_BUDGET_BYTES 45056 CACHE STRING "RAM sailopt_fw may use: stack + .data + .bss, bytes")
 set(SAILOPT_FW_FLASH_BUDGET_BYTES 163840 CACHE STRING "Flash sailopt_fw may use: .isr_vector .. .data, bytes")
 # Images without budgets of their own (target properties SAILOPT_STACK_BYTES,
 # SAILOPT_RAM_BUDGET_BYTES, SAILOPT_FLASH_BUDGET_BYTES) reserve 64 KiB of

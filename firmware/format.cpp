@@ -98,36 +98,18 @@ std::array<char, kIntegerChars> integer(std::int64_t value) {
   return text;
 }
 
-std::array<char, kDoubleChars> g17(double value) {
-  std::array<char, kDoubleChars> text{};
-  char* out = text.data();
-  const auto put = [&out](const char* s) {
-    while (*s != '\0') {
-      *out++ = *s++;
-    }
-  };
+namespace {
 
-  const auto bits = std::bit_cast<std::uint64_t>(value);
-  const int biased_exponent = static_cast<int>((bits >> 52) & 0x7FF);
-  std::uint64_t mantissa = bits & ((std::uint64_t{1} << 52) - 1);
-  if ((bits >> 63) != 0) {
-    *out++ = '-';
-  }
-  if (biased_exponent == 0x7FF) {
-    put(mantissa != 0 ? "nan" : "inf");
-    return text;
-  }
-  if (biased_exponent == 0 && mantissa == 0) {
-    put("0");
-    return text;
-  }
-  // |value| = mantissa * 2^binary_exponent exactly (IEEE 754 binary64).
-  int binary_exponent = -1074;
-  if (biased_exponent != 0) {
-    mantissa |= std::uint64_t{1} << 52;
-    binary_exponent = biased_exponent - 1075;
-  }
+// The first kPrecision significant digits of mantissa * 2^binary_exponent
+// (exact, then rounded to nearest, ties to even), without trailing zeros:
+// digits[0..count), the first of them at 10^exponent.
+struct Significant {
+  std::array<char, kPrecision> digits{};
+  int count = 0;
+  int exponent = 0;
+};
 
+Significant significant_digits(std::uint64_t mantissa, int binary_exponent) {
   // |value| = exact * 10^decimal_shift, with `exact` an integer:
   // m * 2^-k = m * 5^k * 10^-k.
   Decimal exact(mantissa);
@@ -138,42 +120,51 @@ std::array<char, kDoubleChars> g17(double value) {
     exact.multiply_power(5, -binary_exponent, 1220703125u, 13);  // 5^13
     decimal_shift = binary_exponent;
   }
-
-  // The first kPrecision digits, rounded to nearest, ties to even.
+  Significant r;
   const int total = exact.digits();
-  int count = total < kPrecision ? total : kPrecision;
-  std::array<char, kPrecision> digits{};
-  for (int i = 0; i < count; ++i) {
-    digits[i] = static_cast<char>('0' + exact.digit(i));
+  r.count = total < kPrecision ? total : kPrecision;
+  for (int i = 0; i < r.count; ++i) {
+    r.digits[i] = static_cast<char>('0' + exact.digit(i));
   }
-  int exponent = total - 1 + decimal_shift;  // of the first digit
+  r.exponent = total - 1 + decimal_shift;  // of the first digit
   if (total > kPrecision) {
     const int next = exact.digit(kPrecision);
-    const bool odd = (digits[kPrecision - 1] - '0') % 2 != 0;
+    const bool odd = (r.digits[kPrecision - 1] - '0') % 2 != 0;
     if (next > 5 || (next == 5 && (odd || exact.nonzero_after(kPrecision + 1)))) {
       int i = kPrecision - 1;
-      for (; i >= 0 && digits[i] == '9'; --i) {
-        digits[i] = '0';
+      for (; i >= 0 && r.digits[i] == '9'; --i) {
+        r.digits[i] = '0';
       }
       if (i >= 0) {
-        ++digits[i];
+        ++r.digits[i];
       } else {  // 99...9 rounded up to 10...0
-        digits[0] = '1';
-        ++exponent;
+        r.digits[0] = '1';
+        ++r.exponent;
       }
     }
   }
-  while (count > 1 && digits[count - 1] == '0') {
-    --count;
+  while (r.count > 1 && r.digits[r.count - 1] == '0') {
+    --r.count;
   }
+  return r;
+}
 
-  // %g: scientific notation if the exponent is < -4 or >= the precision.
+void put(char*& out, const char* s) {
+  while (*s != '\0') {
+    *out++ = *s++;
+  }
+}
+
+// %g's layout of the digits: scientific notation if the exponent is < -4 or
+// >= the precision, else fixed.
+void write_g(const Significant& d, char*& out) {
+  const int count = d.count, exponent = d.exponent;
   if (exponent < -4 || exponent >= kPrecision) {
-    *out++ = digits[0];
+    *out++ = d.digits[0];
     if (count > 1) {
       *out++ = '.';
       for (int i = 1; i < count; ++i) {
-        *out++ = digits[i];
+        *out++ = d.digits[i];
       }
     }
     *out++ = 'e';
@@ -182,26 +173,54 @@ std::array<char, kDoubleChars> g17(double value) {
     if (magnitude < 10) {
       *out++ = '0';
     }
-    put(integer(magnitude).data());
+    put(out, integer(magnitude).data());
   } else if (exponent >= 0) {
     for (int i = 0; i <= exponent; ++i) {
-      *out++ = i < count ? digits[i] : '0';
+      *out++ = i < count ? d.digits[i] : '0';
     }
     if (count > exponent + 1) {
       *out++ = '.';
       for (int i = exponent + 1; i < count; ++i) {
-        *out++ = digits[i];
+        *out++ = d.digits[i];
       }
     }
   } else {
-    put("0.");
+    put(out, "0.");
     for (int i = -1; i > exponent; --i) {
       *out++ = '0';
     }
     for (int i = 0; i < count; ++i) {
-      *out++ = digits[i];
+      *out++ = d.digits[i];
     }
   }
+}
+
+}  // namespace
+
+std::array<char, kDoubleChars> g17(double value) {
+  std::array<char, kDoubleChars> text{};
+  char* out = text.data();
+  const auto bits = std::bit_cast<std::uint64_t>(value);
+  const int biased_exponent = static_cast<int>((bits >> 52) & 0x7FF);
+  std::uint64_t mantissa = bits & ((std::uint64_t{1} << 52) - 1);
+  if ((bits >> 63) != 0) {
+    *out++ = '-';
+  }
+  if (biased_exponent == 0x7FF) {
+    put(out, mantissa != 0 ? "nan" : "inf");
+    return text;
+  }
+  if (biased_exponent == 0 && mantissa == 0) {
+    put(out, "0");
+    return text;
+  }
+  // |value| = mantissa * 2^binary_exponent exactly (IEEE 754 binary64).
+  int binary_exponent = -1074;
+  if (biased_exponent != 0) {
+    mantissa |= std::uint64_t{1} << 52;
+    binary_exponent = biased_exponent - 1075;
+  }
+  write_g(significant_digits(mantissa, binary_exponent), out);
   return text;
 }
 

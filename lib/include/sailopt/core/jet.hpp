@@ -20,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <concepts>
+#include <cstring>
 
 namespace sailopt {
 
@@ -43,6 +44,15 @@ struct Jet {
   // them unset rather than zeroing them first.
   struct Unset {};
   Jet(double value, Unset) : v(value) {}
+
+  // The constant `value`, set in place (no temporary jet copied in). The
+  // derivatives are cleared by memset calls, not by unrolled stores: a seed
+  // sets up to 7 jets, and each store is an instruction of flash.
+  void set_constant(double value) {
+    v = value;
+    std::memset(static_cast<void*>(g.data()), 0, sizeof(double) * kDim);
+    if constexpr (kPacked > 0) std::memset(static_cast<void*>(hp.data()), 0, sizeof(double) * kPacked);
+  }
 
   // The i-th seeded input with value `value`.
   static Jet variable(double value, int i) {

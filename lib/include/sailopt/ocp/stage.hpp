@@ -149,14 +149,14 @@ namespace detail {
 // Jets over kDim of the inputs `which`, the other inputs held as constants.
 template <class J, std::size_t kIn, std::size_t kDim>
 void seed(const double* v, const std::array<int, kDim>& which, std::array<J, kIn>& out) {
-  for (std::size_t k = 0; k < kIn; ++k) out[k] = J(v[k]);
+  for (std::size_t k = 0; k < kIn; ++k) out[k].set_constant(v[k]);
   for (std::size_t a = 0; a < kDim; ++a) out[which[a]].g[static_cast<int>(a)] = 1.0;  // J::variable in place
 }
 // The same for a stage's inputs v = (x, u), written straight into x and u.
 template <class J, std::size_t kDim, std::size_t kNx, std::size_t kNu>
 void seed(const double* v, const std::array<int, kDim>& which, std::array<J, kNx>& x, std::array<J, kNu>& u) {
   const auto input = [&x, &u](std::size_t k) -> J& { return k < kNx ? x[k] : u[k - kNx]; };
-  for (std::size_t k = 0; k < kNx + kNu; ++k) input(k) = J(v[k]);
+  for (std::size_t k = 0; k < kNx + kNu; ++k) input(k).set_constant(v[k]);
   for (std::size_t a = 0; a < kDim; ++a) input(static_cast<std::size_t>(which[a])).g[static_cast<int>(a)] = 1.0;
 }
 // m = cost_weight l'' + sum_k w_k F_k'' + sum_j mu_j g_j'', summed in that
