@@ -47,7 +47,7 @@ struct Jet {
 
   // The constant `value`, set in place (no temporary jet copied in). The
   // derivatives are cleared by memset calls, not by unrolled stores: a seed
-  // sets up to 7 jets, and each store is an instruction of flash.
+  // sets one jet per stage input, and each store is an instruction of flash.
   void set_constant(double value) {
     v = value;
     std::memset(static_cast<void*>(g.data()), 0, sizeof(double) * kDim);

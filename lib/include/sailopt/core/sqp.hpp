@@ -515,8 +515,8 @@ class Sqp {
   // Maratos effect: when the full step x + d is rejected, solve the QP at x
   // again with the constraint values c(x + d) - J d, which corrects d for the
   // constraints' curvature (Nocedal & Wright, section 18.3). c_trial holds
-  // c(x + d) on entry and the corrected point's values on return (x_trial
-  // and f_trial its point and objective), accepted or not.
+  // c(x + d) on entry; once the correction's QP is solved, x_trial, f_trial
+  // and c_trial are the corrected point's, accepted or not.
   bool second_order_correction(Nlp& nlp, const Vector& x, const Vector& d, double merit, double slope,
                                Vector& x_trial, double& f_trial, ConVector& c_trial) {
     ConVector shifted;
