@@ -420,8 +420,10 @@ class QpSolver {
     q_ = 0;
     x_.setZero();
     u_.setZero();
-    xc_.setZero();
-    g_shift_.setZero();
+    if constexpr (kProximal) {
+      xc_.setZero();
+      g_shift_.setZero();
+    }
     prox_eps_ = 0.0;
     reset_states();
     if ((kProximal && proximal) || !factorize()) {
@@ -435,7 +437,8 @@ class QpSolver {
     }
     {
       [[maybe_unused]] const Scope probe(ProbePoint::kQpFormJ);
-      tmp_ = qp_->g + g_shift_;
+      tmp_ = qp_->g;
+      if constexpr (kProximal) tmp_ += g_shift_;
       x_.noalias() = J_.transpose() * tmp_;  // x0 = -H^-1 g = -J J' g
       tmp_ = x_;
       x_.noalias() = -J_ * tmp_;
@@ -707,7 +710,9 @@ class QpSolver {
   void stationarity_residual(Vec& out) const {
     sym_mul(x_, out);
     out += qp_->g;
-    if (prox_eps_ > 0.0) out += prox_eps_ * x_ + g_shift_;
+    if constexpr (kProximal) {
+      if (prox_eps_ > 0.0) out += prox_eps_ * x_ + g_shift_;
+    }
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
       add_row(active_id_[jj], -active_sigma_[jj] * u_[j], out);
@@ -1236,7 +1241,9 @@ class QpSolver {
   Vec tmp_, col_;      // scratch (n)
   Vec rc_, rs_;        // Givens cosines/sines of a drop (n-1)
   Vec x_save_, u_save_;
-  Vec xc_, g_shift_;   // proximal centre x_k and the linear term -eps x_k
+  struct NoProximalTerm {};  // a kDefinite solver has none
+  using ProximalVec = std::conditional_t<kProximal, Vec, NoProximalTerm>;
+  [[no_unique_address]] ProximalVec xc_, g_shift_;  // proximal centre x_k and the linear term -eps x_k
   double prox_eps_ = 0.0;  // eps of the proximal term, 0 when H is definite
   bool have_cholesky_ = false;  // J_ holds H's Cholesky factor L (solve's definite_only test)
   std::array<int, kVars> active_id_{};
