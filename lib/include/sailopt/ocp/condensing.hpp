@@ -330,7 +330,7 @@ class CondensedSubproblem {
       for (int j = 0; j < kNg; ++j) {
         const int row = kStateRows + kNg * i + j;
         const double gj = c[kEq + kNg * i + j];
-        qp.C.row(row).setZero();
+        qp.C.row(row).setZero();  // whole: zeroing only the rest put the MPC image over its flash budget
         qp.C.row(row).leftCols(active) = s.g_jacobian.row(j).lazyProduct(wi.leftCols(active));
         qp.C(row, kXi) = s.g_jacobian.row(j).dot(wi.col(kXi)) + violation_shift(gj, lo[j], up[j]);
         qp.cl[row] = lo[j] - gj - offset[j];
