@@ -136,11 +136,13 @@ TEST_CASE("mpc: the terminal weight is the close-hauled costate", "[mpc]") {
 // Warm start: in the steady parts (no tack: |v_y| above 1 m/s before and
 // after the step, and the previous step converged), how many SQP iterations
 // the warm start from the shifted plan takes. Issue 11 asks for <= 3; the
-// distribution is printed. Not met: measured 3 iterations at 130, 4 at 237,
-// 5 at 15, 6 at 7 and 7 at 2 of 391 steady steps (the wind changes every
+// distribution is printed. Not met: measured 3 iterations at 300, 4 at 88
+// and 5 at 3 of 391 steady steps (before the shift recomputed the new
+// nodes' costates: 130, 237, 15, 7 at 6 and 2 at 7). The wind changes every
 // period and the plant is integrated finer than the model, so every step is
-// a new problem ~5e-2 away; the stall terms of (14) curve sharply near the
-// close-hauled alpha, and three Newton steps reach ~1e-5), so [!mayfail].
+// a new problem; the steps are full Newton steps, converging quadratically,
+// and on the 88 the third leaves a stationarity just above the controller's
+// 1e-6 (seen in a trace of the iterates). So [!mayfail].
 TEST_CASE("mpc: warm-start iterations in steady sailing", "[mpc][!mayfail]") {
   const auto& steps = nominal().steps;
   std::array<int, 11> histogram{};
@@ -156,6 +158,35 @@ TEST_CASE("mpc: warm-start iterations in steady sailing", "[mpc][!mayfail]") {
   for (int i = 0; i <= 10; ++i) WARN("steady steps with " << i << " iterations: " << histogram[i]);
   REQUIRE(steady > 100);
   CHECK(within == steady);
+}
+
+// The shifted plan's new costates (Plan::new_costates): the Lagrangian's
+// gradient grad f + J'y + y_bound, from the dense Jacobian of
+// ShootingNlp::gradients (not the stage recursion the shift uses), vanishes
+// in x_{N-1} and x_N to rounding (1e-12 of its largest term, ~1e2 x the
+// rounding of the sums); elsewhere the old solution's multipliers are kept.
+TEST_CASE("mpc: the shifted plan is stationary in its last two states", "[mpc]") {
+  auto c = std::make_unique<SqpController>();
+  const auto x0 = ChannelBeat::initial_state<ChannelBeatNlp::StateVec>();
+  c->reset(x0, {-5.0, 0.0});
+  const auto r = c->step(x0, {-5.0, 0.0});
+  REQUIRE(r.status == ControlStatus::kConverged);
+  const auto& plan = c->plan();  // already shifted
+  ChannelBeatNlp nlp = c->nlp();
+  ChannelBeatNlp::Vector grad;
+  auto jac = std::make_unique<ChannelBeatNlp::Jacobian>();
+  REQUIRE(nlp.gradients(plan.x, grad, *jac));
+  const ChannelBeatNlp::Vector terms = jac->transpose() * plan.y;
+  const ChannelBeatNlp::Vector stationarity = grad + terms + plan.y_bound;
+  const double scale = 1.0 + std::max({grad.cwiseAbs().maxCoeff(), terms.cwiseAbs().maxCoeff(),
+                                       plan.y_bound.cwiseAbs().maxCoeff()});
+  constexpr int kN = ChannelBeatNlp::kN;
+  for (int node = kN - 1; node <= kN; ++node) {
+    for (int k = 0; k < ChannelBeatNlp::kNx; ++k) {
+      INFO("node " << node << ", state " << k);
+      CHECK(std::abs(stationarity[ChannelBeatNlp::state_index(node, k)]) <= 1e-12 * scale);
+    }
+  }
 }
 
 // Fault injection: each fault gives its status and the fallback control, a

@@ -57,8 +57,8 @@ extern "C" {
  * (lib/capi/instance.hpp) and by init at run time. A call also needs stack:
  * the QP solver's workspace lives in the QP call's frame, not in the
  * instance. Peak stack measured on the Cortex-M7 (firmware/c_example, QEMU):
- * close-hauled 8.8 KB, tack10 18.8 KB, a controller period 23.6 KB (SQP)
- * and 26.3 KB (RTI's first, a cold SQP solve). */
+ * close-hauled 8.8 KB, tack10 18.8 KB, a controller period 23.5 KB (SQP)
+ * and 26.2 KB (RTI's first, a cold SQP solve). */
 #define SAILOPT_STORAGE_ALIGN 16
 #define SAILOPT_CLOSE_HAULED_STORAGE_BYTES 3584
 #define SAILOPT_TACK7_STORAGE_BYTES 14848

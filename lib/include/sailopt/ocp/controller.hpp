@@ -36,6 +36,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <concepts>
@@ -160,18 +161,19 @@ struct Plan {
   bool has_working_set = false;
 
   // One interval forward: node i takes node i+1's values, the last control
-  // is repeated and the new x_N is F(x_{N-1}, u_{N-1}) (kept if F fails).
-  void shift(const Nlp& nlp) {
-    constexpr int kN = Nlp::kN, kNx = Nlp::kNx, kNg = Nlp::kNg;
-    for (int i = 0; i + 1 < kN; ++i) {
-      Nlp::stage_input(x, i) = Nlp::stage_input(x, i + 1);
-      Nlp::stage_input(y_bound, i) = Nlp::stage_input(y_bound, i + 1);
-      y.template segment<kNx>(kNx * i) = y.template segment<kNx>(kNx * (i + 1));
-      y.template segment<kNg>(Nlp::kEq + kNg * i) = y.template segment<kNg>(Nlp::kEq + kNg * (i + 1));
-    }
-    Nlp::state(x, kN - 1) = Nlp::state(x, kN);
-    Nlp::state(y_bound, kN - 1) = Nlp::state(y_bound, kN);
+  // is repeated and the new x_N is F(x_{N-1}, u_{N-1}) (kept if F fails);
+  // the costates of the two new nodes are recomputed (new_costates).
+  void shift(Nlp& nlp) {
+    constexpr int kN = Nlp::kN, kNx = Nlp::kNx, kNg = Nlp::kNg, kStride = Nlp::kStride;
+    // Each group moves down by one node: [first + step, first + step + n)
+    // to [first, first + n), overlapping, in increasing order.
+    const auto move_down = [](double* first, int step, int n) { std::copy(first + step, first + step + n, first); };
+    move_down(x.data(), kStride, kStride * (kN - 1) + kNx);  // (x_i, u_i), i < N-1, and x_{N-1}
+    move_down(y_bound.data(), kStride, kStride * (kN - 1) + kNx);
+    move_down(y.data(), kNx, kNx * (kN - 1));                   // continuity
+    move_down(y.data() + Nlp::kEq, kNg, kNg * (kN - 1));        // path rows
     extend(nlp);
+    new_costates(nlp);
     shift_working_set();
   }
 
@@ -184,6 +186,39 @@ struct Plan {
     for (int k = 0; k < P::kNu; ++k) ui[k] = x[Nlp::control_index(Nlp::kN - 1, k)];
     if (step(nlp.problem(), xi, ui, nlp.data().parameters, nlp.dt(), next) != P::Status::kOk) return;
     for (int k = 0; k < P::kNx; ++k) x[Nlp::state_index(Nlp::kN, k)] = next[k];
+  }
+  // The continuity multipliers y_i of F(x_i, u_i) - x_{i+1} = 0 are the
+  // costates of x_{i+1}: stationarity in x_N gives y_{N-1} = dl_N/dx + its
+  // bound multiplier, and in x_{N-1}, one step of the adjoint recursion,
+  // y_{N-2} = dl_{N-1}/dx + A' y_{N-1} + G_x' mu_{N-1} + its bound multiplier,
+  // at the new last stage (A, G_x: its Jacobians in x). Shifted, the old
+  // terminal costate would sit in y_{N-2}, which x_{N-1}'s new stage does
+  // not match: the warm start's largest stationarity residual, whose
+  // Hessian weights the first QP sees (the channel beat: 130 -> 300 of 391
+  // steady steps within 3 iterations, tests/test_mpc.cpp). The recursion
+  // stops there: further back the shifted controls are optimal for the old
+  // multipliers, and recomputing all of them was measured worse. Where an
+  // evaluation fails the rest stays as shifted (the NLP records its status,
+  // hence the non-const nlp). The first-order passes are those the BFGS
+  // linearisation compiles anyway: no further copy of the AD in flash.
+  void new_costates(Nlp& nlp) {
+    using P = typename Nlp::Problem;
+    constexpr int kN = Nlp::kN, kNx = Nlp::kNx, kNg = Nlp::kNg;
+    TerminalDerivatives<P> t;
+    if (!nlp.template terminal_derivatives_at<false>(x, t)) return;
+    const typename Nlp::StateVec y_last = t.gradient + Nlp::state(y_bound, kN);
+    y.template segment<kNx>(kNx * (kN - 1)) = y_last;
+    if constexpr (kN > 1) {
+      const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(Nlp::kEq + kNg * (kN - 1));
+      StageDerivatives<P> d;
+      if (!nlp.template stage_derivatives_at<false>(kN - 1, x, y_last, mu, d)) return;
+      for (int k = 0; k < kNx; ++k) {  // y_{N-2}, component k
+        double sum = d.cost_gradient[k] + y_bound[Nlp::state_index(kN - 1, k)];
+        for (int j = 0; j < kNx; ++j) sum += d.jacobian(j, k) * y_last[j];
+        for (int j = 0; j < kNg; ++j) sum += d.g_jacobian(j, k) * mu[j];
+        y[kNx * (kN - 2) + k] = sum;
+      }
+    }
   }
   // The condensed QP's rows and bounds are grouped by node (condensing.hpp):
   // the state rows of nodes 1..N, the path rows of stages 0..N-1, the bounds

@@ -143,11 +143,20 @@ struct ClosedLoopSummary {
 };
 
 namespace detail {
+// The (n/2)-th smallest of v[0..n), 0-based (the upper median), by counting:
+// O(n^2) compares once per run, no sort (the firmware's flash holds one
+// small loop instead of std::sort for each element type).
 template <class T, std::size_t kSize>
-T median_of(std::array<T, kSize>& v, int n) {
-  if (n == 0) return T{};
-  std::sort(v.begin(), v.begin() + n);
-  return v[static_cast<std::size_t>(n / 2)];
+T median_of(const std::array<T, kSize>& v, int n) {
+  for (int i = 0; i < n; ++i) {
+    int below = 0, equal = 0;
+    for (int j = 0; j < n; ++j) {
+      below += v[static_cast<std::size_t>(j)] < v[static_cast<std::size_t>(i)] ? 1 : 0;
+      equal += v[static_cast<std::size_t>(j)] == v[static_cast<std::size_t>(i)] ? 1 : 0;
+    }
+    if (below <= n / 2 && n / 2 < below + equal) return v[static_cast<std::size_t>(i)];
+  }
+  return T{};
 }
 
 // A tack is a change of board: v_y crossing from beyond +-kTackSpeed to
