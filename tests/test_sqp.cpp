@@ -2,6 +2,7 @@
 // status, and without the heap.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 
@@ -255,6 +256,50 @@ TEST_CASE("sqp: the paper's tack10 takes one QP per subproblem, none thrown away
   REQUIRE(r.status == SqpStatus::kSolved);
   INFO(r.qp_solves << " QP solves, " << r.factorisations << " factorisations, " << r.iterations << " iterations");
   CHECK(r.qp_solves <= 2 * r.iterations);
+}
+
+// A solver object reused for another start (the multistart, a C API
+// handle) answers exactly as a fresh one: the same status, iterations and
+// objective to the bit. The regularisation, the multipliers and the merit
+// weights start anew; the far-start probe's QP starts from the working set
+// the last solve left, which may move that QP's path but not its solution.
+// Starts: the paper's controls moved by up to +-0.2 (rad/s, rad), clamped
+// to their bounds, the states simulated.
+TEST_CASE("sqp: a reused solver gives a fresh one's result to the bit") {
+  Tack10 ocp(0.3);
+  Tack10::Vector guess;
+  REQUIRE(ocp.initial_guess(guess));
+  std::uint64_t state = 12345;
+  const auto uniform = [&state] {  // xorshift64: any fixed sequence will do
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return static_cast<double>(state >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+  };
+  const auto start = [&] {
+    Tack10::Vector x = guess;
+    for (int i = 0; i < Tack10::kN; ++i) {
+      for (int k = 0; k < Tack10::kNu; ++k) x[Tack10::control_index(i, k)] += 0.2 * uniform();
+      Tack10::control(x, i) = Tack10::control(x, i).cwiseMax(ocp.data().u_lower[i]).cwiseMin(ocp.data().u_upper[i]);
+    }
+    REQUIRE(ocp.simulate(x));
+    return x;
+  };
+  auto reused = make_sqp<Tack10>();
+  for (int trial = 0; trial < 8; ++trial) {
+    const Tack10::Vector first = start(), second = start();
+    (void)reused->solve(ocp, first);
+    const auto& r = reused->solve(ocp, second);
+    const SqpStatus status = r.status;
+    const int iterations = r.iterations;
+    const double objective = r.objective;
+    auto fresh = make_sqp<Tack10>();
+    const auto& f = fresh->solve(ocp, second);
+    INFO("trial " << trial);
+    CHECK(status == f.status);
+    CHECK(iterations == f.iterations);
+    CHECK((objective == f.objective || (std::isnan(objective) && std::isnan(f.objective))));
+  }
 }
 
 TEST_CASE("sqp: a full tack10 solve does not touch the heap") {

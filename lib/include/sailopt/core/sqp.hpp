@@ -252,8 +252,11 @@ class Sqp {
 
   // A cold start is far from a solution when the step limit would cut its
   // first QP step (or that QP fails); the probe leaves the working set as
-  // it was (header comment, "Starts in the interior").
+  // it was (header comment, "Starts in the interior"). Its QP is the first
+  // QP's: no regularisation of an earlier solve. It starts from the working
+  // set the solver holds, which moves the QP's path, not its solution.
   bool far_start(Nlp& nlp, const Vector& x, const ConVector& c) {
+    last_rho_ = last_delta_ = 0.0;
     const WorkingSet kept = working_set_;
     Vector d, y_bound;
     ConVector y;
