@@ -160,6 +160,70 @@ TEST_CASE("mpc: warm-start iterations in steady sailing", "[mpc][!mayfail]") {
   CHECK(within == steady);
 }
 
+namespace {
+// A point mass on a line in discrete time (p+ = p + dt v, v+ = v + dt a),
+// brought to rest with least effort, its final position pinned at the
+// origin by a coupling row p_N = 0: the row's multiplier enters x_N's
+// stationarity, so the new costates must carry it (Plan::new_costates).
+struct PinnedPoint {
+  static constexpr int kNx = 2, kNu = 1, kNp = 0, kN = 8, kNg = 0, kNc = 1, kSubsteps = 1;
+  static constexpr InitialState kInitialState = InitialState::kFixed;
+  static constexpr Integrator kIntegrator = Integrator::kDiscrete;
+  static constexpr std::array<bool, 3> kSeeded = {false, true, true};  // p enters affinely
+  static constexpr std::array<bool, 2> kBoundedStates = {false, false};
+  static constexpr std::array<CouplingTerm, 1> kCoupling = {CouplingTerm{0, true, 0, 1.0}};
+  enum class Status { kOk, kNonFinite };
+  template <class T>
+  Status discrete_step(const std::array<T, 2>& x, const std::array<T, 1>& a, const std::array<double, 0>&,
+                       double dt, std::array<T, 2>& next) const {
+    next[0] = x[0] + dt * x[1];
+    next[1] = x[1] + dt * a[0];
+    return Status::kOk;
+  }
+  template <class T>
+  T stage_cost(int, const std::array<T, 2>&, const std::array<T, 1>& a, const std::array<double, 0>&) const {
+    return 0.5 * (a[0] * a[0]);
+  }
+  template <class T>
+  T terminal_cost(const std::array<T, 2>& x, const std::array<double, 0>&) const {
+    return 10.0 * (x[1] * x[1]);
+  }
+  template <class T>
+  void path_constraints(int, const std::array<T, 2>&, const std::array<T, 1>&, const std::array<double, 0>&,
+                        std::array<T, 0>&) const {}
+  template <class Data>
+  void defaults(Data& d) const {
+    d.dt = 0.25;
+    d.x0 << 1.0, 0.0;
+    for (auto& a : d.u_lower) a[0] = -5.0;
+    for (auto& a : d.u_upper) a[0] = 5.0;
+    d.coupling_rhs.setZero();
+  }
+  template <class StateVec, class Controls>
+  void initial_guess(StateVec&, Controls& u) const {
+    for (auto& ui : u) ui.setZero();
+  }
+};
+
+// grad f + J'y + y_bound of a plan, from the NLP's dense Jacobian, in the
+// states of x_{N-1} and x_N, relative to the largest term.
+template <class Nlp>
+double last_states_stationarity(Nlp nlp, const Plan<Nlp>& plan) {
+  typename Nlp::Vector grad;
+  auto jac = std::make_unique<typename Nlp::Jacobian>();
+  REQUIRE(nlp.gradients(plan.x, grad, *jac));
+  const typename Nlp::Vector terms = jac->transpose() * plan.y;
+  const typename Nlp::Vector stationarity = grad + terms + plan.y_bound;
+  const double scale = 1.0 + std::max({grad.cwiseAbs().maxCoeff(), terms.cwiseAbs().maxCoeff(),
+                                       plan.y_bound.cwiseAbs().maxCoeff()});
+  double worst = 0.0;
+  for (int node = Nlp::kN - 1; node <= Nlp::kN; ++node)
+    for (int k = 0; k < Nlp::kNx; ++k)
+      worst = std::max(worst, std::abs(stationarity[Nlp::state_index(node, k)]) / scale);
+  return worst;
+}
+}  // namespace
+
 // The shifted plan's new costates (Plan::new_costates): the Lagrangian's
 // gradient grad f + J'y + y_bound, from the dense Jacobian of
 // ShootingNlp::gradients (not the stage recursion the shift uses), vanishes
@@ -171,22 +235,18 @@ TEST_CASE("mpc: the shifted plan is stationary in its last two states", "[mpc]")
   c->reset(x0, {-5.0, 0.0});
   const auto r = c->step(x0, {-5.0, 0.0});
   REQUIRE(r.status == ControlStatus::kConverged);
-  const auto& plan = c->plan();  // already shifted
-  ChannelBeatNlp nlp = c->nlp();
-  ChannelBeatNlp::Vector grad;
-  auto jac = std::make_unique<ChannelBeatNlp::Jacobian>();
-  REQUIRE(nlp.gradients(plan.x, grad, *jac));
-  const ChannelBeatNlp::Vector terms = jac->transpose() * plan.y;
-  const ChannelBeatNlp::Vector stationarity = grad + terms + plan.y_bound;
-  const double scale = 1.0 + std::max({grad.cwiseAbs().maxCoeff(), terms.cwiseAbs().maxCoeff(),
-                                       plan.y_bound.cwiseAbs().maxCoeff()});
-  constexpr int kN = ChannelBeatNlp::kN;
-  for (int node = kN - 1; node <= kN; ++node) {
-    for (int k = 0; k < ChannelBeatNlp::kNx; ++k) {
-      INFO("node " << node << ", state " << k);
-      CHECK(std::abs(stationarity[ChannelBeatNlp::state_index(node, k)]) <= 1e-12 * scale);
-    }
-  }
+  CHECK(last_states_stationarity(c->nlp(), c->plan()) <= 1e-12);  // the plan is already shifted
+}
+
+TEST_CASE("mpc: the new costates carry a coupling row's multiplier at x_N", "[mpc]") {
+  using Nlp = ShootingNlp<PinnedPoint>;
+  auto c = std::make_unique<Controller<Nlp>>();
+  const Nlp::StateVec x0(1.0, 0.0);
+  c->reset(x0, {});
+  const auto r = c->step(x0, {});
+  REQUIRE(r.status == ControlStatus::kConverged);
+  REQUIRE(c->plan().y[Nlp::kContinuity] != 0.0);  // the row is active: its multiplier counts
+  CHECK(last_states_stationarity(c->nlp(), c->plan()) <= 1e-12);
 }
 
 // Fault injection: each fault gives its status and the fallback control, a

@@ -306,14 +306,16 @@ class CondensedSubproblem {
   void set_state_rows(int i, const Sensitivity& z, const StateVec& e, const Vector& x,
                       const Vector& xl, const Vector& xu, QpData& qp) const {
     [[maybe_unused]] const Scope probe(ProbePoint::kCondenseRows);
-    int row = kBoundedPerNode * (i - 1);
-    for (int k = 0; k < kNx; ++k) {
-      if (!P::kBoundedStates[k]) continue;
-      const int full = Nlp::state_index(i, k);
-      qp.C.row(row) = z.row(k);
-      qp.cl[row] = xl[full] - x[full] - e[k];
-      qp.cu[row] = xu[full] - x[full] - e[k];
-      ++row;
+    if constexpr (kBoundedPerNode > 0) {  // else C may have no rows to name
+      int row = kBoundedPerNode * (i - 1);
+      for (int k = 0; k < kNx; ++k) {
+        if (!P::kBoundedStates[k]) continue;
+        const int full = Nlp::state_index(i, k);
+        qp.C.row(row) = z.row(k);
+        qp.cl[row] = xl[full] - x[full] - e[k];
+        qp.cu[row] = xu[full] - x[full] - e[k];
+        ++row;
+      }
     }
   }
 

@@ -189,7 +189,8 @@ struct Plan {
   }
   // The continuity multipliers y_i of F(x_i, u_i) - x_{i+1} = 0 are the
   // costates of x_{i+1}: stationarity in x_N gives y_{N-1} = dl_N/dx + its
-  // bound multiplier, and in x_{N-1}, one step of the adjoint recursion,
+  // bound multiplier (+ the coupling rows' terms in x_N, if any), and in
+  // x_{N-1}, one step of the adjoint recursion,
   // y_{N-2} = dl_{N-1}/dx + A' y_{N-1} + G_x' mu_{N-1} + its bound multiplier,
   // at the new last stage (A, G_x: its Jacobians in x). Shifted, the old
   // terminal costate would sit in y_{N-2}, which x_{N-1}'s new stage does
@@ -206,7 +207,9 @@ struct Plan {
     constexpr int kN = Nlp::kN, kNx = Nlp::kNx, kNg = Nlp::kNg;
     TerminalDerivatives<P> t;
     if (!nlp.template terminal_derivatives_at<false>(x, t)) return;
-    const typename Nlp::StateVec y_last = t.gradient + Nlp::state(y_bound, kN);
+    typename Nlp::StateVec y_last = t.gradient + Nlp::state(y_bound, kN);
+    for (const CouplingTerm& term : P::kCoupling)
+      if (term.at_end) y_last[term.component] += term.coefficient * y[Nlp::kContinuity + term.row];
     y.template segment<kNx>(kNx * (kN - 1)) = y_last;
     if constexpr (kN > 1) {
       const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(Nlp::kEq + kNg * (kN - 1));
