@@ -259,12 +259,13 @@ TEST_CASE("sqp: the paper's tack10 takes one QP per subproblem, none thrown away
 }
 
 // A solver object reused for another start (the multistart, a C API
-// handle) answers exactly as a fresh one: the same status, iterations and
-// objective to the bit. The regularisation, the multipliers and the merit
-// weights start anew; the far-start probe's QP starts from the working set
-// the last solve left, which may move that QP's path but not its solution.
-// Starts: the paper's controls moved by up to +-0.2 (rad/s, rad), clamped
-// to their bounds, the states simulated.
+// handle) answers exactly as a fresh one: the same status, iterations,
+// factorisations, QP solves and QP iterations, and the objective to the
+// bit. Nothing of the earlier solve carries over, the far-start probe's QP
+// included: an earlier solve's regularisation or working set (whose rows
+// the convexification augments) changed the probe's factorisations on
+// every start. Starts: the paper's controls moved by up to +-0.2 (rad/s,
+// rad), clamped to their bounds, the states simulated.
 TEST_CASE("sqp: a reused solver gives a fresh one's result to the bit") {
   Tack10 ocp(0.3);
   Tack10::Vector guess;
@@ -291,13 +292,16 @@ TEST_CASE("sqp: a reused solver gives a fresh one's result to the bit") {
     (void)reused->solve(ocp, first);
     const auto& r = reused->solve(ocp, second);
     const SqpStatus status = r.status;
-    const int iterations = r.iterations;
+    const int counts[4] = {r.iterations, r.factorisations, r.qp_solves, r.qp_iterations};
     const double objective = r.objective;
     auto fresh = make_sqp<Tack10>();
     const auto& f = fresh->solve(ocp, second);
     INFO("trial " << trial);
     CHECK(status == f.status);
-    CHECK(iterations == f.iterations);
+    CHECK(counts[0] == f.iterations);
+    CHECK(counts[1] == f.factorisations);
+    CHECK(counts[2] == f.qp_solves);
+    CHECK(counts[3] == f.qp_iterations);
     CHECK((objective == f.objective || (std::isnan(objective) && std::isnan(f.objective))));
   }
 }

@@ -253,8 +253,8 @@ class Sqp {
   // A cold start is far from a solution when the step limit would cut its
   // first QP step (or that QP fails); the probe leaves the working set as
   // it was (header comment, "Starts in the interior"). Its QP is the first
-  // QP's: no regularisation of an earlier solve. It starts from the working
-  // set the solver holds, which moves the QP's path, not its solution.
+  // QP's: nothing of an earlier solve, neither its regularisation nor (unless
+  // the caller kept it) its working set, whose rows the convexification uses.
   bool far_start(Nlp& nlp, const Vector& x, const ConVector& c) {
     last_rho_ = last_delta_ = 0.0;
     const WorkingSet kept = working_set_;
@@ -576,6 +576,7 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
   ConVector c;
   sub_.reset_quasi_newton();
   step_limit_ = settings_.step_limit;
+  if (!keep_working_set) working_set_.clear();  // before the far-start probe, whose QP uses it
   const bool cold = (y0.array() == 0.0).all() && (y_bound0.array() == 0.0).all();
   bool evaluated = evaluate(nlp, x, f, c) && sub_.linearise(nlp, x, r.y, settings_.hessian);
   if (cold && settings_.bound_push > 0.0 && (!evaluated || far_start(nlp, x, c))) {
@@ -583,7 +584,6 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
     evaluated = evaluate(nlp, x, f, c) && sub_.linearise(nlp, x, r.y, settings_.hessian);
   }
   if (!evaluated) return fail_evaluation(nlp);
-  if (!keep_working_set) working_set_.clear();
   weights_.setZero();
   last_rho_ = last_delta_ = 0.0;
   restarts_ = short_steps_ = 0;
