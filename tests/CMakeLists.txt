@@ -57,11 +57,15 @@ catch_discover_tests(sailopt_host_tests)
 # The CLI's error paths (SPEC.md: non-zero exit, one line on stderr).
 set(cli_expect sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 set(cli $<TARGET_FILE:sailopt_cli>)
-add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 6 -- ${cli})
+add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 7 -- ${cli})
 add_test(NAME cli.unknown_scenario COMMAND ${cli_expect} 2 "^sailopt: unknown scenario 'tack8'" -- ${cli} solve tack8)
 add_test(NAME cli.bad_flag COMMAND ${cli_expect} 2 "^sailopt: bad argument '--fast'" -- ${cli} solve tack7 --fast)
 add_test(NAME cli.missing_value COMMAND ${cli_expect} 2 "^sailopt: --solver needs a value" -- ${cli} solve tack7 --solver)
 add_test(NAME cli.empty_csv_name COMMAND ${cli_expect} 2 "^sailopt: --csv needs a file name" -- ${cli} solve tack7 --csv "")
+add_test(NAME cli.mpc_gust_out_of_range
+  COMMAND ${cli_expect} 2 "^sailopt: --gust needs a relative amplitude in \\[0, 0.5\\]" --no-stdout -- ${cli} mpc --gust 2)
+add_test(NAME cli.mpc_noise_needs_two_amplitudes
+  COMMAND ${cli_expect} 2 "^sailopt: --noise needs two amplitudes" --no-stdout -- ${cli} mpc --noise 0.1)
 add_test(NAME cli.unwritable_csv_before_solve
   COMMAND ${cli_expect} 1 "^sailopt: cannot open /nonexistent-dir/x.csv: No such file or directory$"
   --no-stdout -- ${cli} solve tack7 --csv /nonexistent-dir/x.csv)

@@ -133,31 +133,26 @@ TEST_CASE("mpc: the terminal weight is the close-hauled costate", "[mpc]") {
   CHECK(lambda[2] == Approx(kappa * star[kVy]).epsilon(0.01));
 }
 
-// Warm start: in the steady parts (no tack: |v_y| above 1 m/s before and
-// after the step, and the previous step converged), how many SQP iterations
-// the warm start from the shifted plan takes. Issue 11 asks for <= 3; the
-// distribution is printed. Not met: measured 3 iterations at 300, 4 at 88
-// and 5 at 3 of 391 steady steps (before the shift recomputed the new
-// nodes' costates: 130, 237, 15, 7 at 6 and 2 at 7). The wind changes every
-// period and the plant is integrated finer than the model, so every step is
-// a new problem; the steps are full Newton steps, converging quadratically,
+// Warm start: in the steady parts (steady_step: no tack, |v_y| above 1 m/s
+// before and after the step, and the previous step converged), how many SQP
+// iterations the warm start from the shifted plan takes. Issue 11 asks for
+// <= 3; the distribution is printed (and by `sailopt mpc`). Not met:
+// measured 3 iterations at 300, 4 at 88 and 5 at 3 of 391 steady steps
+// (before the shift recomputed the new nodes' costates: 130, 237, 15, 7 at
+// 6 and 2 at 7). The steps are full Newton steps, converging quadratically,
 // and on the 88 the third leaves a stationarity just above the controller's
-// 1e-6 (seen in a trace of the iterates). So [!mayfail].
+// 1e-6 (seen in a trace of the iterates). Neither the wind's changes nor the
+// plant's finer integration is the cause: in a constant wind with the model
+// as the plant 52 of 397 still take 4 (`sailopt mpc --gust 0 --shift 0
+// --plant-substeps 1`); the horizon's new interval is. So [!mayfail].
 TEST_CASE("mpc: warm-start iterations in steady sailing", "[mpc][!mayfail]") {
   const auto& steps = nominal().steps;
-  std::array<int, 11> histogram{};
-  int steady = 0, within = 0;
-  for (std::size_t k = 1; k < steps.size(); ++k) {
-    const bool calm = std::abs(steps[k].x[kVy]) > 1.0 && std::abs(steps[k - 1].x[kVy]) > 1.0 &&
-                      steps[k - 1].status == ControlStatus::kConverged;
-    if (!calm) continue;
-    ++steady;
-    within += steps[k].warm_iterations <= 3 ? 1 : 0;
-    ++histogram[std::min(steps[k].warm_iterations, 10)];
-  }
-  for (int i = 0; i <= 10; ++i) WARN("steady steps with " << i << " iterations: " << histogram[i]);
-  REQUIRE(steady > 100);
-  CHECK(within == steady);
+  WarmStartCounts warm;
+  for (std::size_t k = 1; k < steps.size(); ++k) warm.add(steps[k - 1], steps[k]);
+  for (int i = 0; i <= WarmStartCounts::kMax; ++i)
+    WARN("steady steps with " << i << " iterations: " << warm.counts[static_cast<std::size_t>(i)]);
+  REQUIRE(warm.steady > 100);
+  CHECK(warm.within_three == warm.steady);
 }
 
 namespace {

@@ -75,19 +75,21 @@ class WindField {
 };
 
 // The plant: the paper's model (4)-(20) in the wind of the field, RK4 with
-// kSubsteps steps per control period; the wind is held over each substep,
-// at its value at the substep's start.
+// `substeps` steps per control period (at least 1; 1 is the controller's
+// own model); the wind is held over each substep, at its value at the
+// substep's start.
 struct Plant {
-  static constexpr int kSubsteps = 10;
+  int substeps = 10;
   ModelParams params = kPaperParams;
   const WindField* wind = nullptr;
 
   // x over [t, t + dt] with u held; the largest |p_y| on the way (substep ends).
   [[nodiscard]] ModelStatus advance(State<double>& x, const Control<double>& u, double t, double dt,
                                     double& max_abs_py) const {
-    const double h = dt / kSubsteps;
+    const int n = std::max(substeps, 1);
+    const double h = dt / n;
     max_abs_py = std::abs(x[kPy]);
-    for (int k = 0; k < kSubsteps; ++k) {
+    for (int k = 0; k < n; ++k) {
       const Wind w = wind->at(t + k * h);
       const auto f = [&](const State<double>& xs, State<double>& xdot) { return dynamics(xs, u, params, w, xdot); };
       State<double> next;
@@ -103,6 +105,7 @@ struct ClosedLoopSettings {
   static constexpr int kMaxSteps = 400;
   int steps = kMaxSteps;        // 120 s at dt = 0.3 s
   WindSettings wind{};
+  int plant_substeps = 10;      // RK4 steps per period of the plant (Plant::substeps)
   // Optional seeded measurement noise (uniform, +-): positions m, velocities m/s.
   std::uint64_t noise_seed = 7;
   double noise_position = 0.0, noise_velocity = 0.0;
@@ -173,6 +176,30 @@ struct TackCounter {
 };
 }  // namespace detail
 
+// Issue 11's steady sailing, where a warm start should take at most 3 SQP
+// iterations: the step `now` and the one before it on a board (|v_y| above
+// kSteadySpeed after each), `before` converged, so that `now` starts from a
+// converged plan, shifted.
+inline constexpr double kSteadySpeed = 1.0;  // m/s
+inline bool steady_step(const StepRecord& before, const StepRecord& now) {
+  return std::abs(now.x[kVy]) > kSteadySpeed && std::abs(before.x[kVy]) > kSteadySpeed &&
+         before.status == ControlStatus::kConverged;
+}
+
+// The distribution of the warm starts' SQP iterations over the steady steps
+// of a run: counts[k] steps took k iterations (the last entry: kMax or more).
+struct WarmStartCounts {
+  static constexpr int kMax = 10;
+  std::array<int, kMax + 1> counts{};
+  int steady = 0, within_three = 0;
+  void add(const StepRecord& before, const StepRecord& now) {
+    if (!steady_step(before, now)) return;
+    ++steady;
+    within_three += now.warm_iterations <= 3 ? 1 : 0;
+    ++counts[static_cast<std::size_t>(std::clamp(now.warm_iterations, 0, kMax))];
+  }
+};
+
 // The measured state of the controller: the plant's state, the alpha
 // applied last, the optional noise and the injected faults.
 inline ChannelBeatNlp::StateVec measure(const State<double>& x, double alpha_prev, int step,
@@ -199,6 +226,7 @@ ClosedLoopSummary run_channel_beat(Controller& controller, const ClosedLoopSetti
                                    Sink&& sink) {
   const WindField wind(s.wind);
   Plant plant;
+  plant.substeps = s.plant_substeps;
   plant.wind = &wind;
   const ChannelBeat& task = controller.nlp().problem();
   const double dt = task.task.dt, half_width = 0.5 * task.task.width;
