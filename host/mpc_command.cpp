@@ -48,9 +48,13 @@ void print_json(const ClosedLoopSummary& s, const WarmStartCounts& w, bool rti) 
     std::printf("%s\"%s\":%d", first ? "" : ",", to_string(static_cast<ControlStatus>(k)), s.status_counts[k]);
     first = false;
   }
-  std::printf("},\"fallbacks\":%d,\"unsafe\":%d,\"tack_starts_taken\":%d,", s.fallbacks, s.unsafe,
+  std::printf("},\"fallbacks\":%d,\"unsafe\":%d,\"tack_starts_taken\":%d", s.fallbacks, s.unsafe,
               s.alternatives);
-  std::printf("\"steady_warm_starts\":{\"steps\":%d,\"within_3_iterations\":%d,\"by_iterations\":{", w.steady,
+  if (rti) {  // no warm solve to convergence: one QP step per period
+    std::printf("}\n");
+    return;
+  }
+  std::printf(",\"steady_warm_starts\":{\"steps\":%d,\"within_3_iterations\":%d,\"by_iterations\":{", w.steady,
               w.within_three);
   first = true;
   for (int k = 0; k <= WarmStartCounts::kMax; ++k) {
@@ -68,6 +72,7 @@ void print_text(const ClosedLoopSummary& s, const WarmStartCounts& w, bool rti) 
               s.max_channel_excursion_m, s.fallbacks, s.unsafe, s.alternatives);
   std::printf("  iterations per step: median %d, max %d; solve time: median %.0f us, max %.0f us\n",
               s.iterations_median, s.iterations_max, s.cost_median / 1e3, s.cost_max / 1e3);
+  if (rti) return;  // no warm solve to convergence: one QP step per period
   std::printf("  warm starts in steady sailing (|v_y| > %.0f m/s, from a converged step): %d of %d within 3 iterations;"
               " steps by iterations",
               kSteadySpeed, w.within_three, w.steady);

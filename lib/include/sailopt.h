@@ -63,7 +63,7 @@ extern "C" {
 #define SAILOPT_CLOSE_HAULED_STORAGE_BYTES 3584
 #define SAILOPT_TACK7_STORAGE_BYTES 14848
 #define SAILOPT_TACK10_STORAGE_BYTES 21760
-#define SAILOPT_CONTROLLER_STORAGE_BYTES 40192
+#define SAILOPT_CONTROLLER_STORAGE_BYTES 42496
 
 typedef enum sailopt_status {
   /* The call succeeded; after solve: a KKT point within the tolerances. */

@@ -8,9 +8,10 @@
 //
 //   kSqp  step(x0, p): the SQP (core/sqp.hpp), at most max_iterations per call;
 //         if the problem offers an alternative start at x0 (alternative_guess,
-//         optional: the sailboat's tack), that is solved too (without the
-//         working set) and the lower objective is the new plan (a choice between
-//         local optima that no warm step reaches).
+//         optional: the sailboat's tack), that is solved too, at most
+//         alternative_max_iterations per call and continued at the next call
+//         while it is offered, and once converged the lower objective is the
+//         new plan (a choice between local optima that no warm step reaches).
 //   kRti  acados' real-time iteration, split in
 //         prepare(p): before the measurement, at the plan, whose x_0 is the
 //                     prediction of the state: rti_preparation_iterations
@@ -123,10 +124,15 @@ struct ControllerSettings {
   // depends on rounding through its whole path, and so would the choice
   // (measured: accepting capped iterates feasible to 1e-6 made host and
   // target choose differently at one step of 400).
-  // The cold solve's cap. 10: the sailboat's tack start needs 9-10 (measured;
-  // with 6 or 8 it ends infeasible, no tack is taken and the boat rides the
-  // channel's side at 61-71% of the VMG).
-  int alternative_max_iterations = 10;
+  // Its SQP iterations per call. An alternative not converged within them is
+  // continued at the next call from its own iterate (try_alternative), so
+  // a start that needs more is spread over steps. The sailboat's tack start
+  // needs 9-10 from the problem's guess. Measured on the channel beat, seeds
+  // 11, 3, 5, 7 (the most iterations of a step; the VMG): 10 without the
+  // continuation: 14-17, 94.6-99.3%; 10: 14-18, 94.6-99.9%; 5: 10,
+  // 94.5-99.6%; 4: 9, 96.6-99.4%, and 18-22% fewer iterations over the run;
+  // 3: 13, 88.6-95.2% and up to 2 tacks fewer.
+  int alternative_max_iterations = 4;
   double alternative_margin = 0.0;
   // A plan's state bounds count as holding within this (same unit as the bounds).
   double safety_tol = 1e-7;
@@ -355,6 +361,7 @@ class Controller {
     nlp_.data().x0 = x0;
     nlp_.data().parameters = p;
     plan_ = Plan<Nlp>{};
+    alternative_continues_ = false;
     if (!nlp_.initial_guess(plan_.x)) {
       for (int i = 0; i <= Nlp::kN; ++i) Nlp::state(plan_.x, i) = x0;
       for (int i = 0; i < Nlp::kN; ++i)
@@ -459,7 +466,7 @@ class Controller {
   {
     if (settings_.rti_preparation_iterations > 0) {
       if (plan_.has_working_set) sqp().warm_start_working_set(plan_.working_set);
-      const auto& s = capped_solve(plan_.x, settings_.rti_preparation_iterations);
+      const auto& s = capped_solve(plan_.x, settings_.rti_preparation_iterations, plan_);
       prepared_iterations_ += s.iterations;
       if (s.status == SqpStatus::kSolved || s.status == SqpStatus::kIterationLimit) {
         take_plan(s);
@@ -477,37 +484,55 @@ class Controller {
     else return engine_.sqp();
   }
 
-  // The problem's alternative start (the sailboat: the tack), solved from
-  // its simulated controls with the plan's multipliers (the costates of
-  // progress and speed hardly depend on the board: the sailboat's worst step
-  // 19 -> 17 iterations, measured) and an empty working set, under its own
-  // cap; if it converges to a lower objective than `objective` by more than
-  // alternative_margin, its solve is returned for the caller to take as the
-  // plan (valid until the next solve), else nullptr. Its iterations are
-  // added to `iterations`.
+  // The problem's alternative start (the sailboat: the tack), under its own
+  // cap per call. A first offer starts from the problem's controls,
+  // simulated from x0, with the plan's multipliers (the costates of progress
+  // and speed hardly depend on the board: the sailboat's worst step 19 -> 17
+  // iterations, measured) and an empty working set. While the problem keeps
+  // offering it, the next call continues from the alternative's last iterate
+  // instead: its controls simulated from the new x0, its own multipliers and
+  // working set. Not shifted: the alternative is a manoeuvre that starts now
+  // (a tack begun at this step), and so is the next offer. If the solve
+  // converges to a lower objective than `objective` by more than
+  // alternative_margin, it is returned for the caller to take as the plan
+  // (valid until the next solve), else nullptr. Its iterations are added to
+  // `iterations`.
   const typename Sqp_::Result* try_alternative(const StateVec& x0, const Params& p, double objective,
                                                int& iterations) {
     Controls u{};
-    if (!nlp_.problem().alternative_guess(x0, p, u)) return nullptr;
-    typename Nlp::Vector x = plan_.x;
+    const bool offered = nlp_.problem().alternative_guess(x0, p, u);
+    const bool continued = offered && alternative_continues_;
+    alternative_continues_ = false;
+    if (!offered) return nullptr;
+    const Plan<Nlp>& start = continued ? alternative_ : plan_;
+    typename Nlp::Vector x = start.x;
     Nlp::state(x, 0) = x0;
-    for (int i = 0; i < Nlp::kN; ++i) Nlp::control(x, i) = u[i];
+    if (!continued)
+      for (int i = 0; i < Nlp::kN; ++i) Nlp::control(x, i) = u[i];
     if (!nlp_.simulate(x)) return nullptr;
-    const auto& s = capped_solve(x, settings_.alternative_max_iterations);
+    if (continued) sqp().warm_start_working_set(alternative_.working_set);
+    const auto& s = capped_solve(x, settings_.alternative_max_iterations, start);
     iterations += s.iterations;
-    if (!s.solved() || !(s.objective < objective - settings_.alternative_margin)) return nullptr;
-    return &s;
+    if (s.solved() && s.objective < objective - settings_.alternative_margin) return &s;
+    if (s.status == SqpStatus::kSolved || s.status == SqpStatus::kIterationLimit) {
+      alternative_.x = s.x;
+      alternative_.y = s.y;
+      alternative_.y_bound = s.y_bound;
+      alternative_.working_set = sqp().working_set();
+      alternative_continues_ = true;
+    }
+    return nullptr;
   }
 
-  // The SQP from x with the plan's multipliers, under a cap of its own (the
-  // SQP's settings are restored after it).
-  const typename Sqp_::Result& capped_solve(const typename Nlp::Vector& x, int cap) {
+  // The SQP from x with the multipliers of `start`, under a cap of its own
+  // (the SQP's settings are restored after it).
+  const typename Sqp_::Result& capped_solve(const typename Nlp::Vector& x, int cap, const Plan<Nlp>& start) {
     Sqp_& engine = sqp();
     SqpSettings q = engine.settings();
     const int own_cap = q.max_iterations;
     q.max_iterations = cap;
     engine.set_settings(q);
-    const auto& s = engine.solve(nlp_, x, plan_.y, plan_.y_bound);
+    const auto& s = engine.solve(nlp_, x, start.y, start.y_bound);
     q.max_iterations = own_cap;
     engine.set_settings(q);
     return s;
@@ -614,6 +639,8 @@ class Controller {
   Nlp nlp_;
   Engine engine_;
   Plan<Nlp> plan_;
+  Plan<Nlp> alternative_;             // the alternative's last iterate (try_alternative)
+  bool alternative_continues_ = false;  // the next offer continues from it
   typename Nlp::ConVector scratch_c_ = Nlp::ConVector::Zero();  // RTI: advance_plan's constraint values
   int prepared_iterations_ = 0;      // RTI: the preparation's SQP iterations (the alternative's)
   bool prepared_alternative_ = false;  // RTI: the preparation took the alternative
