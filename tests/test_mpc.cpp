@@ -52,7 +52,7 @@ TEST_CASE("mpc: the boat stays in the channel", "[mpc]") {
 }
 
 // Issue 11: at least 4 tacks in 120 s and an average VMG of at least 85% of
-// the close-hauled optimum 4.6432 m/s (measured: 11 tacks, 97.4%). Every tack
+// the close-hauled optimum 4.6432 m/s (measured: 11 tacks, 97.7%). Every tack
 // is the optimiser's choice of the tack start over the plan.
 TEST_CASE("mpc: at least 4 tacks and 85% of the close-hauled VMG", "[mpc]") {
   const auto& s = nominal().summary;
@@ -77,7 +77,7 @@ TEST_CASE("mpc: the targets hold in two other seeded winds", "[mpc]") {
 // The RTI mode meets the same targets: its preparation's two SQP iterations
 // at the predicted state (advanced-step RTI) and the tack start, and a
 // feedback QP on block-wise positive definite Hessians that never fails
-// (measured: 11 tacks, 97.8% of the close-hauled VMG, no excursion; plain
+// (measured: 11 tacks, 96.4% of the close-hauled VMG, no excursion; plain
 // RTI on the exact Hessian made 57 tacks, 13.4%, 10 m beyond the side,
 // 21 fallbacks).
 TEST_CASE("mpc: the RTI closed loop stays in the channel, tacks and keeps 85% of the VMG", "[mpc]") {
@@ -137,14 +137,15 @@ TEST_CASE("mpc: the terminal weight is the close-hauled costate", "[mpc]") {
 // before and after the step, and the previous step converged), how many SQP
 // iterations the warm start from the shifted plan takes. Issue 11 asks for
 // <= 3; the distribution is printed (and by `sailopt mpc`). Not met:
-// measured 3 iterations at 300, 4 at 88 and 5 at 3 of 391 steady steps
+// measured 3 iterations at 295, 4 at 93 and 5 at 5 of 393 steady steps
 // (before the shift recomputed the new nodes' costates: 130, 237, 15, 7 at
-// 6 and 2 at 7). The steps are full Newton steps, converging quadratically,
-// and on the 88 the third leaves a stationarity just above the controller's
-// 1e-6 (seen in a trace of the iterates). Neither the wind's changes nor the
-// plant's finer integration is the cause: in a constant wind with the model
-// as the plant 52 of 397 still take 4 (`sailopt mpc --gust 0 --shift 0
-// --plant-substeps 1`); the horizon's new interval is. So [!mayfail].
+// 6 and 2 at 7 of 391). The steps are full Newton steps, converging
+// quadratically, and on the 93 the third leaves a stationarity just above
+// the controller's 1e-6 (seen in a trace of the iterates). Neither the
+// wind's changes nor the plant's finer integration is the cause: in a
+// constant wind with the model as the plant 48 of 399 still take 4
+// (`sailopt mpc --gust 0 --shift 0 --plant-substeps 1`); the horizon's new
+// interval is. So [!mayfail].
 TEST_CASE("mpc: warm-start iterations in steady sailing", "[mpc][!mayfail]") {
   const auto& steps = nominal().steps;
   WarmStartCounts warm;

@@ -113,10 +113,10 @@ struct ControllerSettings {
   double rti_regularisation = 1e-8;
   // RTI's preparation: SQP iterations at the predicted state before the
   // feedback (acados' advanced-step RTI; 0: plain RTI). Measured on the
-  // channel beat (seed 11): 0: 85 tacks, 13% of the close-hauled VMG (one
-  // full step per period cannot hold the boat's unstable turn); 1: 16
-  // tacks, 87%, 0.44 m beyond the side; 2: 11 tacks, 97.8%, in the
-  // channel; 3: 11 tacks, 98.3%.
+  // channel beat (seed 11, before the tack start was continued over steps):
+  // 0: 85 tacks, 13% of the close-hauled VMG (one full step per period
+  // cannot hold the boat's unstable turn); 1: 16 tacks, 87%, 0.44 m beyond
+  // the side; 2: 11 tacks, 97.8%, in the channel; 3: 11 tacks, 98.3%.
   int rti_preparation_iterations = 2;
   // The problem's alternative start (ProposesAlternative) replaces the plan
   // only if its solve converges and its objective is lower by more than the

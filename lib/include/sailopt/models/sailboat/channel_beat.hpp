@@ -108,6 +108,7 @@ struct ChannelBeatSettings {
   // The tack start the controller compares with its plan (alternative_guess):
   // offered within tack_room (m) of a side, unless sailing away from it
   // faster than board_speed (m/s). 8 m is 2 s of v_y* = 3.8 m/s: measured
+  // (before the controller continued the tack start over steps)
   // over four seeded winds (11, 3, 5, 7), 8 m offers it at 79-83 of 400
   // steps for 11-12 tacks and 94.6-99.5% of the close-hauled VMG; with
   // capped tack solves accepted too, 12 m gave the same at 121-136 steps,
