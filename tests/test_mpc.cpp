@@ -61,6 +61,21 @@ TEST_CASE("mpc: at least 4 tacks and 85% of the close-hauled VMG", "[mpc]") {
   CHECK(s.alternatives >= s.tacks);
 }
 
+// The tack start runs at most alternative_max_iterations per step (4) and
+// is continued at the next step (its solve from the problem's guess needed
+// 9-10 iterations in one call): no step spends more than the cap on it.
+TEST_CASE("mpc: the tack start keeps to its cap per step", "[mpc]") {
+  const int cap = ControllerSettings{}.alternative_max_iterations;
+  int over = 0, most = 0;
+  for (const StepRecord& r : nominal().steps) {
+    most = std::max(most, r.iterations - r.warm_iterations);
+    over += r.iterations - r.warm_iterations > cap ? 1 : 0;
+  }
+  INFO("most iterations of the tack start in a step: " << most);
+  CHECK(over == 0);
+  CHECK(most == cap);  // it is offered and runs up to its cap
+}
+
 // The same targets in other seeded winds: the result is not one lucky seed.
 TEST_CASE("mpc: the targets hold in two other seeded winds", "[mpc]") {
   for (std::uint64_t seed : {3u, 5u}) {
