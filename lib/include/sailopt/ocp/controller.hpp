@@ -123,7 +123,10 @@ struct ControllerSettings {
   // margin (the objective's unit). Only converged: an iterate at the cap
   // depends on rounding through its whole path, and so would the choice
   // (measured: accepting capped iterates feasible to 1e-6 made host and
-  // target choose differently at one step of 400).
+  // target choose differently at one step of 400). The continuation below
+  // carries a capped iterate to the next call, so the call at which the
+  // alternative converges can still differ between builds by one
+  // (tests/test_mpc_firmware.cpp).
   // Its SQP iterations per call. An alternative not converged within them is
   // continued at the next call from its own iterate (try_alternative), so
   // a start that needs more is spread over steps. The sailboat's tack start
