@@ -61,6 +61,24 @@ TEST_CASE("mpc: at least 4 tacks and 85% of the close-hauled VMG", "[mpc]") {
   CHECK(s.alternatives >= s.tacks);
 }
 
+// The same targets with seeded measurement noise (issue 11: "state noise
+// optional, seeded"): +-0.5 m on each position and +-0.2 m/s on each
+// velocity, uniform, fresh at every step (measured: 10 tacks, 95.7% of the
+// close-hauled VMG, no excursion; `sailopt mpc --noise 0.5 0.2`).
+TEST_CASE("mpc: the targets hold with seeded measurement noise", "[mpc]") {
+  ClosedLoopSettings settings;
+  settings.noise_position = 0.5;
+  settings.noise_velocity = 0.2;
+  const auto s = run(settings).summary;
+  INFO(s.tacks << " tacks, vmg " << s.average_vmg << ", excursion " << s.max_channel_excursion_m);
+  CHECK(s.steps == 400);
+  CHECK(s.distance_to_windward_m != nominal().summary.distance_to_windward_m);  // the noise reached the controller
+  CHECK(s.fallbacks == 0);
+  CHECK(s.tacks >= 4);
+  CHECK(s.average_vmg >= 0.85 * 4.6432);
+  CHECK(s.max_channel_excursion_m <= 0.5);
+}
+
 // The tack start runs at most alternative_max_iterations per step (4) and
 // is continued at the next step (its solve from the problem's guess needed
 // 9-10 iterations in one call): no step spends more than the cap on it.
