@@ -21,8 +21,9 @@ namespace {
 constexpr const char* kUsage =
     "usage: sailopt solve SCENARIO [--solver sqp|ipopt] [--hessian exact|bfgs] [--json] [--csv FILE]\n"
     "       sailopt paper\n"
-    "       sailopt mpc [--rti] [--json] [--csv FILE] [--max-iterations N] [--wind-seed N] [--gust F]\n"
-    "                   [--shift DEG] [--plant-substeps N] [--noise M M/S] [--noise-seed N]\n"
+    "       sailopt mpc [--rti] [--json] [--csv FILE] [--max-iterations N] [--tack-iterations N]\n"
+    "                   [--wind-seed N] [--gust F] [--shift DEG] [--plant-substeps N] [--noise M M/S]\n"
+    "                   [--noise-seed N]\n"
     "       sailopt crosscheck [SCENARIO]\n"
     "       sailopt polar [--wind LIST] [--angles FROM:TO:STEP] [--json] [--csv FILE]\n"
     "scenarios: close-hauled, tack7, tack10\n";

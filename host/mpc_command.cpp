@@ -174,9 +174,12 @@ int command_mpc(int argc, char** argv) {
       a.rti = true;
     } else if (arg == "--json") {
       a.json = true;
-    } else if (arg == "--max-iterations" && i + 1 < argc) {
-      a.controller.max_iterations = std::atoi(argv[++i]);
-      if (a.controller.max_iterations < 1) return usage("--max-iterations needs a positive count");
+    } else if (arg == "--max-iterations" || arg == "--tack-iterations") {
+      long n = 0;
+      if (!parse_count(i + 1 < argc ? argv[i + 1] : "", 1, 1000, n)) return usage(arg + " needs a count in [1, 1000]");
+      (arg == "--max-iterations" ? a.controller.max_iterations : a.controller.alternative_max_iterations) =
+          static_cast<int>(n);
+      ++i;
     } else if (arg == "--csv" && i + 1 < argc) {
       a.csv = argv[++i];
     } else if (std::string error; !parse_loop_option(arg, argc, argv, i, a.loop, error)) {

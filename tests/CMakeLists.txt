@@ -57,7 +57,7 @@ catch_discover_tests(sailopt_host_tests)
 # The CLI's error paths (SPEC.md: non-zero exit, one line on stderr).
 set(cli_expect sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 set(cli $<TARGET_FILE:sailopt_cli>)
-add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 7 -- ${cli})
+add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 8 -- ${cli})
 add_test(NAME cli.unknown_scenario COMMAND ${cli_expect} 2 "^sailopt: unknown scenario 'tack8'" -- ${cli} solve tack8)
 add_test(NAME cli.bad_flag COMMAND ${cli_expect} 2 "^sailopt: bad argument '--fast'" -- ${cli} solve tack7 --fast)
 add_test(NAME cli.missing_value COMMAND ${cli_expect} 2 "^sailopt: --solver needs a value" -- ${cli} solve tack7 --solver)
