@@ -131,7 +131,8 @@ struct ControllerSettings {
   // continued at the next call from its own iterate (try_alternative), so
   // a start that needs more is spread over steps. The sailboat's tack start
   // needs 9-10 from the problem's guess. Measured on the channel beat, seeds
-  // 11, 3, 5, 7 (the most iterations of a step; the VMG): 10 without the
+  // 11, 3, 5, 7 (`sailopt mpc --wind-seed N --tack-iterations CAP`; the most
+  // iterations of a step, the VMG): 10 without the
   // continuation: 14-17, 94.6-99.3%; 10: 14-18, 94.6-99.9%; 5: 10,
   // 94.5-99.6%; 4: 9, 96.6-99.4%, and 18-22% fewer iterations over the run;
   // 3: 13, 88.6-95.2% and up to 2 tacks fewer.
