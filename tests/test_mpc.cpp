@@ -83,15 +83,11 @@ TEST_CASE("mpc: the targets hold with seeded measurement noise", "[mpc]") {
 // is continued at the next step (its solve from the problem's guess needed
 // 9-10 iterations in one call): no step spends more than the cap on it.
 TEST_CASE("mpc: the tack start keeps to its cap per step", "[mpc]") {
-  const int cap = ControllerSettings{}.alternative_max_iterations;
-  int over = 0, most = 0;
-  for (const StepRecord& r : nominal().steps) {
-    most = std::max(most, r.iterations - r.warm_iterations);
-    over += r.iterations - r.warm_iterations > cap ? 1 : 0;
-  }
-  INFO("most iterations of the tack start in a step: " << most);
-  CHECK(over == 0);
-  CHECK(most == cap);  // it is offered and runs up to its cap
+  int most = 0;
+  for (const StepRecord& r : nominal().steps) most = std::max(most, r.iterations - r.warm_iterations);
+  // Never more than the cap, and the cap is reached: the start is offered
+  // and runs out of iterations at some step.
+  CHECK(most == ControllerSettings{}.alternative_max_iterations);
 }
 
 // The same targets in other seeded winds: the result is not one lucky seed.

@@ -123,19 +123,18 @@ struct ControllerSettings {
   // margin (the objective's unit). Only converged: an iterate at the cap
   // depends on rounding through its whole path, and so would the choice
   // (measured: accepting capped iterates feasible to 1e-6 made host and
-  // target choose differently at one step of 400). The continuation below
-  // carries a capped iterate to the next call, so the call at which the
-  // alternative converges can still differ between builds by one
-  // (tests/test_mpc_firmware.cpp).
-  // Its SQP iterations per call. An alternative not converged within them is
-  // continued at the next call from its own iterate (try_alternative), so
-  // a start that needs more is spread over steps. The sailboat's tack start
-  // needs 9-10 from the problem's guess. Measured on the channel beat, seeds
-  // 11, 3, 5, 7 (`sailopt mpc --wind-seed N --tack-iterations CAP`; the most
-  // iterations of a step, the VMG): 10 without the
-  // continuation: 14-17, 94.6-99.3%; 10: 14-18, 94.6-99.9%; 5: 10,
-  // 94.5-99.6%; 4: 9, 96.6-99.4%, and 18-22% fewer iterations over the run;
-  // 3: 13, 88.6-95.2% and up to 2 tacks fewer.
+  // target choose differently at one step of 400).
+  // alternative_max_iterations: its SQP iterations per call. An alternative
+  // not converged within them is continued at the next call from its own
+  // iterate (try_alternative), so a start that needs more is spread over
+  // steps; the call at which it converges can then differ between builds by
+  // one (tests/test_mpc_firmware.cpp). The sailboat's tack start needs 9-10
+  // from the problem's guess. Measured on the channel beat (`sailopt mpc
+  // --wind-seed N --tack-iterations CAP`, seeds 11, 3, 5, 7; the most
+  // iterations of a step, the VMG): 10: 14-18, 94.6-99.9%; 5: 10,
+  // 94.5-99.6%; 4: 9, 96.6-99.4%; 3: 13, 88.6-95.2% and up to 2 tacks fewer.
+  // (One call of 10, not continued, 036387f, seed 11: 15, 97.4%, and 2,096
+  // iterations over the run against 1,633 with 4.)
   int alternative_max_iterations = 4;
   double alternative_margin = 0.0;
   // A plan's state bounds count as holding within this (same unit as the bounds).
