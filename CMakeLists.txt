@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 cmake_minimum_required(VERSION 3.25)
 project(sailopt VERSION 0.1.0 LANGUAGES CXX C ASM)
 

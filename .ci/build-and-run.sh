@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # The main job: build everything, then solve the paper's problems on the
 # host and on the Cortex-M7 in QEMU, cross-check against Ipopt, and redraw
 # the paper's figures, the polar diagram and the benchmark report into

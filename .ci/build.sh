@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # Configures and builds both trees: the Cortex-M7 firmware (build/firmware)
 # and the host (build/host: library checks, sailopt CLI, tests, Ipopt
 # cross-check), the host tests knowing where the firmware image is.

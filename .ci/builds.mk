@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The builds of .ci/build.sh (firmware, host) and of .ci/test.sh (also the
 # host without Ipopt and the two fuzz targets) as one make, so that they share
 # its job slots (-j): GNU make's jobserver reaches the CMake trees' own makes

@@ -1,14 +1,15 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # Installs the Debian 12 packages sailopt builds, tests and runs with
 # (skipped when all are present). Run as root.
 set -eu
 packages="cmake make g++ pkg-config libeigen3-dev catch2 coinor-libipopt-dev libnlopt-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   qemu-system-arm python3 python3-matplotlib"
-# ---- begin: reliability (issue 17): clang and libFuzzer (libclang-rt) for
+# ---- begin: reliability: clang and libFuzzer (libclang-rt) for
 # the fuzz targets, GMP for the QP target's exact feasibility oracle.
 packages="$packages clang libclang-rt-14-dev libgmp-dev"
-# ---- end: reliability (issue 17)
+# ---- end: reliability
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing="$missing $p"

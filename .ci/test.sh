@@ -1,8 +1,9 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # Every test: the host tests (model, derivatives, QP, SQP, Ipopt and NLopt
 # peers, CLI, controller, firmware against host), the firmware tests (QEMU
 # runs, heap ban, sizes), the CLI and peer-free host tests of a host build
-# without Ipopt, and the reliability block (issue 17, marked below): the
+# without Ipopt, and the reliability block (marked below): the
 # QP's regression tests under ASan + UBSan and the QP and SQP fuzz targets.
 set -eu
 cd "$(dirname "$0")/.."
@@ -21,7 +22,7 @@ jobs=$(nproc)
 ctest --test-dir build/firmware --output-on-failure -j"$jobs"
 ctest --test-dir build/host --output-on-failure -j"$jobs" -E '^qp_sanitized$'
 ctest --test-dir build/host-noipopt --output-on-failure -j"$jobs" -R '^(cli\.|structure: |nlopt: )'
-# ---- begin: reliability (issue 17) -------------------------------------
+# ---- begin: reliability ----------------------------------------------
 # The QP's regression tests (the fuzzing reproducers) under ASan + UBSan, their
 # own small executable (-O1); the QP and SQP libFuzzer targets (clang, ASan +
 # UBSan) for 60 s each, side by side, failing on any finding
@@ -31,4 +32,4 @@ echo "== QP regression tests under ASan + UBSan"
 ctest --test-dir build/host --output-on-failure -R '^qp_sanitized$'
 echo "== fuzz targets (QP, SQP), 60 s each"
 tests/fuzz/run.sh --run 60
-# ---- end: reliability (issue 17) ---------------------------------------
+# ---- end: reliability ------------------------------------------------

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Toolchain for the sailopt firmware: bare-metal Cortex-M7 with the
 # double-precision FPU (QEMU mps2-an500), GNU Arm Embedded 12 + newlib.
 set(CMAKE_SYSTEM_NAME Generic)

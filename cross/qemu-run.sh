@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # Runs a Cortex-M7 firmware ELF in QEMU (mps2-an500). Semihosting carries the
 # output and the exit status: the script exits with main's return value.
 # -icount shift=3 makes the virtual clock follow the instruction count (8 ns per

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Board support for the QEMU mps2-an500 image: instruction counter, stack
 // high-water mark, console output. Only firmware code includes this.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // board_c.h: the C face of board.hpp and format.hpp.
 #include "board_c.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* The board for images written in C (firmware/c_example): console output,
  * numbers formatted without newlib's stdio (which allocates, no_heap.cpp),
  * the instruction counter and the stack high-water mark of board.hpp. */

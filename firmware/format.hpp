@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Number formatting without newlib's stdio, which allocates (no_heap.cpp):
 // every printf-family path of newlib, nano or full, links malloc.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Must NOT link: the positive control for the heap ban (no_heap.cpp). The
 // firmware_heap_ban test builds it and expects the ban's linker error.
 #include <cstdlib>

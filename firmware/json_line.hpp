@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // One JSON object on one console line, written field by field:
 //   JsonLine line;
 //   line.text("scenario", "tack7").integer("iterations", 49);

@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The firmware: solves the paper's three problems with lib's SQP from the
-// paper's initial guesses (SPEC.md), one JSON line each, measured by the
+// paper's initial guesses (its appendix), one JSON line each, measured by the
 // board's instruction counter and painted stack, then DONE and PASS or FAIL.
 // Built with SAILOPT_PHASE_PROFILE=1 (image sailopt_profile_fw) each line
 // also has "phases": the instructions per phase (phase_profile.hpp).

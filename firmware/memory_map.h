@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* Symbols of mps2-an500.ld and the stack paint, shared by startup.c (C) and
  * board.cpp (C++). */
 #pragma once

@@ -1,4 +1,5 @@
-// The controller firmware (issue 11): the 120 s closed loop of the channel
+// SPDX-License-Identifier: BSD-2-Clause
+// The controller firmware: the 120 s closed loop of the channel
 // beat on the target, plant and controller both, the same code as the
 // host's `sailopt mpc` (models/sailboat/closed_loop.hpp). One JSON line per
 // control step (step, status, iterations, instructions of the controller

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* Memory map of QEMU's mps2-an500 (Cortex-M7): 4 MiB for code at 0 (the
  * vector table sits at 0), 4 MiB of RAM at 0x20000000.
  *

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The image has no heap, and the link proves it. Every allocator in the
 // toolchain (malloc and friends in newlib, operator new in libstdc++, which
 // calls malloc) gets its memory from _sbrk. The images link with

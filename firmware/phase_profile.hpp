@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Instructions per phase of an SQP solve, on the target (build option
 // SAILOPT_PHASE_PROFILE: the image sailopt_profile_fw). The SQP is left as
 // it is: the profile wraps the three types the SQP is built from, so each

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # cmake -DEMULATOR=<runner> -DELF=<image> -P run_twice.cmake
 # Runs the image twice and fails unless both runs succeed with identical output
 # (instruction counts included).

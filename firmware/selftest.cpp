@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Checks the board support the reported figures rest on: the SysTick
 // instruction counter against loops of known length, the stack high-water
 // mark against a frame of known size, and the %.17g formatter against glibc.

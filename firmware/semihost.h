@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* ARM semihosting (Thumb: BKPT 0xAB), the channel QEMU uses for the image's
  * output and exit status. Shared by startup.c (C) and board.cpp (C++). */
 #pragma once

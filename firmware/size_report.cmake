@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # cmake -DSIZE=arm-none-eabi-size -DELF=<image> [-DFLASH_BUDGET=<bytes>]
 #       [-DRAM_BUDGET=<bytes>] -P size_report.cmake
 # Prints flash and RAM use of an image from its sections (mps2-an500.ld), and

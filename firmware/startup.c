@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* Boot code for QEMU mps2-an500 (Cortex-M7, double-precision FPU): the vector
  * table and Reset_Handler. Written in C because C++ may not call main. */
 #include <stdint.h>

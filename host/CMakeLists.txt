@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The host side: report and solver drivers (sailopt_host), the optional
 # peers Ipopt (sailopt_ipopt) and NLopt SLSQP (sailopt_nlopt), the CLI and
 # the benchmarks. Peers are host only, so they never reach lib/ or firmware/.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Benchmark of the dense QP (lib/include/sailopt/core/qp.hpp) on random
 // problems of the sizes the SQP uses: median solve time and iterations, cold
 // and warm-started, for each kind of H the QP solves. No pass/fail; the last

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Ipopt's application object and options: the non-template half of
 // ipopt_solver.hpp.
 #include "ipopt_solver.hpp"

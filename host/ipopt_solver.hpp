@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Ipopt on any dense NLP of lib's nlp.hpp interface that also lists its
 // sparsity (kJacobianNonzeros, kHessianNonzeros, jacobian_structure(),
 // hessian_structure(): lower triangle, row >= col): the same function values

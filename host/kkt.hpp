@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The independent KKT check of every solver's result (sailopt's SQP, Ipopt,
 // NLopt SLSQP): residuals of the dense NLP (lib's nlp.hpp interface) at a
 // primal-dual point, evaluated from the NLP's own functions and derivatives,

@@ -1,4 +1,5 @@
-// sailopt: the command-line program of SPEC.md's interface contract.
+// SPDX-License-Identifier: BSD-2-Clause
+// sailopt: the command-line program (docs/getting-started.md lists its commands).
 //   sailopt solve SCENARIO [--solver sqp|ipopt] [--hessian exact|bfgs] [--json] [--csv FILE]
 //   sailopt paper
 //   sailopt crosscheck [SCENARIO]

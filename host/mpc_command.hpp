@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // sailopt mpc [--rti] [--json] [--csv FILE]: the 120 s closed loop of the
-// channel beat (SPEC.md, interface contract round 2).
+// channel beat.
 #pragma once
 
 namespace sailopt_host {

@@ -1,11 +1,12 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Multistart for the shooting OCPs (ocp.hpp): the paper's initial guess, then
 // seeded random perturbations of its controls, each turned into a consistent
 // multiple-shooting guess by forward RK4 simulation from the guess's z0 (as
 // appendix A/B build theirs, (58), (64)), each solved by a caller-supplied
 // solver; sqp_multistart solves them with sailopt's SQP (the faster solver,
-// robust from such starts: issue 13), each solution checked on the dense NLP,
+// robust from such starts), each solution checked on the dense NLP,
 // with Ipopt as the caller's cross-check of the best. The tack problems have
-// many local optima (SPEC.md): this is how we look for better ones, not a
+// many local optima: this is how we look for better ones, not a
 // proof that none exists.
 #pragma once
 
@@ -133,7 +134,7 @@ class StartGenerator {
   std::mt19937_64 rng_;
 };
 
-// The starts of issue 13's robustness sets: the paper's controls moved by
+// The starts of the robustness sets: the paper's controls moved by
 // up to +-50% of each bound's half-width, the states re-simulated
 // ("consistent"); with infeasible_start, z0's velocities also scaled by
 // 1 +- 30% and not re-simulated. The same seed gives both kinds the same
@@ -185,7 +186,7 @@ MultistartResult<Ocp> multistart(Ocp& ocp, Solve&& solve, const MultistartOption
 // every residual within the SQP's tolerances.
 // Its settings by default: the SQP's, whose starts in the interior
 // (sqp.hpp) reach the best-known tack optima from most perturbed starts
-// (issue 13).
+// (the robustness sets).
 template <class Ocp>
 MultistartResult<Ocp> sqp_multistart(Ocp& ocp, const MultistartOptions& options = {},
                                      const SqpSettings& settings = {}) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // NLopt's optimiser object and options: the non-template half of
 // nlopt_solver.hpp.
 #include "nlopt_solver.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // NLopt's SLSQP (Kraft's sequential least-squares QP, NLopt 2.7, algorithm
 // NLOPT_LD_SLSQP) on any dense NLP of lib's nlp.hpp interface: the same
 // function values and the same exact first derivatives the SQP and Ipopt

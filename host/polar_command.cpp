@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // `sailopt polar`: the sweep (sweep_polar) and its output (command_polar).
 #include "polar_command.hpp"
 
@@ -26,7 +27,7 @@ double to_deg(double rad) { return rad * 180.0 / std::numbers::pi; }
 // solved NLP has |F(x) - x| <= 1e-9 (SqpSettings), i.e. |f| ~ 1e-8 over
 // dt = 0.1 s; the spurious RK4 fixed points (README) have |f| > 1.
 constexpr double kSteadyAcceleration = 1e-6;
-// Ipopt agrees when the objectives differ by at most this, relative (issue 16).
+// Ipopt agrees when the objectives differ by at most this, relative.
 constexpr double kAgreement = 1e-8;
 
 ModelParams params_in(const Wind& w) {

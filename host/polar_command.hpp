@@ -1,4 +1,5 @@
-// `sailopt polar` (issue 16, SPEC.md round 2): the boat's polar diagram,
+// SPDX-License-Identifier: BSD-2-Clause
+// `sailopt polar`: the boat's polar diagram,
 // the best steady speed at each true wind angle and wind speed, from the
 // steady-state problems of models/sailboat/steady_state.hpp.
 //

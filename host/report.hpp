@@ -1,4 +1,5 @@
-// One solve of one scenario, as the CLI prints it (SPEC.md, interface
+// SPDX-License-Identifier: BSD-2-Clause
+// One solve of one scenario, as the CLI prints it (the
 // contract): JSON, CSV trajectories, and the rows of the paper table.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // sailopt's SQP and its peers (Ipopt, NLopt SLSQP, where the build has them)
 // on one scenario, with the same report, KKT residuals measured the same way
 // (kkt_residuals on the dense NLP), and the median wall time over repeated

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The solver library is header-only: templates sized at compile time.
 include(GNUInstallDirs)
 add_library(sailopt INTERFACE)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
@@ -54,7 +55,7 @@ target_compile_options(sailopt_host_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -
 target_link_libraries(sailopt_host_tests PRIVATE sailopt::host Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_host_tests)
 
-# The CLI's error paths (SPEC.md: non-zero exit, one line on stderr).
+# The CLI's error paths (non-zero exit, one line on stderr).
 set(cli_expect sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 set(cli $<TARGET_FILE:sailopt_cli>)
 add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 8 -- ${cli})
@@ -82,7 +83,7 @@ else()
     COMMAND ${cli_expect} 2 "^sailopt: crosscheck needs Ipopt" -- ${cli} crosscheck)
 endif()
 
-# The controller and its closed loop (issue 11): a small executable of its own.
+# The controller and its closed loop: a small executable of its own.
 add_executable(sailopt_mpc_tests test_mpc.cpp)
 target_compile_definitions(sailopt_mpc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(sailopt_mpc_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
@@ -121,7 +122,7 @@ if(SAILOPT_QP_SANITIZE)
   add_test(NAME qp_sanitized COMMAND sailopt_qp_tests_sanitized)
 endif()
 if(TARGET sailopt_polar)
-  # The polar diagram (issue 16): a small executable of its own, linked with
+  # The polar diagram: a small executable of its own, linked with
   # the sweep library of `sailopt polar`, so the main test binary is not rebuilt.
   add_executable(sailopt_polar_tests test_polar.cpp)
   target_include_directories(sailopt_polar_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -205,7 +206,7 @@ foreach(snippet CMakeLists.txt main.c pkgconfig.sh)
             -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/consumer/${snippet} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
 endforeach()
 
-# The SQP's robustness sets (issue 13), tests/robustness/: a measuring program
+# The SQP's robustness sets, tests/robustness/: a measuring program
 # sqp_robustness 200 --ipopt measures the full sets, SQP beside Ipopt.
 if(TARGET sailopt_ipopt)
   add_executable(sqp_robustness EXCLUDE_FROM_ALL robustness/sqp_robustness.cpp)

@@ -1,6 +1,7 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # Runs the CLI and checks its exit status and its stderr: exactly LINES
-# lines (default 1, SPEC.md: "non-zero with a one-line message on stderr"),
+# lines (default 1: "non-zero with a one-line message on stderr"),
 # the first matching an extended regular expression.
 #   cli_expect.sh STATUS PATTERN [--lines N] [--stdout FILE | --no-stdout] -- COMMAND [ARG...]
 # --no-stdout: stdout must stay empty (e.g. no solve ran before the error).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Hock-Schittkowski test problems with known solutions, written to the
 // dense-NLP interface of lib/include/sailopt/core/nlp.hpp, with exact first and
 // second derivatives by hand.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The definitions instances.hpp declares.
 #include "instances.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The SQPs of the paper's three problems, compiled once for the test
 // executables (instances.cpp, the library sailopt_test_instances): a test
 // translation unit that includes this header before its first solve calls

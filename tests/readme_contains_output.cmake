@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Fails unless README contains the standard output of PROGRAM verbatim.
 execute_process(COMMAND ${PROGRAM} OUTPUT_VARIABLE output RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)

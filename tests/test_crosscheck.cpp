@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // sailopt's SQP against Ipopt on the paper's problems: the same NLP, the same
 // derivatives, two algorithms (host/solvers.hpp).
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The OCP layer's AD derivatives of a stage (step map, cost, path
 // constraints) against central finite differences, for the sailboat with
 // its seed mask, the sailboat with every input seeded, and the unicycle.

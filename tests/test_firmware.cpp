@@ -1,6 +1,7 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The firmware image, run in QEMU, against the host build of the same
 // solver: every scenario solved, the same iteration count, and the same
-// objective to 1e-9 relative (different compilers and libm; SPEC.md).
+// objective to 1e-9 relative (different compilers and libm).
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // sailopt's SQP on Hock-Schittkowski problems (hs_problems.hpp), and the same
 // problems by Ipopt: both at the published optimum. Among them infeasible
 // starts (HS 14, 18, 21, 65: rows violated or the start outside the bounds)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Ipopt through the dense-NLP adapter (host/ipopt_solver.hpp): the
 // Hock-Schittkowski problems to their published optima, the paper's
 // close-hauled optimum (37)-(39), KKT points of the tack problems, warm
@@ -152,7 +153,7 @@ TEMPLATE_TEST_CASE("ipopt: tacks from appendix B reach a KKT point", "", Tack7, 
   REQUIRE(out.success);
   require_kkt(out.kkt);
   // The paper's 4.2553 (N = 7) and 4.4115 (N = 10) are not asserted: these
-  // problems have many local optima (SPEC.md).
+  // problems have many local optima.
   std::cout << "ipopt tack N=" << TestType::kN << ": " << out.iterations
             << " iterations, objective " << out.objective << ", vmg " << vmg(ocp, out.x)
             << " m/s\n";

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The model of paper section II against values computed by hand, and RK4's
 // order of accuracy.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The controller (ocp/controller.hpp) in the closed loop of the channel beat
 // (models/sailboat/closed_loop.hpp): the issue-11 requirements, fault
 // injection, and no heap in a controller step.
@@ -46,12 +47,12 @@ TEST_CASE("mpc: the closed loop completes 400 steps without a fallback", "[mpc]"
   CHECK(s.unsafe == 0);
 }
 
-// Issue 11: the largest excursion beyond W/2 is at most 0.5 m.
+// The task: the largest excursion beyond W/2 is at most 0.5 m.
 TEST_CASE("mpc: the boat stays in the channel", "[mpc]") {
   CHECK(nominal().summary.max_channel_excursion_m <= 0.5);
 }
 
-// Issue 11: at least 4 tacks in 120 s and an average VMG of at least 85% of
+// The task: at least 4 tacks in 120 s and an average VMG of at least 85% of
 // the close-hauled optimum 4.6432 m/s (measured: 11 tacks, 97.7%). Every tack
 // is the optimiser's choice of the tack start over the plan.
 TEST_CASE("mpc: at least 4 tacks and 85% of the close-hauled VMG", "[mpc]") {
@@ -61,7 +62,7 @@ TEST_CASE("mpc: at least 4 tacks and 85% of the close-hauled VMG", "[mpc]") {
   CHECK(s.alternatives >= s.tacks);
 }
 
-// The same targets with seeded measurement noise (issue 11: "state noise
+// The same targets with seeded measurement noise (the task: "state noise
 // optional, seeded"): +-0.5 m on each position and +-0.2 m/s on each
 // velocity, uniform, fresh at every step (measured: 10 tacks, 95.7% of the
 // close-hauled VMG, no excursion; `sailopt mpc --noise 0.5 0.2`).
@@ -164,17 +165,14 @@ TEST_CASE("mpc: the terminal weight is the close-hauled costate", "[mpc]") {
 
 // Warm start: in the steady parts (steady_step: no tack, |v_y| above 1 m/s
 // before and after the step, and the previous step converged), how many SQP
-// iterations the warm start from the shifted plan takes. Issue 11 asks for
-// <= 3; the distribution is printed (and by `sailopt mpc`). Not met:
-// measured 3 iterations at 295, 4 at 93 and 5 at 5 of 393 steady steps
-// (before the shift recomputed the new nodes' costates: 130, 237, 15, 7 at
-// 6 and 2 at 7 of 391). The steps are full Newton steps, converging
-// quadratically, and on the 93 the third leaves a stationarity just above
-// the controller's 1e-6 (seen in a trace of the iterates). Neither the
-// wind's changes nor the plant's finer integration is the cause: in a
-// constant wind with the model as the plant 48 of 399 still take 4
-// (`sailopt mpc --gust 0 --shift 0 --plant-substeps 1`); the horizon's new
-// interval is. So [!mayfail].
+// iterations the warm start from the shifted plan takes. The task asks for
+// <= 3; the distribution is printed (and by `sailopt mpc`). Not met: about
+// a quarter of the steady steps take 4. The steps are full Newton steps,
+// converging quadratically, and on those the third leaves a stationarity
+// just above the controller's 1e-6. Neither the wind's changes nor the
+// plant's finer integration is the cause: in a constant wind with the model
+// as the plant some still take 4 (`sailopt mpc --gust 0 --shift 0
+// --plant-substeps 1`); the horizon's new interval is. So [!mayfail].
 TEST_CASE("mpc: warm-start iterations in steady sailing", "[mpc][!mayfail]") {
   const auto& steps = nominal().steps;
   WarmStartCounts warm;

@@ -1,6 +1,7 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The controller firmware in QEMU against the host's closed loop: the same
 // 400 steps, and the plant's state after each step within 1e-6 relative
-// (issue 11) until the two runs make a different choice of plan at a step:
+// until the two runs make a different choice of plan at a step:
 // one takes the tack start and the other does not. The two builds round
 // differently (newlib's against glibc's sin, cos, exp; Eigen's SSE2
 // reductions on the host against scalar sums on the Cortex-M7; no fused
@@ -13,11 +14,9 @@
 // iterate at the next step, and that iterate depends on rounding through
 // its path (a line-search trial or a convexification attempt decided by a
 // hair), so the step at which it converges can differ by one or two
-// between host and target (measured: states within 2.0e-9 for 256 steps,
-// 3.1e-11 over the whole run before the tack start was continued; at step
-// 256 the host's continued tack start converges in its 4th iteration and
-// the target's does not, and the target tacks two steps later). The test fails on any larger difference before
-// such a step, and on a run whose choices agree but whose states part.
+// between host and target (the states agree within about 1e-9 up to that
+// step). The test fails on any difference beyond 1e-6 before such a step,
+// and on a run whose choices agree but whose states part.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // NLopt SLSQP through host/nlopt_solver.hpp: the Hock-Schittkowski problems
 // to their published optima, the paper's close-hauled optimum (37)-(39), the
 // tacks to the objective Ipopt reaches, early stops reported with their

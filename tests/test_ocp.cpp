@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The multiple-shooting NLPs: the paper's optimum is a steady state, the
 // initial guesses are the appendix's, and the dense derivatives agree.
 #include <catch2/catch.hpp>

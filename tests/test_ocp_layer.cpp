@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The generic OCP layer: a bound the old sailboat-only condensing dropped
 // (the probe of the OCP-layer issue), a second model with a fixed initial
 // state, the condensed against the dense QP path, Ipopt as the referee.

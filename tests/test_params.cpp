@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Model parameters and problem data are validated at the API boundary (issue
 // 17): every field out of its documented range (params.hpp, problem.hpp) is
 // refused before the solve, by name, and the SQP returns invalid_input with

@@ -1,4 +1,5 @@
-// The polar diagram (issue 16): steady states of models/sailboat/steady_state.hpp
+// SPDX-License-Identifier: BSD-2-Clause
+// The polar diagram: steady states of models/sailboat/steady_state.hpp
 // swept by host/polar_command.hpp, checked against the paper, the model's
 // own equations, Ipopt and symmetry.
 #include <catch2/catch.hpp>
@@ -143,7 +144,7 @@ TEST_CASE("polar: Ipopt agrees at a seeded sample of grid points") {
     REQUIRE(nlp.simulate(x));
     const auto ip = solve_with_ipopt(nlp, x);
     REQUIRE(ip.success);
-    CHECK(std::abs(ip.objective + p.speed) <= 1e-8 * p.speed);  // issue 16: 1e-8 relative
+    CHECK(std::abs(ip.objective + p.speed) <= 1e-8 * p.speed);  // Ipopt's agreement: 1e-8 relative
   }
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Tests of the dense Goldfarb-Idnani QP (lib/include/sailopt/core/qp.hpp).
 //
 // The test target is compiled with -DEIGEN_RUNTIME_NO_MALLOC (never defined

@@ -1,6 +1,7 @@
-// The fuzzing reproducers of ../shared/bugs/qp_*.cpp (issue 17) as
+// SPDX-License-Identifier: BSD-2-Clause
+// The fuzzing findings on the QP as
 // regression tests, their data transcribed unchanged. Each problem is
-// feasible (an exact rational LP said so, per the issue, and the cold points
+// feasible (an exact rational LP said so, and the cold points
 // are feasible), so: never kInfeasible; kOptimal only at a point that passes
 // the independent KKT check below; every solve returns (the hangs).
 #include <catch2/catch.hpp>

@@ -1,5 +1,6 @@
-// Tests of the QP on positive semidefinite Hessians and LPs (issue 14), the
-// certified statuses and the settings validation (issue 17), and sizes past
+// SPDX-License-Identifier: BSD-2-Clause
+// Tests of the QP on positive semidefinite Hessians and LPs, the
+// certified statuses and the settings validation, and sizes past
 // Eigen's stack limit. Published test problems carry their source and
 // reference objective; constructed ones their known solution.
 #include <catch2/catch.hpp>
@@ -403,7 +404,7 @@ TEST_CASE("qp: a 150-variable 200-row QP in static storage compiles and solves",
   CHECK((r.x - x).lpNorm<Eigen::Infinity>() <= 1e-8);
 }
 
-// ---- settings validation (issue 17)
+// ---- settings validation
 TEST_CASE("qp: invalid settings are refused, exactly those check_settings names", "[qp]") {
   static QpProblem<2, 0, 0> qp;
   static QpSolver<2, 0, 0> s;

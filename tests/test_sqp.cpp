@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The SQP on the paper's problems, on small NLPs built to reach each failure
 // status, and without the heap.
 #include <catch2/catch.hpp>
@@ -47,7 +48,7 @@ KktResiduals dense_kkt(Ocp& ocp, const typename OcpSqp<Ocp>::Result& r) {
   return k;
 }
 
-// Iterations from the paper's guesses when issue 13 was filed.
+// Iterations from the paper's guesses: the budget the far-start path keeps.
 template <class Ocp>
 constexpr int kRound2Iterations = Ocp::kN == 1 ? 14 : Ocp::kN == 7 ? 14 : 13;
 
@@ -240,8 +241,7 @@ TEST_CASE("sqp: every failure status is reached on a problem built for it") {
   }
 }
 
-// Issue 12: 50 of tack10's 71 QP solves ended non-convex and were thrown
-// away. The convexity of each QP's Hessian is now tested by the QP's own
+// The convexity of each QP's Hessian is tested by the QP's own
 // Cholesky factorisation, before any working-set work (a failed test is
 // not a QP solve), so a QP is solved once per subproblem: at
 // most one per iteration, one more per second-order correction (each
@@ -319,9 +319,8 @@ TEST_CASE("sqp: a full tack10 solve does not touch the heap") {
   CHECK(status == SqpStatus::kSolved);
 }
 
-// Issue 17, ../shared/bugs/sqp_settings_hang.cpp: regularisation_growth <= 1
-// or backtrack = 1 made the convexification loop or the line search run
-// forever. Now refused at the API boundary, naming the field; and every loop
+// regularisation_growth <= 1 or backtrack = 1 would make the
+// convexification loop or the line search run forever: refused at the API boundary, naming the field; and every loop
 // has a bound of its own even with valid settings.
 TEST_CASE("sqp: settings out of range are refused by name, and every loop is bounded") {
   Tack10 ocp(0.3);
@@ -342,7 +341,7 @@ TEST_CASE("sqp: settings out of range are refused by name, and every loop is bou
       {[](SqpSettings& s) { s.backtrack = 1.0; }, InputError::kBacktrack},
       {[](SqpSettings& s) { s.feasibility_tol = kNan; }, InputError::kFeasibilityTol},
       {[](SqpSettings& s) { s.max_iterations = -1; }, InputError::kMaxIterations},
-      // issue 17: a NaN QP feasibility_tol gave "optimal" with a violation of 19.5
+      // A NaN QP feasibility_tol would let any violation count as "optimal"
       {[](SqpSettings& s) { s.qp.feasibility_tol = kNan; }, InputError::kQpFeasibilityTol},
       {[](SqpSettings& s) { s.qp.dependency_tol = -1.0; }, InputError::kQpDependencyTol},
       {[](SqpSettings& s) { s.max_restarts = -1; }, InputError::kMaxRestarts},

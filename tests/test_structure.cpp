@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The sparsity structure the NLPs declare for sparse solvers (host's Ipopt
 // adapter): at seeded random points, every nonzero of the dense Jacobian
 // and of the lower triangle of the dense Lagrangian Hessian lies on a

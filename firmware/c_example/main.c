@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* A firmware image written in C against the C API (sailopt.h): solves the
  * paper's close-hauled and tack10 problems from the paper's guesses, then
  * runs the channel beat's controller a few control periods in SQP and in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // sailopt_bench: sailopt's SQP against its peers on the same NLP object
 // with the same exact derivatives: Ipopt as a user sets it (its defaults,
 // see ipopt_user_options) and with the cross-check's settings, and NLopt
@@ -68,7 +69,7 @@ bool timing(int sqp_repeats, int peer_repeats) {
   return ok;
 }
 
-// ---- robustness (issue 13's table) ----
+// ---- robustness (the seeded start sets) ----
 // The SQP with its defaults (settings.hpp: the start pushed into its
 // bounds, the first steps limited), as sqp_multistart uses it; Ipopt and
 // SLSQP with their own users' options.
@@ -76,7 +77,7 @@ bool timing(int sqp_repeats, int peer_repeats) {
 // Converged: the solver says so and the independent check on the dense NLP
 // (kkt.hpp) agrees: for the peers, the constraint violation <= 1e-6; for
 // sailopt's SQP, every KKT residual within its own tolerances (stationarity
-// 1e-8, feasibility and complementarity 1e-9: issue 13's strict test).
+// 1e-8, feasibility and complementarity 1e-9: the strict test).
 // "Best": converged at the best-known optimum, |vmg - best| <= 1e-5 m/s (the
 // optima are printed to 7 digits; SLSQP's objective is good to ~1e-9
 // relative, Ipopt's to tol).
@@ -143,7 +144,7 @@ void robustness_set(const Scenario& s, double best_vmg, bool infeasible, int sta
 }
 
 void robustness(int starts, std::uint64_t seed) {
-  // Best-known optima (issue 13: multistart of the SQP and Ipopt).
+  // Best-known optima (multistart of the SQP and Ipopt).
   constexpr double kBestTack7 = 4.157858, kBestTack10 = 4.345226;
   for (const bool infeasible : {false, true}) {
     robustness_set<Tack7>(kTack7Scenario, kBestTack7, infeasible, starts, seed);

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-2-Clause
 """One benchmark run on one machine: sailopt's SQP against Ipopt and NLopt
 SLSQP on the host (per scenario from the paper's guesses, and the seeded
 robustness table), and the firmware image in QEMU, per scenario. Writes
@@ -30,7 +31,7 @@ import sys
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 FLASH_SECTIONS = (".isr_vector", ".text", ".rodata", ".ARM.extab", ".ARM.exidx",
                   ".preinit_array", ".init_array", ".fini_array", ".data")  # as firmware/size_report.cmake
-TARGETS = {"ipopt": 20.0, "nlopt_slsqp": 5.0}  # issue 15: sailopt at least this much faster
+TARGETS = {"ipopt": 20.0, "nlopt_slsqp": 5.0}  # sailopt's speed-up targets over each peer
 SOLVERS = (("sqp", "sailopt SQP"), ("ipopt", "Ipopt, user settings"),
            ("ipopt_crosscheck", "Ipopt, cross-check settings"), ("nlopt_slsqp", "NLopt SLSQP"))
 
@@ -248,12 +249,12 @@ def markdown(report):
         "",
     ]
     out += timing_table(report)
-    out += ["", "Targets (issue 15), the smaller of the CPU and wall ratios:", ""] + targets(report)
+    out += ["", "Targets, the smaller of the CPU and wall ratios:", ""] + targets(report)
     if max(load0[0], load1[0]) > m["cores"]:
         out += ["", "The load average exceeded the core count: wall times include waiting for a CPU, "
                 "and a long solve waits more often than a short one. The CPU-time ratio is the "
                 "steadier figure."]
-    out += ["", "### Robustness (issue 13)", "",
+    out += ["", "### Robustness", "",
             f"{report['robustness'][0]['starts']} seeded starts per set (seed "
             f"{report['robustness'][0]['seed']}): the paper's controls perturbed by up to +-50% of each "
             "bound's half-width (host/multistart.hpp's perturbation), states re-simulated "

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-2-Clause
 """The channel beat's closed loop: track in the channel with bow and sail
 arrows and the wind, and the firmware's instructions per step.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-2-Clause
 """Figures 4-7 of the paper (Wierer, "Modelling and Optimal Control of a
 Sailboat") from sailopt's own solutions.
 
@@ -38,7 +39,7 @@ def lift_linear(phi):
 
 
 def lift_stall(phi, phi_t=math.radians(THRESHOLD_DEG)):
-    """(14): (13) with stall terms; the exponent is in degrees (SPEC.md)."""
+    """(14): (13) with stall terms; the exponent is in degrees."""
     per_degree = 360.0 / (2.0 * math.pi)
     return (lift_linear(phi) - math.exp((phi - phi_t) * per_degree)
             + math.exp((-phi - phi_t) * per_degree))

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""The boat's polar diagram from `sailopt polar --json` (issue 16).
+# SPDX-License-Identifier: BSD-2-Clause
+"""The boat's polar diagram from `sailopt polar --json`.
 
 usage: plot_polar.py SAILOPT_BINARY OUTPUT_PNG [POLAR ARGUMENTS...]
 

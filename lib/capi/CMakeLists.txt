@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The C API (lib/include/sailopt.h): a static library of the paper's problems
 # and the controller behind extern "C" functions, one source per instantiation. Part of the
 # library: no heap, no exceptions, no RTTI, no I/O, in the host and the

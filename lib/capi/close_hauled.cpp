@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The C API's close-hauled family (sailopt.h), N = sailopt::CloseHauled::kN.
 #include "instance.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The C API's controller family (sailopt.h): the channel beat's controller
 // (ocp/controller.hpp, models/sailboat/channel_beat.hpp) in either mode, in
 // the caller's storage. The handle holds the one mode's controller, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The C API's implementation for one instantiation (sailopt.h): the object
 // that lives in the caller's storage, and the checked operations on it. Each
 // <name>.cpp defines its handle type from Instance<Nlp> and the extern "C"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The C API's status names (sailopt.h). The solve outcomes and causes use the
 // C++ library's names (to_string in core/sqp.hpp, core/qp.hpp, channel_beat.hpp),
 // so that C and C++ callers, the CLI and the firmware print the same words.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The C API's tack7 family (sailopt.h), N = sailopt::Tack7::kN.
 #include "instance.hpp"
 

@@ -1,5 +1,6 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sailopt's C API (C99, usable from C and C++): the paper's sailboat problems
- * (SPEC.md, "The problems") solved by sailopt's SQP, with caller-owned memory.
+ * (close-hauled, tack7, tack10) solved by sailopt's SQP, with caller-owned memory.
  *
  * One opaque handle type per shipped instantiation:
  *   sailopt_close_hauled  N = 1,  dt = 0.1 s   (paper section IV, (33))
@@ -169,7 +170,7 @@ sailopt_status sailopt_tack10_result(const sailopt_tack10* h, sailopt_result* re
 sailopt_status sailopt_tack10_states(const sailopt_tack10* h, double* states, size_t capacity);
 sailopt_status sailopt_tack10_controls(const sailopt_tack10* h, double* controls, size_t capacity);
 
-/* The channel beat's receding-horizon controller (issue 11; the C++ class
+/* The channel beat's receding-horizon controller (the C++ class
  * sailopt::Controller of ocp/controller.hpp on models/sailboat/channel_beat.hpp):
  * beat to windward in a channel 40 m wide, N = 10 intervals of 0.3 s, the
  * measured true wind as the parameters. Every control period:

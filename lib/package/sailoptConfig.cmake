@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # sailopt's CMake package: find_package(sailopt) defines
 #   sailopt::sailopt    the header-only C++20 library (needs Eigen 3.4)
 #   sailopt::sailopt_c  the C API (sailopt.h), a static library

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Instantiates the library's templates for the paper's problems, so that
 // every line of lib/ is compiled with warnings as errors.
 #include "sailopt/models/sailboat/paper_problems.hpp"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* The channel beat's controller from C: five control periods in SQP mode,
  * in storage the program owns (no heap). Where a firmware reads its sensors
  * and applies the control, this takes the plan's prediction as the next

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* Prints the storage each C API handle needs, as the README's table: the
  * header's constants, which init checks against sizeof of the C++ objects. */
 #include <stdio.h>

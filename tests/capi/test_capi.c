@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* The C API (sailopt.h) from C99: every function of every family, every
  * error code, NULL pointers, short and misaligned buffers, foreign handles,
  * and the solve outcomes reachable from the C API. Exits non-zero if any

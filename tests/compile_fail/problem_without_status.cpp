@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Must not compile: a problem type without its Status enum (and with a
 // dynamics that only takes double) is not an OcpProblem, and ShootingNlp
 // says so by naming the concept. Built only by the test

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # A project that uses an installed sailopt (not part of sailopt's build):
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=<sailopt's install prefix>
 cmake_minimum_required(VERSION 3.25)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sailopt from C: the paper's tack10 through the C API, in storage the
  * program owns (no heap), from the paper's initial guess. */
 #include <stdio.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // sailopt from C++: the paper's close-hauled problem with the header-only
 // library (the solver is large: static storage, not the stack).
 #include <cstdio>

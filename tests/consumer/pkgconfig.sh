@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # Builds the C consumer with pkg-config and a C compiler alone:
 #   PKG_CONFIG_PATH=<prefix>/lib/pkgconfig sh pkgconfig.sh <output file>
 set -eu

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The installed-tree test: installs BUILD_DIR into WORK/prefix, then builds
 # and runs tests/consumer against it with find_package(sailopt) (CMake) and
 # with pkg-config (pkgconfig.sh). Every step must succeed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // A new model and OCP in one file, outside lib/: a cart on a rail (position,
 // velocity; force as control) brought from a measured state to rest at the
 // origin with least effort. The README shows this file.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The fuzz targets' input: bytes read one at a time, 0 once they run out (so
 // a short input means "defaults" for everything after it).
 #pragma once

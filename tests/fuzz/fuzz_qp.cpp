@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // libFuzzer target for the dense QP (qp.hpp). Build and run: tests/fuzz/run.sh.
 //
 // The input bytes become one QP of size <2,1,3> (with a finite box, so that

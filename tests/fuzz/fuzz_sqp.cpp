@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // libFuzzer target for the SQP (sqp.hpp) on the paper's close-hauled problem
 // (N = 1, 12 variables: cheap enough for ~100 solves a second under the
 // sanitizers). Build and run: tests/fuzz/run.sh.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # Builds the fuzz targets (tests/fuzz/fuzz_qp.cpp, fuzz_sqp.cpp) with clang +
 # libFuzzer (+ ASan, UBSan) and runs each for SECONDS (default 60) on a fresh
 # copy of its seed corpus (corpus_qp/, corpus_sqp/), the two side by side (one

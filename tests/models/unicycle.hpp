@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // A second model on the OCP layer, written outside lib/ as a user would: a
 // unicycle drives from a fixed start to a target, around a round obstacle,
 // within a lane.

@@ -1,4 +1,5 @@
-// The seeded robustness sets of issue 13: from the paper's tack guesses, the
+// SPDX-License-Identifier: BSD-2-Clause
+// The seeded robustness sets: from the paper's tack guesses, the
 // controls perturbed by up to +-50% of each bound's half-width and the states
 // re-simulated ("consistent"), or the same starts with z0's velocities also
 // perturbed by +-30% and not re-simulated ("infeasible start"). A start
@@ -25,7 +26,7 @@ inline MultistartOptions set_options(StartKind kind, int starts, std::uint64_t s
   return robustness_options(kind == StartKind::kInfeasible, starts, seed);
 }
 
-// The best-known optima (issue 13): vmg 4.157858 (tack7), 4.345226 (tack10).
+// The best-known optima (multistart of the SQP and Ipopt): vmg 4.157858 (tack7), 4.345226 (tack10).
 template <class Ocp>
 constexpr double best_known_vmg() { return Ocp::kN == 7 ? 4.157858 : 4.345226; }
 
@@ -38,7 +39,7 @@ struct SetStats {
 
 // One start by the SQP; true when converged: solved, and the independent
 // KKT check on the dense NLP (host kkt_residuals) within the SQP's own
-// tolerances (issue 13: stationarity 1e-8, feasibility and complementarity
+// tolerances (stationarity 1e-8, feasibility and complementarity
 // 1e-9). A "solved" that fails the check is a wrong claim, never converged.
 template <class Ocp>
 bool sqp_converged(Ocp& ocp, OcpSqp<Ocp>& sqp, const typename Ocp::Vector& x0, SetStats& stats,

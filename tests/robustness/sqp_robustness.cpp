@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The issue-13 robustness sets, measured:
 //   sqp_robustness [STARTS [SEED]] [--ipopt] [--failures] [--max-restarts N]
 // prints, per set, the SQP's converged fraction, its failures by status,

@@ -1,4 +1,5 @@
-// Issue 13: the SQP from perturbed and infeasible starts. A seeded quarter
+// SPDX-License-Identifier: BSD-2-Clause
+// The SQP from perturbed and infeasible starts. A seeded quarter
 // of the measured sets (sqp_robustness 200 measures the whole), each success
 // re-checked by the independent KKT evaluation on the dense NLP; and one
 // start per failure class found, built to trigger it, solved now.
@@ -26,9 +27,9 @@ typename Ocp::Vector start_of(StartKind kind, int index) {
   return x;
 }
 
-// The path on which the failure classes below were found: the defaults
-// before the starts in the interior (sqp.hpp), which change every path
-// from these starts.
+// The path on which the failure classes below show: the defaults without
+// the starts in the interior (sqp.hpp), which change every path from
+// these starts.
 SqpSettings as_found() {
   SqpSettings s;
   s.bound_push = 0.0;
@@ -84,11 +85,11 @@ TEST_CASE("robustness: a seeded quarter of the issue-13 sets converges, verified
   run.template operator()<Tack7>(StartKind::kInfeasible);
   run.template operator()<Tack10>(StartKind::kConsistent);
   run.template operator()<Tack10>(StartKind::kInfeasible);
-  // Issue 13's target, 98% of the starts, over the four sets of this sample.
+  // The target, 98% of the starts, over the four sets of this sample.
   CHECK(converged >= 0.98 * starts);
 }
 
-// Issue 13's third target: the best-known optimum reached at least as
+// The third target: the best-known optimum reached at least as
 // often as Ipopt from the same starts. Which local optimum a local method
 // reaches depends on its path; the starts in the interior (sqp.hpp) are
 // what makes the SQP's reach it this often. (A quarter of tack7's
@@ -141,9 +142,9 @@ TEST_CASE("robustness: a false local-infeasibility claim is cured by raising the
   check_cured<Tack7>(StartKind::kInfeasible, 106, s, SqpStatus::kLocallyInfeasible);
 }
 
-// Issue 13, deliverable 4: the multistart solves with the SQP; Ipopt
+// The multistart solves with the SQP; Ipopt
 // cross-checks its best point. From the paper's guess the SQP reaches the
-// best-known tack7 optimum (vmg 4.157858, issue 13), which no perturbed start
+// best-known tack7 optimum (vmg 4.157858), which no perturbed start
 // beats; Ipopt started there stays at the same objective.
 TEST_CASE("robustness: the SQP multistart keeps the best-known tack7 optimum, cross-checked by Ipopt") {
   Tack7 ocp(0.3);
@@ -154,7 +155,7 @@ TEST_CASE("robustness: the SQP multistart keeps the best-known tack7 optimum, cr
   CHECK(std::abs(best.vmg - best_known_vmg<Tack7>()) <= 1e-5);
   int solved = 0;
   for (const auto& t : result.trials) solved += t.solved ? 1 : 0;
-  // 10 of 11 at least: issue 13's 98% is a rate over 200 starts. (With
+  // 10 of 11 at least: the 98% is a rate over 200 starts. (With
   // the starts in the interior start 8 ends at the iteration limit,
   // crawling next to the best optimum: vmg 4.157823, stationarity 38.)
   CHECK(solved >= static_cast<int>(result.trials.size()) - 1);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Powell's damped BFGS update, which keeps the approximation positive
 // definite whatever the curvature of the Lagrangian along the step.
 #pragma once

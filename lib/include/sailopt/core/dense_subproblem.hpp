@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The QP subproblem of a dense NLP (core/nlp.hpp): the full-space step d
 // with the NLP's dense Jacobian and Hessian, and Powell's elastic variable.
 #pragma once

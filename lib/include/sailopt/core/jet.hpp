@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Forward-mode automatic differentiation with fixed-size derivative storage.
 //
 // Jet<kDim, true> carries a value, its gradient and its Hessian with respect

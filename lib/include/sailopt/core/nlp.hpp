@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The dense-NLP interface the SQP (and the host's Ipopt and NLopt adapters)
 // solve:
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Probe points inside the QP solver and the condensing: where a profiling
 // build (the firmware's sailopt_profile_fw, firmware/phase_profile.hpp)
 // counts the work of each step. The solver and the condensing take a Probe

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Dense convex QP, sized at compile time, no heap.
 //
 //   minimize 1/2 x'Hx + g'x  s.t.  A x = b,  cl <= C x <= cu,  xl <= x <= xu

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Every tolerance, limit and default of sailopt's solvers, in one place.
 #pragma once
 
@@ -139,8 +140,8 @@ struct SqpSettings {
   // by more than step_limit times their width, in (0, 1], 1: no limit
   // (within its bounds no step moves further); each accepted step that the
   // limit cut widens it by step_limit_growth, in [1, 10] (1: a fixed
-  // limit). Chosen by measurement on issue 13's 200-start sets (table in
-  // sqp.hpp). Only a far cold start is moved (one whose first QP step the
+  // limit). Chosen by measurement on 200 seeded far starts
+  // per set (docs/algorithms.md). Only a far cold start is moved (one whose first QP step the
   // limit would cut), never a warm start (non-zero multipliers); a caller
   // whose start is near a solution (the controller) sets bound_push 0 and
   // step_limit 1.

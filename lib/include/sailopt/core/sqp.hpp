@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // A dense SQP for small NLPs with compile-time sizes (nlp.hpp).
 //
 // Each iteration solves a convex QP subproblem built by a Subproblem type
@@ -45,40 +46,12 @@
 // accepted step it cut, as a trust region grows on success: the first
 // QPs choose the basin, the later ones, from a refreshed linearisation,
 // converge in it with full steps (0.2 * 1.3^7 > 1: no limit after seven).
-// Measured on issue 13's seeded sets (200 starts each, seed 13,
-// sqp_robustness 200 [--ipopt] [--set step_limit_growth=1 for the fixed
-// limit]; Ipopt with solve_with_ipopt's default options, "before" the SQP
-// of 887b791), starts converged / at the best-known optimum, and the
-// iterations from the paper's three guesses:
-//
-//   set                 before         fixed limit 0.2   growing 0.2 x 1.3   Ipopt
-//   tack7 consistent    98.5 / 21.5%   98.0 / 97.0%      99.5 / 86.5%        97.0 / 38.5%
-//   tack10 consistent   99.5 / 20.5%   100 / 80.5%       100 / 53.5%         81.5 / 30.5%
-//   tack7 infeasible    98.0 / 14.0%   100 / 98.0%       100 / 82.5%         94.0 / 38.5%
-//   tack10 infeasible   100 / 19.0%    100 / 82.0%       99.5 / 57.5%        83.0 / 27.5%
-//   paper's guesses     14 / 14 / 13   19 / 13 / 13      15 / 15 / 12
-//
-// (bound_push 0.25 in both; seeds 14 and 15 give 98.0-100% converged
-// with the growing limit.) The fixed limit reaches the best optima more
-// often but costs the close-hauled guess 19 iterations (issue 13's budget:
-// 16 / 16 / 15); the growing limit meets all three targets and is the
-// default. Of the growths measured in [1.15, 1.35], 1.3 keeps every guess
-// inside the budget with a margin and every set at >= 98% (1.15 and 1.2:
-// tack7's guess 37 and 38 iterations; 1.25: 15 / 16 / 12, at the budget's
-// edge; 1.35: 15 / 14 / 12, tack7 infeasible 97.5%). Each mechanism
-// alone helps less (push 0.1: 50.0 / 36.0 / 36.0 / 29.0% at the best; a
-// limit of 0.1 in the first 3 iterations: 27.5 / 27.0 / 29.5 / 29.0%), and
-// the path from the guesses is sensitive to both (fixed limits of 0.25,
-// 0.3, 0.35 with push 0.25: tack7's guess 25, 15, 39 iterations). Two
-// alternatives did not help: a trust region as QP bounds tightened to
-// x +- 0.1..0.2 widths in the first 3..10 iterations (the best optimum no
-// more often, convergence down to 93-95% on tack7), and a proximal term on
-// the first 3..5 QPs (a few more starts at the best optimum, convergence
-// below 98%); nor did damping the multipliers by the step length (tack7's
-// guess 20 iterations, tack7 93.5% converged), nor pushing only the
-// variables on their bounds (the guesses 15 / 23 / 24 iterations, the best
-// optima 44.5 / 36.5 / 47.0 / 34.5%). A warm start near a
-// solution (the controller) turns push and limit off.
+// On 200 seeded far starts per tack set the growing limit converges from
+// 99.5-100% of them and keeps each paper guess within 15 iterations; a
+// fixed limit reaches the best optima more often but costs the
+// close-hauled guess 19 iterations, and growths below 1.25 cost tack7's
+// guess more than 35 (docs/algorithms.md; CHANGELOG.md has the table).
+// A warm start near a solution (the controller) turns push and limit off.
 //
 // Restarts (restart). Far from a solution the QP's multipliers feed a
 // runaway: a large |y| makes the next Hessian strongly indefinite, its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The SQP's QP subproblem of a ShootingNlp, condensed (HPIPM's "cond" step,
 // with compile-time sizes): it knows the problem only through its sizes,
 // masks and stage derivatives.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // A receding-horizon controller for any OcpProblem with a fixed initial state
 // (the measured state), on the SQP with the condensed QP.
 //
@@ -84,8 +85,8 @@ struct ControllerSettings {
   // The SQP's own settings, with KKT tolerances of 1e-6 instead of the
   // solver's 1e-8..1e-9: the first control then agrees with the exact
   // solution's to ~1e-6 (rad, rad/s), far below any actuator's resolution,
-  // and a warm step needs one Newton iteration less (measured: 4 -> 3 on
-  // about 40% of the channel beat's steady steps, the same track).
+  // and a warm step needs one Newton iteration less on about 40% of the
+  // channel beat's steady steps, on the same track.
   // The start is the shifted plan, a point near a solution whose active
   // bounds are information, and a call has a few iterations: it is neither
   // pushed off its bounds nor held to short steps (sqp.hpp, "Starts in
@@ -103,38 +104,31 @@ struct ControllerSettings {
   // rti_absolute_floor, then rti_regularisation * (1 + |H|max) added to the
   // condensed H's diagonal, for the inputs no block curves (the sailboat's
   // slack). The feedback's QP is then positive definite: one factorisation,
-  // no retries. Full steps on the indefinite exact Hessian instead steered
-  // the boat out of the channel (measured: 57 tacks, 13.4% of the
-  // close-hauled VMG, 21 fallbacks).
-  // (The floor hardly matters: 1e-5, 1e-3, 1e-2 and clipping instead of
-  // mirroring gave 11 tacks and 97.1-97.8% with 2 preparation iterations.)
+  // no retries. Full steps on the indefinite exact Hessian instead steer
+  // the boat out of the channel. The floor's value hardly matters (1e-5 to
+  // 1e-2 sail alike).
   double rti_relative_floor = 1e-3;
   double rti_absolute_floor = 1e-6;
   double rti_regularisation = 1e-8;
   // RTI's preparation: SQP iterations at the predicted state before the
-  // feedback (acados' advanced-step RTI; 0: plain RTI). Measured on the
-  // channel beat (seed 11, before the tack start was continued over steps):
-  // 0: 85 tacks, 13% of the close-hauled VMG (one full step per period
-  // cannot hold the boat's unstable turn); 1: 16 tacks, 87%, 0.44 m beyond
-  // the side; 2: 11 tacks, 97.8%, in the channel; 3: 11 tacks, 98.3%.
+  // feedback (acados' advanced-step RTI; 0: plain RTI). 2 is the fewest
+  // that keep the channel beat in its channel (about 98% of the
+  // close-hauled VMG); with 0 one full step per period cannot hold the
+  // boat's unstable turn (docs/controller.md).
   int rti_preparation_iterations = 2;
   // The problem's alternative start (ProposesAlternative) replaces the plan
   // only if its solve converges and its objective is lower by more than the
   // margin (the objective's unit). Only converged: an iterate at the cap
   // depends on rounding through its whole path, and so would the choice
-  // (measured: accepting capped iterates feasible to 1e-6 made host and
-  // target choose differently at one step of 400).
+  // (host and target would choose differently).
   // alternative_max_iterations: its SQP iterations per call. An alternative
   // not converged within them is continued at the next call from its own
   // iterate (try_alternative), so a start that needs more is spread over
   // steps; the call at which it converges can then differ between builds by
   // one (tests/test_mpc_firmware.cpp). The sailboat's tack start needs 9-10
-  // from the problem's guess. Measured on the channel beat (`sailopt mpc
-  // --wind-seed N --tack-iterations CAP`, seeds 11, 3, 5, 7; the most
-  // iterations of a step, the VMG): 10: 14-18, 94.6-99.9%; 5: 10,
-  // 94.5-99.6%; 4: 9, 96.6-99.4%; 3: 13, 88.6-95.2% and up to 2 tacks fewer.
-  // (One call of 10, not continued, 036387f, seed 11: 15, 97.4%, and 2,096
-  // iterations over the run against 1,633 with 4.)
+  // from the problem's guess; 4 gives the channel beat its smallest worst
+  // step (9 iterations) at 96.6-99.4% of the VMG over four wind seeds
+  // (`sailopt mpc --wind-seed N --tack-iterations CAP`, docs/controller.md).
   int alternative_max_iterations = 4;
   double alternative_margin = 0.0;
   // A plan's state bounds count as holding within this (same unit as the bounds).
@@ -204,10 +198,10 @@ struct Plan {
   // at the new last stage (A, G_x: its Jacobians in x). Shifted, the old
   // terminal costate would sit in y_{N-2}, which x_{N-1}'s new stage does
   // not match: the warm start's largest stationarity residual, whose
-  // Hessian weights the first QP sees (the channel beat: 130 -> 300 of 391
-  // steady steps within 3 iterations, tests/test_mpc.cpp). The recursion
-  // stops there: further back the shifted controls are optimal for the old
-  // multipliers, and recomputing all of them was measured worse. Where an
+  // Hessian weights the first QP sees (recomputing it more than doubles
+  // the channel beat's steady steps within 3 iterations, tests/test_mpc.cpp).
+  // The recursion stops there: further back the shifted controls are
+  // optimal for the old multipliers, and recomputing all of them is worse. Where an
   // evaluation fails the rest stays as shifted (the NLP records its status,
   // hence the non-const nlp). The first-order passes are those the BFGS
   // linearisation compiles anyway: no further copy of the AD in flash.
@@ -490,8 +484,8 @@ class Controller {
   // The problem's alternative start (the sailboat: the tack), under its own
   // cap per call. A first offer starts from the problem's controls,
   // simulated from x0, with the plan's multipliers (the costates of progress
-  // and speed hardly depend on the board: the sailboat's worst step 19 -> 17
-  // iterations, measured) and an empty working set. While the problem keeps
+  // and speed hardly depend on the board, and they save the sailboat's
+  // worst step two iterations) and an empty working set. While the problem keeps
   // offering it, the next call continues from the alternative's last iterate
   // instead: its controls simulated from the new x0, its own multipliers and
   // working set. Not shifted: the alternative is a manoeuvre that starts now

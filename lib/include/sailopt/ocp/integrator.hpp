@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Classical fourth-order Runge-Kutta (paper section III-A) for any scalar
 // type and any dynamics f(x, xdot) -> status, the control held constant.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The stage-wise optimal-control problem a user writes, and the runtime data
 // that goes with it.
 //

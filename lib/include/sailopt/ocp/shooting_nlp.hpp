@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Direct multiple shooting (paper section III-A) of an OcpProblem, as a
 // dense NLP (core/nlp.hpp) with stage-wise access for the condensing.
 //

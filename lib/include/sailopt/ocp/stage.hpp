@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // One stage of an OcpProblem: the step map F (RK4 or the user's discrete
 // map), its cost and path constraints, in any scalar type, and their exact
 // first and second derivatives by forward AD (core/jet.hpp).

@@ -1,4 +1,5 @@
-// The closed loop of the channel beat (issue 11), the same code on the host
+// SPDX-License-Identifier: BSD-2-Clause
+// The closed loop of the channel beat, the same code on the host
 // and on the target: a seeded deterministic wind, the plant (the paper's
 // model integrated finely), the controller of ocp/controller.hpp, and the
 // run's summary. No heap, no I/O: the caller passes a clock (any monotonic
@@ -176,7 +177,7 @@ struct TackCounter {
 };
 }  // namespace detail
 
-// Issue 11's steady sailing, where a warm start should take at most 3 SQP
+// Steady sailing, where a warm start should take at most 3 SQP
 // iterations: the step `now` and the one before it on a board (|v_y| above
 // kSteadySpeed after each), `before` converged, so that `now` starts from a
 // converged plan, shifted.

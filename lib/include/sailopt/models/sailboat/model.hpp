@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The sailboat model of paper section II: state (1), controls (3), dynamics
-// (4)-(20) with SPEC.md's erratum E1, and one RK4 step (section III-A).
+// (4)-(20) with the erratum E1 (docs/paper-reproduction.md), and one RK4 step (section III-A).
 //
 // Every function is templated on the scalar type T, so the same code runs in
 // double, in float and in the automatic-differentiation jets of jet.hpp.
@@ -47,7 +48,7 @@ T lift_coefficient_linear(const T& phi) {
   return (2.0 * std::numbers::pi * 10.0 / 12.0) * phi;
 }
 
-// (14): (13) with the stall terms; the exponent is in degrees (SPEC.md, units).
+// (14): (13) with the stall terms; the exponent is in degrees.
 // For a jet the chain rule is applied once to the whole function,
 //   C' = 2 pi 10/12 - k (e+ + e-),  C'' = k^2 (e- - e+),
 // with k = 360/(2 pi), e+ = exp(k (phi - phi_t)), e- = exp(k (-phi - phi_t)),

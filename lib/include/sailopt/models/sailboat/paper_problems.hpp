@@ -1,4 +1,5 @@
-// The paper's three problems (sections IV, V and the appendix; SPEC.md, "The
+// SPDX-License-Identifier: BSD-2-Clause
+// The paper's three problems (sections IV, V and the appendix; "The
 // problems") as OcpProblems, with the figures the paper reports.
 //
 //   close-hauled  N = 1,  dt = 0.1 s, minimise -v_{z,x,N} (32), constraints (29)-(31), (33)

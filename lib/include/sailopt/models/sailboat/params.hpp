@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Model parameters of paper section II-D, eqs. (21)-(28), SI units.
 #pragma once
 

@@ -1,4 +1,5 @@
-// Steady sailing (issue 16): the boat's polar diagram on the OCP layer.
+// SPDX-License-Identifier: BSD-2-Clause
+// Steady sailing: the boat's polar diagram on the OCP layer.
 //
 // A steady state is the paper's close-hauled formulation (section IV):
 // N = 1, x_0 free, the coupling rows (29)-(31) make the RK4 step map
