@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: BSD-2-Clause
 """Instructions per function of a firmware image in QEMU (mps2-an500).
 
-    cross/qemu-profile.py IMAGE.elf [--from SYMBOL] [--top N]
+    build/host/sailopt-python cross/qemu-profile.py IMAGE.elf [--from SYMBOL] [--top N]
 
 Runs the image with cross/qemu-run.sh and QEMU's `-d in_asm,exec,nochain`
 log: every translated block with its instructions, every block executed

@@ -68,3 +68,6 @@ endif()
 add_executable(bench_qp EXCLUDE_FROM_ALL bench_qp.cpp)
 target_link_libraries(bench_qp PRIVATE sailopt::sailopt)
 target_compile_options(bench_qp PRIVATE -O3 ${host_warnings})
+
+# The scripts' interpreter (host/plots/CMakeLists.txt: build/host/sailopt-python).
+add_subdirectory(plots)

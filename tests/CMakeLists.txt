@@ -221,3 +221,18 @@ if(TARGET sailopt_ipopt)
   target_compile_options(sailopt_robustness_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
   catch_discover_tests(sailopt_robustness_tests)
 endif()
+
+# The main job's steps (.ci/main-job.sh) at small size, so that a main job
+# that cannot finish fails here: every program and script it runs, the
+# scripts with the configured interpreter (sailopt-python), each output file
+# checked to exist and not be empty. Needs the benchmark program (built by
+# the fixture) and both peers.
+if(TARGET sailopt_bench AND TARGET sailopt_polar)
+  add_test(NAME main_job_small_builds_the_benchmark
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target sailopt_bench)
+  set_tests_properties(main_job_small_builds_the_benchmark PROPERTIES FIXTURES_SETUP main_job TIMEOUT 900 COST 40)
+  add_test(NAME main_job_small
+    COMMAND ${PROJECT_SOURCE_DIR}/.ci/main-job.sh --small ${CMAKE_BINARY_DIR} none
+            ${CMAKE_CURRENT_BINARY_DIR}/main_job/report ${CMAKE_CURRENT_BINARY_DIR}/main_job/figures)
+  set_tests_properties(main_job_small PROPERTIES FIXTURES_REQUIRED main_job TIMEOUT 900 COST 40)
+endif()

@@ -7,9 +7,14 @@ usage: plot_mpc.py HOST_CSV FIRMWARE_LINES OUT_PNG
 HOST_CSV from `sailopt mpc --csv`, FIRMWARE_LINES the output of sailopt_mpc_fw.elf."""
 import csv, json, math, sys
 
-import matplotlib
+try:
+    import matplotlib
+except ImportError:
+    sys.exit(f"plot_mpc: no matplotlib for {sys.executable}; "
+             "install python3-matplotlib, or run it with build/host/sailopt-python")
+
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+import matplotlib.pyplot as plt  # noqa: E402
 
 
 def draw_track(ax, rows, lo, hi):

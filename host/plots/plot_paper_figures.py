@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-2-Clause
 """Figures 4-7 of the paper (Wierer, "Modelling and Optimal Control of a
 Sailboat") from sailopt's own solutions.
@@ -12,7 +12,8 @@ writes into OUTPUT_DIR:
   fig6_angles_SCENARIO.png       alpha, gamma (deg) and omega (deg/s)
   fig7_velocity_SCENARIO.png     v_x, v_y and |v| (m/s)
 plus the CSV files it plotted. Needs only Python 3 and matplotlib (Debian:
-python3-matplotlib, for /usr/bin/python3, the interpreter of the #! line).
+python3-matplotlib); run it with build/host/sailopt-python, the
+interpreter CMake found with matplotlib.
 """
 import csv
 import math
@@ -24,7 +25,7 @@ try:
     import matplotlib
 except ImportError:
     sys.exit(f"plot_paper_figures: no matplotlib for {sys.executable}; "
-             "install python3-matplotlib and run with /usr/bin/python3")
+             "install python3-matplotlib, or run it with build/host/sailopt-python")
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

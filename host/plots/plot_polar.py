@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-2-Clause
 """The boat's polar diagram from `sailopt polar --json`.
 
@@ -9,7 +9,8 @@ the PNG (same name, .json) and draws boat speed against true wind angle on
 polar axes (0 deg: the wind ahead, at the top; the starboard half, as a
 sailor draws it), one curve per wind speed, the best-VMG points upwind and
 downwind marked. Needs only Python 3 and matplotlib (Debian:
-python3-matplotlib, for /usr/bin/python3).
+python3-matplotlib); run it with build/host/sailopt-python, the
+interpreter CMake found with matplotlib.
 """
 import json
 import math
@@ -21,7 +22,7 @@ try:
     import matplotlib
 except ImportError:
     sys.exit(f"plot_polar: no matplotlib for {sys.executable}; "
-             "install python3-matplotlib and run with /usr/bin/python3")
+             "install python3-matplotlib, or run it with build/host/sailopt-python")
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
