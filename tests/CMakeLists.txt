@@ -31,7 +31,7 @@ add_executable(sailopt_tests
   test_params.cpp
 )
 target_compile_definitions(sailopt_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_include_directories(sailopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sailopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples/unicycle)
 # -O1: the tests are dominated by compile time (Eigen fixed-size templates);
 # the timed figures come from the host programs, built -O3.
 target_compile_options(sailopt_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
@@ -50,7 +50,7 @@ endif()
 if(TARGET sailopt_nlopt)
   target_sources(sailopt_host_tests PRIVATE test_nlopt.cpp)
 endif()
-target_include_directories(sailopt_host_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sailopt_host_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples/unicycle)
 target_compile_options(sailopt_host_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_host_tests PRIVATE sailopt::host Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_host_tests)
@@ -140,17 +140,12 @@ if(SAILOPT_FIRMWARE_ELF)
     SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
 endif()
 
-# The README's example of a user model: it builds and solves.
-add_executable(example_double_integrator examples/double_integrator.cpp)
-target_link_libraries(example_double_integrator PRIVATE sailopt::sailopt)
-target_compile_options(example_double_integrator PRIVATE -Wall -Wextra -Wpedantic -Werror)
-add_test(NAME example_double_integrator_solves COMMAND example_double_integrator)
-set_tests_properties(example_double_integrator_solves PROPERTIES PASS_REGULAR_EXPRESSION "^solved after")
-# ... and it is the text the README shows.
-add_test(NAME readme_shows_the_example
-  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
-          -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/examples/double_integrator.cpp
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
+# The documents show these files as they are (readme_contains.cmake).
+function(sailopt_doc_shows name doc snippet)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/${doc}
+    -DSNIPPET=${PROJECT_SOURCE_DIR}/${snippet} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
+endfunction()
+sailopt_doc_shows(readme_shows_the_example README.md examples/double_integrator/main.cpp)
 
 # A wrong user type gives a readable error naming the concept it misses.
 add_library(problem_without_status OBJECT EXCLUDE_FROM_ALL compile_fail/problem_without_status.cpp)
@@ -177,16 +172,13 @@ target_link_libraries(capi_controller_example PRIVATE sailopt::sailopt_c)
 add_test(NAME capi_controller_example_runs COMMAND capi_controller_example)
 set_tests_properties(capi_controller_example_runs PROPERTIES
   PASS_REGULAR_EXPRESSION "period 4: converged" FAIL_REGULAR_EXPRESSION "fallback")
-add_test(NAME readme_shows_the_controller_example
-  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
-          -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/capi/controller_example.c
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
+sailopt_doc_shows(readme_shows_the_controller_example docs/c-api.md tests/capi/controller_example.c)
 
-# The storage each handle needs, as the README's table shows it.
+# The storage each handle needs, as docs/c-api.md's table shows it.
 add_executable(capi_storage_sizes capi/storage_sizes.c)
 target_link_libraries(capi_storage_sizes PRIVATE sailopt::sailopt_c)
 add_test(NAME readme_shows_the_storage_sizes
-  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DPROGRAM=$<TARGET_FILE:capi_storage_sizes>
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/docs/c-api.md -DPROGRAM=$<TARGET_FILE:capi_storage_sizes>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains_output.cmake)
 
 # The installed package, used by a project outside this build both ways:
@@ -194,17 +186,24 @@ add_test(NAME readme_shows_the_storage_sizes
 add_test(NAME consumer_uses_the_installed_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
           -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+# The source tree added to a user's project (add_subdirectory), which gets
+# the library only (tests/subdirectory).
+add_test(NAME consumer_add_subdirectory_gets_the_library_only
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/subdirectory
+          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/subdirectory/run_subdirectory.cmake)
+set_tests_properties(consumer_add_subdirectory_gets_the_library_only PROPERTIES TIMEOUT 600 COST 30)
 # COST: ctest -j starts the most costly tests first; without the measured
 # costs of an earlier run (a fresh clone), it has only these, so the longest
 # tests (seconds, measured) do not start last and run alone at the end.
 set_tests_properties(consumer_uses_the_installed_package PROPERTIES TIMEOUT 600 COST 30)
-# The README shows the consumer's files as they are.
-foreach(snippet CMakeLists.txt main.c pkgconfig.sh)
-  string(MAKE_C_IDENTIFIER ${snippet} name)
-  add_test(NAME readme_shows_consumer_${name}
-    COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
-            -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/consumer/${snippet} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
-endforeach()
+# The documents show the consumer's files as they are.
+sailopt_doc_shows(readme_shows_consumer_CMakeLists_txt README.md tests/consumer/CMakeLists.txt)
+sailopt_doc_shows(readme_shows_consumer_main_c docs/c-api.md tests/consumer/main.c)
+sailopt_doc_shows(readme_shows_consumer_pkgconfig_sh docs/getting-started.md tests/consumer/pkgconfig.sh)
+
+# Every relative link and file path named in README.md and docs/ exists.
+add_test(NAME docs_name_only_existing_files
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_paths_exist.cmake)
 
 # The SQP's robustness sets, tests/robustness/: a measuring program
 # sqp_robustness 200 --ipopt measures the full sets, SQP beside Ipopt.

@@ -5,7 +5,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "models/unicycle.hpp"
+#include "unicycle.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 #include "sailopt/ocp/stage.hpp"
 

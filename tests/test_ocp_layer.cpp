@@ -10,7 +10,7 @@
 #include "instances.hpp"
 #include "ipopt_solver.hpp"
 #include "kkt.hpp"
-#include "models/unicycle.hpp"
+#include "unicycle.hpp"
 #include "sailopt/core/dense_subproblem.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 

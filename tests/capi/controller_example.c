@@ -2,7 +2,7 @@
 /* The channel beat's controller from C: five control periods in SQP mode,
  * in storage the program owns (no heap). Where a firmware reads its sensors
  * and applies the control, this takes the plan's prediction as the next
- * measurement. The README shows this file. */
+ * measurement. docs/c-api.md shows this file. */
 #include <stdio.h>
 #include <string.h>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-2-Clause
 // A new model and OCP in one file, outside lib/: a cart on a rail (position,
 // velocity; force as control) brought from a measured state to rest at the
-// origin with least effort. The README shows this file.
+// origin with least effort. README.md shows this file.
 #include <array>
 #include <cstdio>
 #include <memory>
@@ -60,7 +60,7 @@ int main() {
   if (!nlp.initial_guess(x0)) return 1;
   auto sqp = std::make_unique<sailopt::Sqp<Nlp, sailopt::CondensedSubproblem<Nlp>>>();  // large: not on the stack
   const auto& r = sqp->solve(nlp, x0);
-  std::printf("%s after %d iterations, final position %.3g m\n", sailopt::to_string(r.status), r.iterations,
-              r.x[Nlp::state_index(Cart::kN, 0)]);
+  std::printf("%s after %d iterations\nobjective = %.12g\nfinal position = %.9f m\n", sailopt::to_string(r.status),
+              r.iterations, r.objective, r.x[Nlp::state_index(Cart::kN, 0)]);
   return r.solved() ? 0 : 1;
 }

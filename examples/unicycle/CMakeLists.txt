@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: BSD-2-Clause
+# A second model: a unicycle around an obstacle (unicycle.hpp, main.cpp).
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+add_executable(example_unicycle main.cpp)
+target_link_libraries(example_unicycle PRIVATE sailopt::sailopt)
+target_compile_options(example_unicycle PRIVATE -Wall -Wextra -Wpedantic -Werror)
+# Reference: Ipopt's optimum of the same NLP from the same guess (tol 1e-10),
+# objective 2.17778235475; tolerance 1e-8 relative (the SQP stops at KKT
+# residuals of 1e-8). The path keeps outside the obstacle: clearance >= 0
+# within the constraint tolerance.
+add_test(NAME example_unicycle_matches_ipopt
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:example_unicycle>
+          "-DEXPECT=objective|2.1777823330|2.1777823765;clearance|-1e-9|10"
+          -P ${SAILOPT_EXAMPLE_CHECK})
