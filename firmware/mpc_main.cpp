@@ -16,10 +16,10 @@ namespace {
 using namespace sailopt;
 
 #ifdef SAILOPT_MPC_RTI
-using MpcController = Controller<ChannelBeatNlp, ControllerMode::kRti>;
+using MpcController = Controller<ChannelBeat, ControllerMode::kRti>;
 constexpr const char* kMode = "rti";
 #else
-using MpcController = Controller<ChannelBeatNlp, ControllerMode::kSqp>;
+using MpcController = Controller<ChannelBeat, ControllerMode::kSqp>;
 constexpr const char* kMode = "sqp";
 #endif
 

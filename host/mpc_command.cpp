@@ -101,7 +101,7 @@ bool write_csv(const std::string& path, const std::vector<StepRecord>& steps) {
 template <ControllerMode kMode>
 ClosedLoopSummary run(const MpcArgs& a, std::vector<StepRecord>& steps) {
   // Large: not on the stack.
-  auto controller = std::make_unique<Controller<ChannelBeatNlp, kMode>>(ChannelBeat{}, a.controller);
+  auto controller = std::make_unique<Controller<ChannelBeat, kMode>>(ChannelBeat{}, a.controller);
   steps.reserve(ClosedLoopSettings::kMaxSteps);
   return run_channel_beat(*controller, a.loop, now_ns,
                           [&](const StepRecord& r) { steps.push_back(r); });

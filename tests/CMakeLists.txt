@@ -151,13 +151,15 @@ add_test(NAME readme_shows_the_example
           -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/examples/double_integrator.cpp
           -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
 
-# A wrong user type gives a readable error naming the concept it misses.
-add_library(problem_without_status OBJECT EXCLUDE_FROM_ALL compile_fail/problem_without_status.cpp)
-target_link_libraries(problem_without_status PRIVATE sailopt::sailopt)
-add_test(NAME ocp_concept_rejects_a_bad_problem
-  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target problem_without_status)
-set_tests_properties(ocp_concept_rejects_a_bad_problem PROPERTIES
-  ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "constraints not satisfied.*OcpProblem|OcpProblem.*not satisfied")
+# A wrong user type gives an error whose message names what it misses.
+function(sailopt_compile_fail source test message)
+  add_library(${source} OBJECT EXCLUDE_FROM_ALL compile_fail/${source}.cpp)
+  target_link_libraries(${source} PRIVATE sailopt::sailopt)
+  add_test(NAME ${test} COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${source})
+  set_tests_properties(${test} PROPERTIES ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "OcpProblem: ${message}")
+endfunction()
+sailopt_compile_fail(problem_without_status ocp_concept_rejects_a_bad_problem "needs an enum Status")
+sailopt_compile_fail(problem_without_guess ocp_concept_names_a_missing_guess "needs void defaults.*initial_guess")
 
 # The C API from C99 (tests/capi/test_capi.c): every function and error code.
 add_executable(test_capi capi/test_capi.c)

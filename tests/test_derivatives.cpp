@@ -30,7 +30,7 @@ double weighted(const P& p, const Input<P>& v, const Values<double, P::kNp>& par
   for (int k = 0; k < P::kNx; ++k) x[k] = v[k];
   for (int k = 0; k < P::kNu; ++k) u[k] = v[P::kNx + k];
   StageValues<P, double> s;
-  REQUIRE(evaluate_stage(p, 3, x, u, par, dt, s) == P::Status::kOk);
+  REQUIRE(evaluate_stage(p, Stage<P::kNp>{3, dt, par}, x, u, s) == P::Status::kOk);
   double sum = s.cost;
   for (int k = 0; k < P::kNx; ++k) {
     values[k] = s.next[k];
@@ -59,7 +59,7 @@ void check_against_differences(const P& p, const Input<P>& v, const Values<doubl
   for (int k = 0; k < P::kNx; ++k) w[k] = normal(rng);
   for (int j = 0; j < P::kNg; ++j) mu[j] = normal(rng);
   StageDerivatives<P> d;
-  REQUIRE(stage_derivatives<true>(p, 3, v, par, dt, 1.0, w, mu, d) == P::Status::kOk);
+  REQUIRE(stage_derivatives<true>(p, Stage<P::kNp>{3, dt, par}, v, 1.0, w, mu, d) == P::Status::kOk);
   Eigen::Matrix<double, m, n> ad_jac;
   ad_jac.template topRows<P::kNx>() = d.jacobian;
   ad_jac.template middleRows<P::kNg>(P::kNx) = d.g_jacobian;
@@ -73,7 +73,7 @@ void check_against_differences(const P& p, const Input<P>& v, const Values<doubl
   const double h = 1e-6;
   const auto ad_gradient = [&](const Input<P>& q) {
     StageDerivatives<P> dq;
-    REQUIRE(stage_derivatives<false>(p, 3, q, par, dt, 1.0, w, mu, dq) == P::Status::kOk);
+    REQUIRE(stage_derivatives<false>(p, Stage<P::kNp>{3, dt, par}, q, 1.0, w, mu, dq) == P::Status::kOk);
     return Input<P>(dq.cost_gradient + dq.jacobian.transpose() * w + dq.g_jacobian.transpose() * mu);
   };
   for (int a = 0; a < n; ++a) {

@@ -15,7 +15,7 @@ using namespace sailopt;
 
 namespace {
 
-using SqpController = Controller<ChannelBeatNlp, ControllerMode::kSqp>;
+using SqpController = Controller<ChannelBeat, ControllerMode::kSqp>;
 
 std::uint64_t no_clock() { return 0; }
 
@@ -110,7 +110,7 @@ TEST_CASE("mpc: the targets hold in two other seeded winds", "[mpc]") {
 // RTI on the exact Hessian made 57 tacks, 13.4%, 10 m beyond the side,
 // 21 fallbacks).
 TEST_CASE("mpc: the RTI closed loop stays in the channel, tacks and keeps 85% of the VMG", "[mpc]") {
-  auto c = std::make_unique<Controller<ChannelBeatNlp, ControllerMode::kRti>>();
+  auto c = std::make_unique<Controller<ChannelBeat, ControllerMode::kRti>>();
   int rti_steps = 0;
   const auto s = run_channel_beat(*c, ClosedLoopSettings{}, no_clock, [&](const StepRecord& step) {
     rti_steps += step.status == ControlStatus::kRtiStep ? 1 : 0;
@@ -190,32 +190,26 @@ namespace {
 // brought to rest with least effort, its final position pinned at the
 // origin by a coupling row p_N = 0: the row's multiplier enters x_N's
 // stationarity, so the new costates must carry it (Plan::new_costates).
-struct PinnedPoint {
-  static constexpr int kNx = 2, kNu = 1, kNp = 0, kN = 8, kNg = 0, kNc = 1, kSubsteps = 1;
-  static constexpr InitialState kInitialState = InitialState::kFixed;
+struct PinnedPoint : OcpDefaults<2, 1, 8> {
+  static constexpr int kNc = 1;
   static constexpr Integrator kIntegrator = Integrator::kDiscrete;
   static constexpr std::array<bool, 3> kSeeded = {false, true, true};  // p enters affinely
-  static constexpr std::array<bool, 2> kBoundedStates = {false, false};
   static constexpr std::array<CouplingTerm, 1> kCoupling = {CouplingTerm{0, true, 0, 1.0}};
-  enum class Status { kOk, kNonFinite };
   template <class T>
-  Status discrete_step(const std::array<T, 2>& x, const std::array<T, 1>& a, const std::array<double, 0>&,
-                       double dt, std::array<T, 2>& next) const {
-    next[0] = x[0] + dt * x[1];
-    next[1] = x[1] + dt * a[0];
+  Status discrete_step(const Stage<0>& s, const std::array<T, 2>& x, const std::array<T, 1>& a,
+                       std::array<T, 2>& next) const {
+    next[0] = x[0] + s.dt * x[1];
+    next[1] = x[1] + s.dt * a[0];
     return Status::kOk;
   }
   template <class T>
-  T stage_cost(int, const std::array<T, 2>&, const std::array<T, 1>& a, const std::array<double, 0>&) const {
+  T stage_cost(const Stage<0>&, const std::array<T, 2>&, const std::array<T, 1>& a) const {
     return 0.5 * (a[0] * a[0]);
   }
   template <class T>
-  T terminal_cost(const std::array<T, 2>& x, const std::array<double, 0>&) const {
+  T terminal_cost(const Stage<0>&, const std::array<T, 2>& x) const {
     return 10.0 * (x[1] * x[1]);
   }
-  template <class T>
-  void path_constraints(int, const std::array<T, 2>&, const std::array<T, 1>&, const std::array<double, 0>&,
-                        std::array<T, 0>&) const {}
   template <class Data>
   void defaults(Data& d) const {
     d.dt = 0.25;
@@ -265,7 +259,7 @@ TEST_CASE("mpc: the shifted plan is stationary in its last two states", "[mpc]")
 
 TEST_CASE("mpc: the new costates carry a coupling row's multiplier at x_N", "[mpc]") {
   using Nlp = ShootingNlp<PinnedPoint>;
-  auto c = std::make_unique<Controller<Nlp>>();
+  auto c = std::make_unique<Controller<PinnedPoint>>();
   const Nlp::StateVec x0(1.0, 0.0);
   c->reset(x0, {});
   const auto r = c->step(x0, {});
@@ -371,7 +365,7 @@ TEST_CASE("mpc: a controller step does not touch the heap", "[mpc]") {
   FAIL("build the tests with -DEIGEN_RUNTIME_NO_MALLOC and without NDEBUG");
 #else
   auto c = std::make_unique<SqpController>();
-  auto rti = std::make_unique<Controller<ChannelBeatNlp, ControllerMode::kRti>>();
+  auto rti = std::make_unique<Controller<ChannelBeat, ControllerMode::kRti>>();
   const auto x0 = ChannelBeat::initial_state<ChannelBeatNlp::StateVec>();
   c->reset(x0, {-5.0, 0.0});
   rti->reset(x0, {-5.0, 0.0});

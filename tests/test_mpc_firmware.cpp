@@ -49,7 +49,7 @@ double field(const std::string& line, const std::string& key) {
 
 TEST_CASE("mpc firmware: the closed loop in QEMU follows the host's", "[mpc][firmware]") {
   const auto lines = firmware_lines();
-  auto c = std::make_unique<Controller<ChannelBeatNlp>>();
+  auto c = std::make_unique<Controller<ChannelBeat>>();
   std::vector<StepRecord> host;
   const auto s = run_channel_beat(*c, ClosedLoopSettings{}, [] { return std::uint64_t(0); },
                                   [&](const StepRecord& r) { host.push_back(r); });

@@ -10,8 +10,8 @@
 
 namespace sailopt::capi {
 
-using SqpController = Controller<ChannelBeatNlp, ControllerMode::kSqp>;
-using RtiController = Controller<ChannelBeatNlp, ControllerMode::kRti>;
+using SqpController = Controller<ChannelBeat, ControllerMode::kSqp>;
+using RtiController = Controller<ChannelBeat, ControllerMode::kRti>;
 
 static_assert(SAILOPT_CONTROLLER_N == ChannelBeat::kN && SAILOPT_CONTROLLER_NX == ChannelBeat::kNx &&
               SAILOPT_CONTROLLER_NU == ChannelBeat::kNu);

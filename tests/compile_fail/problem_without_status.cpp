@@ -1,7 +1,7 @@
 // Must not compile: a problem type without its Status enum (and with a
 // dynamics that only takes double) is not an OcpProblem, and ShootingNlp
-// says so by naming the concept. Built only by the test
-// ocp_concept_rejects_a_bad_problem, which expects the failure.
+// says which member is missing. Built only by the test
+// ocp_concept_rejects_a_bad_problem, which expects the message.
 #include <array>
 
 #include "sailopt/ocp/shooting_nlp.hpp"
@@ -13,8 +13,8 @@ struct NotAProblem {
   static constexpr std::array<bool, 2> kSeeded = {true, true};
   static constexpr std::array<bool, 1> kBoundedStates = {false};
   static constexpr std::array<sailopt::CouplingTerm, 0> kCoupling{};
-  bool dynamics(const std::array<double, 1>& x, const std::array<double, 1>& u,
-                const std::array<double, 0>&, std::array<double, 1>& xdot) const {
+  bool dynamics(const sailopt::Stage<0>&, const std::array<double, 1>& x, const std::array<double, 1>& u,
+                std::array<double, 1>& xdot) const {
     xdot[0] = x[0] + u[0];
     return true;
   }

@@ -8,35 +8,26 @@
 #include "sailopt/core/sqp.hpp"
 #include "sailopt/ocp/condensing.hpp"
 
-struct Cart {
-  // x = (position m, velocity m/s), u = force N, no parameters, 20 intervals.
-  static constexpr int kNx = 2, kNu = 1, kNp = 0, kN = 20, kNg = 0, kNc = 0, kSubsteps = 1;
-  static constexpr sailopt::InitialState kInitialState = sailopt::InitialState::kFixed;
-  static constexpr sailopt::Integrator kIntegrator = sailopt::Integrator::kRk4;
-  static constexpr std::array<bool, 3> kSeeded = {true, true, true};     // inputs in quadratic terms
+struct Cart : sailopt::OcpDefaults<2, 1, 20> {
+  // x = (position m, velocity m/s), u = force N, 20 intervals; no parameters.
   static constexpr std::array<bool, 2> kBoundedStates = {false, true};  // speed limit
-  static constexpr std::array<sailopt::CouplingTerm, 0> kCoupling{};
-  enum class Status { kOk, kNonFinite };
   static constexpr double kMass = 2.0;  // kg
+  using Stage = sailopt::Stage<kNp>;
 
   template <class T>  // p' = v, v' = F / m
-  Status dynamics(const std::array<T, 2>& x, const std::array<T, 1>& u, const std::array<double, 0>&,
-                  std::array<T, 2>& xdot) const {
+  Status dynamics(const Stage&, const std::array<T, 2>& x, const std::array<T, 1>& u, std::array<T, 2>& xdot) const {
     xdot[0] = x[1];
     xdot[1] = u[0] * (1.0 / kMass);
     return Status::kOk;
   }
-  template <class T>
-  T stage_cost(int, const std::array<T, 2>& x, const std::array<T, 1>& u, const std::array<double, 0>&) const {
-    return 0.01 * (x[0] * x[0]) + 0.001 * (u[0] * u[0]);
+  template <class T>  // the running cost per second, times the interval length
+  T stage_cost(const Stage& s, const std::array<T, 2>& x, const std::array<T, 1>& u) const {
+    return s.dt * (0.1 * (x[0] * x[0]) + 0.01 * (u[0] * u[0]));
   }
   template <class T>
-  T terminal_cost(const std::array<T, 2>& x, const std::array<double, 0>&) const {
+  T terminal_cost(const Stage&, const std::array<T, 2>& x) const {
     return 10.0 * (x[0] * x[0] + x[1] * x[1]);
   }
-  template <class T>
-  void path_constraints(int, const std::array<T, 2>&, const std::array<T, 1>&, const std::array<double, 0>&,
-                        std::array<T, 0>&) const {}
   template <class Data>
   void defaults(Data& d) const {
     d.dt = 0.1;

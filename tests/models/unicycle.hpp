@@ -21,18 +21,11 @@
 namespace unicycle {
 
 using sailopt::Values;
+using Stage = sailopt::Stage<0>;
 
-enum class Status { kOk, kNonFinite };
-constexpr const char* to_string(Status s) { return s == Status::kOk ? "ok" : "non_finite"; }
-
-struct Problem {
-  static constexpr int kNx = 4, kNu = 2, kNp = 0, kN = 20, kNg = 1, kNc = 0, kSubsteps = 2;
-  static constexpr sailopt::InitialState kInitialState = sailopt::InitialState::kFixed;
-  static constexpr sailopt::Integrator kIntegrator = sailopt::Integrator::kRk4;
-  static constexpr std::array<bool, kNx + kNu> kSeeded = {true, true, true, true, true, true};
+struct Problem : sailopt::OcpDefaults<4, 2, 20> {
+  static constexpr int kNg = 1, kSubsteps = 2;
   static constexpr std::array<bool, kNx> kBoundedStates = {false, true, false, true};  // py, v
-  static constexpr std::array<sailopt::CouplingTerm, 0> kCoupling{};
-  using Status = unicycle::Status;
 
   static constexpr double kDt = 0.25;                 // s
   static constexpr double kTargetX = 5.0, kTargetY = 0.0;  // m
@@ -40,8 +33,7 @@ struct Problem {
   static constexpr double kTerminalWeight = 100.0;
 
   template <class T>
-  Status dynamics(const Values<T, kNx>& x, const Values<T, kNu>& u, const Values<double, kNp>&,
-                  Values<T, kNx>& xdot) const {
+  Status dynamics(const Stage&, const Values<T, kNx>& x, const Values<T, kNu>& u, Values<T, kNx>& xdot) const {
     using std::cos;
     using std::sin;
     xdot[0] = x[3] * cos(x[2]);
@@ -51,17 +43,16 @@ struct Problem {
     return Status::kOk;
   }
   template <class T>
-  T stage_cost(int, const Values<T, kNx>&, const Values<T, kNu>& u, const Values<double, kNp>&) const {
-    return (0.5 * kDt) * (u[0] * u[0] + u[1] * u[1]);
+  T stage_cost(const Stage& s, const Values<T, kNx>&, const Values<T, kNu>& u) const {
+    return (0.5 * s.dt) * (u[0] * u[0] + u[1] * u[1]);
   }
   template <class T>
-  T terminal_cost(const Values<T, kNx>& x, const Values<double, kNp>&) const {
+  T terminal_cost(const Stage&, const Values<T, kNx>& x) const {
     const T dx = x[0] - kTargetX, dy = x[1] - kTargetY;
     return (0.5 * kTerminalWeight) * (dx * dx + dy * dy + x[3] * x[3]);
   }
   template <class T>
-  void path_constraints(int, const Values<T, kNx>& x, const Values<T, kNu>&, const Values<double, kNp>&,
-                        Values<T, kNg>& g) const {
+  void path_constraints(const Stage&, const Values<T, kNx>& x, const Values<T, kNu>&, Values<T, kNg>& g) const {
     const T dx = x[0] - kObstacleX, dy = x[1] - kObstacleY;
     g[0] = dx * dx + dy * dy;  // >= r^2
   }

@@ -49,6 +49,7 @@
 #include "sailopt/core/sqp.hpp"
 #include "sailopt/ocp/condensing.hpp"
 #include "sailopt/ocp/shooting_nlp.hpp"
+#include "sailopt/ocp/solver.hpp"
 #include "sailopt/ocp/stage.hpp"
 
 namespace sailopt {
@@ -193,7 +194,7 @@ struct Plan {
     Values<double, P::kNu> ui;
     for (int k = 0; k < P::kNx; ++k) xi[k] = x[Nlp::state_index(Nlp::kN - 1, k)];
     for (int k = 0; k < P::kNu; ++k) ui[k] = x[Nlp::control_index(Nlp::kN - 1, k)];
-    if (step(nlp.problem(), xi, ui, nlp.data().parameters, nlp.dt(), next) != P::Status::kOk) return;
+    if (step(nlp.problem(), nlp.stage(Nlp::kN - 1), xi, ui, next) != P::Status::kOk) return;
     for (int k = 0; k < P::kNx; ++k) x[Nlp::state_index(Nlp::kN, k)] = next[k];
   }
   // The continuity multipliers y_i of F(x_i, u_i) - x_{i+1} = 0 are the
@@ -337,9 +338,9 @@ class RtiIteration {
 };
 }  // namespace detail
 
-template <class Nlp, ControllerMode kMode = ControllerMode::kSqp>
+template <class P, ControllerMode kMode = ControllerMode::kSqp>
 class Controller {
-  using P = typename Nlp::Problem;
+  using Nlp = ShootingNlp<P>;
   static_assert(P::kInitialState == InitialState::kFixed, "a controller needs a problem with a fixed x0");
 
  public:
@@ -348,7 +349,7 @@ class Controller {
   using ControlVec = Eigen::Matrix<double, Nlp::kNu, 1>;
   using Params = Values<double, P::kNp>;
   using Controls = std::array<ControlVec, Nlp::kN>;
-  using Sqp_ = Sqp<Nlp, CondensedSubproblem<Nlp>>;
+  using Sqp_ = OcpSqp<Nlp>;
   static constexpr ControllerMode kModeValue = kMode;
 
   explicit Controller(const P& problem = P{}, const ControllerSettings& s = {})
@@ -371,7 +372,7 @@ class Controller {
         Nlp::control(plan_.x, i) = ControlVec::Zero().cwiseMax(nlp_.data().u_lower[i]).cwiseMin(nlp_.data().u_upper[i]);
       return;
     }
-    if constexpr (kMode == ControllerMode::kRti) cold_start();
+    cold_start();
   }
 
   // One control period: the measurement in, the control out.
@@ -566,11 +567,16 @@ class Controller {
     return q;
   }
 
-  // RTI starts from a converged plan (as acados' RTI is initialised), the
-  // SQP solved to its tolerances at the first state; kept unless it fails.
+  // Both modes start from a converged plan (as acados' RTI is initialised),
+  // the SQP solved to its tolerances and its own iteration limit at the
+  // first state: capped, the first step of a far start applies an iterate,
+  // not the optimum's control. Kept unless it fails.
   void cold_start() {
-    auto& sqp = engine_.sqp();
+    Sqp_& sqp = this->sqp();
+    const SqpSettings per_call = sqp.settings();
+    sqp.set_settings(settings_.sqp);  // kSqp: its own limit, not the per-call cap
     const auto& r = sqp.solve(nlp_, plan_.x);
+    sqp.set_settings(per_call);
     if (r.status != SqpStatus::kSolved && r.status != SqpStatus::kIterationLimit) return;
     plan_.x = r.x;
     plan_.y = r.y;
@@ -596,7 +602,7 @@ class Controller {
     for (int k = 0; k < P::kNx; ++k) xs[k] = x0[k];
     for (int k = 0; k < P::kNu; ++k) us[k] = plan_.x[Nlp::control_index(0, k)];
     StageValues<P, double> out;
-    r.eval_status = evaluate_stage(nlp_.problem(), 0, xs, us, p, nlp_.dt(), out);
+    r.eval_status = evaluate_stage(nlp_.problem(), Stage<P::kNp>{0, nlp_.dt(), p}, xs, us, out);
     if (r.eval_status != P::Status::kOk) {
       r.status = ControlStatus::kModelFailure;
       return false;

@@ -17,10 +17,14 @@
 #include <array>
 #include <concepts>
 #include <limits>
+#include <tuple>
 
 #include "sailopt/core/jet.hpp"
 
 namespace sailopt {
+
+template <class P>
+struct OcpData;
 
 enum class InitialState : unsigned char {
   kFixed,  // x_0 is a runtime value (a measured state): dz_0 leaves the QP
@@ -44,66 +48,152 @@ struct CouplingTerm {
 template <class T, int kSize>
 using Values = std::array<T, static_cast<std::size_t>(kSize)>;
 
+// Where a stage function is evaluated: the one home of the grid and the
+// parameters (OcpData), so that a run-time change of data().dt or of the
+// parameters reaches the dynamics, the costs and the rows alike.
+template <int kNp>
+struct Stage {
+  int index;                     // i = 0..N-1, or N for the terminal cost
+  double dt;                     // the interval length, s (OcpData::dt)
+  const Values<double, kNp>& p;  // the runtime parameters (OcpData::parameters)
+};
+
+// The default model status: evaluation succeeded, or produced a non-finite value.
+enum class DefaultStatus : unsigned char { kOk, kNonFinite };
+
+constexpr const char* to_string(DefaultStatus s) { return s == DefaultStatus::kOk ? "ok" : "non_finite"; }
+
+// The members most problems leave trivial, as a base a model derives from:
+//   struct Cart : sailopt::OcpDefaults<2, 1, 20> { ... };
+// declares kNx = 2 states, kNu = 1 control and kN = 20 intervals, and
+// defaults to no parameters, no path rows, no coupling rows, one RK4 substep,
+// a fixed (measured) x_0, every input seeded, no bounded states and the
+// status DefaultStatus. A model redeclares any of them (its own hides the
+// base's) and writes dynamics (or discrete_step), stage_cost,
+// terminal_cost, defaults and initial_guess; path_constraints when kNg > 0.
+template <int kStates, int kControls, int kIntervals>
+struct OcpDefaults {
+  static constexpr int kNx = kStates, kNu = kControls, kN = kIntervals;
+  static constexpr int kNp = 0, kNg = 0, kNc = 0, kSubsteps = 1;
+  static constexpr InitialState kInitialState = InitialState::kFixed;
+  static constexpr Integrator kIntegrator = Integrator::kRk4;
+  static constexpr std::array<bool, kNx + kNu> kSeeded = [] {
+    std::array<bool, kNx + kNu> all{};
+    all.fill(true);
+    return all;
+  }();
+  static constexpr std::array<bool, kNx> kBoundedStates{};
+  static constexpr std::array<CouplingTerm, 0> kCoupling{};
+  using Status = DefaultStatus;
+
+  template <class S, class X, class U, class G>
+  void path_constraints(const S&, const X&, const U&, G&) const {
+    static_assert(std::tuple_size_v<G> == 0, "OcpProblem: kNg > 0 needs path_constraints(stage, x, u, g)");
+  }
+};
+
 // A jet type to check the concepts with: models must be generic in T.
 using ConceptJet = Jet<2, true>;
 
 namespace detail {
 template <class P, class T>
 concept StageFunctionsFor =
-    requires(const P& p, int i, const Values<T, P::kNx>& x, const Values<T, P::kNu>& u,
-             const Values<double, P::kNp>& par, Values<T, P::kNx>& out, Values<T, P::kNg>& g) {
-      { p.stage_cost(i, x, u, par) } -> std::convertible_to<T>;
-      { p.terminal_cost(x, par) } -> std::convertible_to<T>;
-      { p.path_constraints(i, x, u, par, g) } -> std::same_as<void>;
+    requires(const P& p, const Stage<P::kNp>& s, const Values<T, P::kNx>& x, const Values<T, P::kNu>& u,
+             Values<T, P::kNg>& g) {
+      { p.stage_cost(s, x, u) } -> std::convertible_to<T>;
+      { p.terminal_cost(s, x) } -> std::convertible_to<T>;
+      { p.path_constraints(s, x, u, g) } -> std::same_as<void>;
     };
 template <class P, class T>
-concept ContinuousFor = requires(const P& p, const Values<T, P::kNx>& x, const Values<T, P::kNu>& u,
-                                 const Values<double, P::kNp>& par, Values<T, P::kNx>& out) {
-  { p.dynamics(x, u, par, out) } -> std::same_as<typename P::Status>;
+concept StepFor = requires(const P& p, const Stage<P::kNp>& s, const Values<T, P::kNx>& x,
+                           const Values<T, P::kNu>& u, Values<T, P::kNx>& out) {
+  requires(P::kIntegrator == Integrator::kRk4 && requires {
+            { p.dynamics(s, x, u, out) } -> std::same_as<typename P::Status>;
+          }) || (P::kIntegrator == Integrator::kDiscrete && requires {
+            { p.discrete_step(s, x, u, out) } -> std::same_as<typename P::Status>;
+          });
 };
-template <class P, class T>
-concept DiscreteFor = requires(const P& p, const Values<T, P::kNx>& x, const Values<T, P::kNu>& u,
-                               const Values<double, P::kNp>& par, double dt, Values<T, P::kNx>& out) {
-  { p.discrete_step(x, u, par, dt, out) } -> std::same_as<typename P::Status>;
+template <class P>
+concept HasSizes = requires {
+  requires P::kNx >= 1 && P::kNu >= 1 && P::kNp >= 0 && P::kN >= 1;
+  requires P::kNg >= 0 && P::kNc >= 0 && P::kSubsteps >= 1;
 };
-template <class P, class T>
-concept StepFor = (P::kIntegrator == Integrator::kRk4 && ContinuousFor<P, T>) ||
-                  (P::kIntegrator == Integrator::kDiscrete && DiscreteFor<P, T>);
+template <class P>
+concept HasChoices = requires {
+  requires P::kInitialState == InitialState::kFixed || P::kInitialState == InitialState::kFree;
+  requires P::kIntegrator == Integrator::kRk4 || P::kIntegrator == Integrator::kDiscrete;
+};
+template <class P>
+concept HasMasks = requires {
+  { P::kSeeded } -> std::convertible_to<std::array<bool, P::kNx + P::kNu>>;
+  { P::kBoundedStates } -> std::convertible_to<std::array<bool, P::kNx>>;
+  { P::kCoupling[0] } -> std::convertible_to<CouplingTerm>;
+};
+template <class P>
+concept HasStatus = requires {
+  { P::Status::kOk };
+  { P::Status::kNonFinite };
+};
+template <class P>
+concept HasGuesses = requires(const P& p, OcpData<P>& d, Eigen::Matrix<double, P::kNx, 1>& x0,
+                              std::array<Eigen::Matrix<double, P::kNu, 1>, P::kN>& u) {
+  p.defaults(d);
+  p.initial_guess(x0, u);
+};
 }  // namespace detail
 
-// What a user's problem type provides:
+// What a user's problem type provides (OcpDefaults supplies the trivial ones):
 //   static constexpr int kNx, kNu, kNp, kN, kNg, kNc, kSubsteps;
 //   static constexpr InitialState kInitialState;  Integrator kIntegrator;
 //   static constexpr std::array<bool, kNx + kNu> kSeeded: the inputs (x, u)
 //     in which some stage function is nonlinear. The others must enter F,
 //     l_i and g_i affinely with constant coefficients (positions in the
 //     sailboat): they get first derivatives only, which makes AD cheaper.
+//     check_derivatives (ocp/derivative_check.hpp) tells a wrong mask.
 //   static constexpr std::array<bool, kNx> kBoundedStates: the components
 //     that may carry bounds at nodes 1..N (each becomes a QP row per node).
 //   static constexpr std::array<CouplingTerm, K> kCoupling (free x_0).
 //   enum class Status { kOk, ..., kNonFinite, ... }: the model's status.
-//   Status dynamics(x, u, p, xdot) or Status discrete_step(x, u, p, dt, next);
-//   T stage_cost(i, x, u, p); T terminal_cost(x, p);
-//   void path_constraints(i, x, u, p, g)  (g has kNg entries; may be empty);
+// Every function takes the Stage s (its index, s.dt, the parameters s.p):
+//   Status dynamics(s, x, u, xdot) or Status discrete_step(s, x, u, next);
+//   T stage_cost(s, x, u); T terminal_cost(s, x)  (s.index = N);
+//   void path_constraints(s, x, u, g)  (g has kNg entries);
 //   void defaults(OcpData<P>&): dt, bounds, parameters, x0, coupling rhs;
 //   void initial_guess(x0, controls): the guess the NLP simulates forward.
 // Optional: S check() const, the problem's own constants (a model's
 //   parameters); a value-initialised S means valid, any other value names
 //   what is not, and ShootingNlp::check() then returns kBadModel.
 template <class P>
-concept OcpProblem =
-    requires {
-      requires P::kNx >= 1 && P::kNu >= 1 && P::kNp >= 0 && P::kN >= 1;
-      requires P::kNg >= 0 && P::kNc >= 0 && P::kSubsteps >= 1;
-      requires P::kInitialState == InitialState::kFixed || P::kInitialState == InitialState::kFree;
-      requires P::kIntegrator == Integrator::kRk4 || P::kIntegrator == Integrator::kDiscrete;
-      { P::kSeeded } -> std::convertible_to<std::array<bool, P::kNx + P::kNu>>;
-      { P::kBoundedStates } -> std::convertible_to<std::array<bool, P::kNx>>;
-      { P::kCoupling[0] } -> std::convertible_to<CouplingTerm>;
-      { P::Status::kOk };
-      { P::Status::kNonFinite };
-    } && detail::StepFor<P, double> && detail::StepFor<P, ConceptJet> &&
-    detail::StageFunctionsFor<P, double> && detail::StageFunctionsFor<P, ConceptJet>;
+concept OcpProblem = detail::HasSizes<P> && detail::HasChoices<P> && detail::HasMasks<P> &&
+                     detail::HasStatus<P> && detail::StepFor<P, double> && detail::StepFor<P, ConceptJet> &&
+                     detail::StageFunctionsFor<P, double> && detail::StageFunctionsFor<P, ConceptJet> &&
+                     detail::HasGuesses<P>;
+
+// The same requirements one by one, each with a message that names it:
+// ShootingNlp asserts this first, so a model missing a member is told which.
+template <class P>
+constexpr bool check_problem() {
+  static_assert(detail::HasSizes<P>,
+                "OcpProblem: needs static constexpr int kNx >= 1, kNu >= 1, kN >= 1, kNp >= 0, kNg >= 0, "
+                "kNc >= 0, kSubsteps >= 1 (derive from sailopt::OcpDefaults<kNx, kNu, kN> for the trivial ones)");
+  static_assert(detail::HasChoices<P>, "OcpProblem: needs kInitialState (InitialState) and kIntegrator (Integrator)");
+  static_assert(detail::HasMasks<P>,
+                "OcpProblem: needs std::array<bool, kNx + kNu> kSeeded, std::array<bool, kNx> kBoundedStates "
+                "and std::array<CouplingTerm, K> kCoupling");
+  static_assert(detail::HasStatus<P>, "OcpProblem: needs an enum Status with kOk and kNonFinite");
+  static_assert(detail::StepFor<P, double> && detail::StepFor<P, ConceptJet>,
+                "OcpProblem: needs template <class T> Status dynamics(const Stage<kNp>&, const Values<T, kNx>& x, "
+                "const Values<T, kNu>& u, Values<T, kNx>& xdot) const (kRk4), or discrete_step with the same "
+                "arguments (kDiscrete), for any scalar T");
+  static_assert(detail::StageFunctionsFor<P, double> && detail::StageFunctionsFor<P, ConceptJet>,
+                "OcpProblem: needs template <class T> T stage_cost(const Stage<kNp>&, x, u) const, "
+                "T terminal_cost(const Stage<kNp>&, x) const and void path_constraints(const Stage<kNp>&, x, u, "
+                "Values<T, kNg>& g) const, for any scalar T");
+  static_assert(detail::HasGuesses<P>,
+                "OcpProblem: needs void defaults(OcpData<P>&) const and void initial_guess(StateVec& x0, "
+                "std::array<ControlVec, kN>& u) const");
+  return OcpProblem<P>;
+}
 
 // The runtime data of a problem instance: the grid, the bounds, the
 // parameters and the boundary values. Infinite bounds mean "none".

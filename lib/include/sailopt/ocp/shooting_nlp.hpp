@@ -19,8 +19,10 @@
 
 namespace sailopt {
 
-template <OcpProblem P>
+template <class P>
 class ShootingNlp {
+  static_assert(check_problem<P>());
+
  public:
   using Problem = P;
   using EvalStatus = typename P::Status;
@@ -57,6 +59,8 @@ class ShootingNlp {
   const Data& data() const { return data_; }
   Data& data() { return data_; }  // the controller's measured x0 and parameters go here
   double dt() const { return data_.dt; }
+  // Stage i's evaluation point: data().dt and data().parameters (i = N: the terminal cost).
+  Stage<P::kNp> stage(int i) const { return {i, data_.dt, data_.parameters}; }
   EvalStatus last_eval_status() const { return eval_status_; }
 
   [[nodiscard]] OcpDataStatus check() const;
@@ -93,7 +97,7 @@ class ShootingNlp {
     }
     Values<double, kNx> xn;
     for (int k = 0; k < kNx; ++k) xn[k] = x[state_index(kN, k)];
-    const double terminal = problem_.terminal_cost(xn, data_.parameters);
+    const double terminal = problem_.terminal_cost(stage(kN), xn);
     if (!record(std::isfinite(terminal) ? EvalStatus::kOk : EvalStatus::kNonFinite)) return false;
     objective += terminal;
     coupling_residual(x, c);
@@ -107,12 +111,12 @@ class ShootingNlp {
                                           const Eigen::Matrix<double, kNg, 1>& mu,
                                           StageDerivatives<P>& d) {
     const StageInput v = stage_input(x, i);
-    return record(stage_derivatives<kHessian>(problem_, i, v, data_.parameters, data_.dt, 1.0, w, mu, d));
+    return record(stage_derivatives<kHessian>(problem_, stage(i), v, 1.0, w, mu, d));
   }
   template <bool kHessian>
   [[nodiscard]] bool terminal_derivatives_at(const Vector& x, TerminalDerivatives<P>& d) {
     const StateVec xn = state(x, kN);
-    return record(terminal_derivatives<kHessian>(problem_, xn, data_.parameters, 1.0, d));
+    return record(terminal_derivatives<kHessian>(problem_, stage(kN), xn, 1.0, d));
   }
 
   // Dense derivatives, for generic algorithms, Ipopt and tests.
@@ -145,13 +149,13 @@ class ShootingNlp {
       const StateVec w = y.template segment<kNx>(kNx * i);
       const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(kEq + kNg * i);
       const StageInput v = stage_input(x, i);
-      if (!record(stage_derivatives<true>(problem_, i, v, data_.parameters, data_.dt, obj_factor, w, mu, d)))
+      if (!record(stage_derivatives<true>(problem_, stage(i), v, obj_factor, w, mu, d)))
         return false;
       hess.template block<kStride, kStride>(kStride * i, kStride * i) = dense_hessian(d);
     }
     TerminalDerivatives<P> t;
     const StateVec xn = state(x, kN);
-    if (!record(terminal_derivatives<true>(problem_, xn, data_.parameters, obj_factor, t))) return false;
+    if (!record(terminal_derivatives<true>(problem_, stage(kN), xn, obj_factor, t))) return false;
     hess.template block<kNx, kNx>(kStride * kN, kStride * kN) = t.hessian;
     return true;
   }
@@ -199,7 +203,7 @@ class ShootingNlp {
     Values<double, kNu> ui;
     for (int k = 0; k < kNx; ++k) xi[k] = x[state_index(i, k)];
     for (int k = 0; k < kNu; ++k) ui[k] = x[control_index(i, k)];
-    return record(evaluate_stage(problem_, i, xi, ui, data_.parameters, data_.dt, s));
+    return record(evaluate_stage(problem_, stage(i), xi, ui, s));
   }
   void coupling_residual(const Vector& x, ConVector& c) const {
     c.template segment<kNc>(kContinuity) = -data_.coupling_rhs;
@@ -217,7 +221,7 @@ class ShootingNlp {
   EvalStatus eval_status_ = EvalStatus::kOk;
 };
 
-template <OcpProblem P>
+template <class P>
 OcpDataStatus ShootingNlp<P>::check() const {
   if constexpr (requires { problem_.check(); }) {
     if (problem_.check() != decltype(problem_.check()){}) return OcpDataStatus::kBadModel;
@@ -247,7 +251,7 @@ OcpDataStatus ShootingNlp<P>::check() const {
   return OcpDataStatus::kOk;
 }
 
-template <OcpProblem P>
+template <class P>
 void ShootingNlp<P>::jacobian_structure(int* rows, int* cols) {
   int n = 0;
   const auto put = [&](int r, int c) {
@@ -266,7 +270,7 @@ void ShootingNlp<P>::jacobian_structure(int* rows, int* cols) {
   for (const CouplingTerm& t : P::kCoupling) put(kContinuity + t.row, state_index(t.at_end ? kN : 0, t.component));
 }
 
-template <OcpProblem P>
+template <class P>
 void ShootingNlp<P>::hessian_structure(int* rows, int* cols) {
   int n = 0;
   const auto put = [&](int r, int c) {

@@ -71,18 +71,17 @@ bool all_finite(const T* v, int n) {
 
 // x_next = F(x, u): RK4 on the problem's dynamics, or its discrete map.
 template <OcpProblem P, class T>
-[[nodiscard]] typename P::Status step(const P& problem, const Values<T, P::kNx>& x,
-                                      const Values<T, P::kNu>& u, const Values<double, P::kNp>& par,
-                                      double dt, Values<T, P::kNx>& x_next) {
+[[nodiscard]] typename P::Status step(const P& problem, const Stage<P::kNp>& stage, const Values<T, P::kNx>& x,
+                                      const Values<T, P::kNu>& u, Values<T, P::kNx>& x_next) {
   using Status = typename P::Status;
   Status s;
   if constexpr (P::kIntegrator == Integrator::kDiscrete) {
-    s = problem.discrete_step(x, u, par, dt, x_next);
+    s = problem.discrete_step(stage, x, u, x_next);
   } else {
     const auto f = [&](const Values<T, P::kNx>& xs, Values<T, P::kNx>& xdot) {
-      return problem.dynamics(xs, u, par, xdot);
+      return problem.dynamics(stage, xs, u, xdot);
     };
-    s = rk4<P::kSubsteps>(f, x, dt, x_next);
+    s = rk4<P::kSubsteps>(f, x, stage.dt, x_next);
   }
   if (s != Status::kOk) return s;
   return detail::all_finite(x_next.data(), P::kNx) ? Status::kOk : Status::kNonFinite;
@@ -97,15 +96,14 @@ struct StageValues {
 };
 
 template <OcpProblem P, class T>
-[[nodiscard]] typename P::Status evaluate_stage(const P& problem, int i, const Values<T, P::kNx>& x,
-                                                const Values<T, P::kNu>& u,
-                                                const Values<double, P::kNp>& par, double dt,
+[[nodiscard]] typename P::Status evaluate_stage(const P& problem, const Stage<P::kNp>& stage,
+                                                const Values<T, P::kNx>& x, const Values<T, P::kNu>& u,
                                                 StageValues<P, T>& out) {
   using Status = typename P::Status;
   if (!detail::all_finite(x.data(), P::kNx) || !detail::all_finite(u.data(), P::kNu)) return Status::kNonFinite;
-  if (const Status s = step(problem, x, u, par, dt, out.next); s != Status::kOk) return s;
-  out.cost = problem.stage_cost(i, x, u, par);
-  problem.path_constraints(i, x, u, par, out.g);
+  if (const Status s = step(problem, stage, x, u, out.next); s != Status::kOk) return s;
+  out.cost = problem.stage_cost(stage, x, u);
+  problem.path_constraints(stage, x, u, out.g);
   const bool finite = std::isfinite(value_of(out.cost)) && detail::all_finite(out.g.data(), P::kNg);
   return finite ? Status::kOk : Status::kNonFinite;
 }
@@ -185,14 +183,13 @@ namespace detail {
 // One jet pass over the inputs `which`: the values of F, l_i and g_i, and
 // their derivative columns for those inputs; the jets stay in `s`.
 template <class J, std::size_t kDim, OcpProblem P>
-[[nodiscard]] typename P::Status jet_pass(const P& problem, int i, const double* v,
-                                          const std::array<int, kDim>& which,
-                                          const Values<double, P::kNp>& par, double dt,
-                                          StageValues<P, J>& s, StageDerivatives<P>& out) {
+[[nodiscard]] typename P::Status jet_pass(const P& problem, const Stage<P::kNp>& stage, const double* v,
+                                          const std::array<int, kDim>& which, StageValues<P, J>& s,
+                                          StageDerivatives<P>& out) {
   Values<J, P::kNx> x;
   Values<J, P::kNu> u;
   seed(v, which, x, u);
-  if (const auto st = evaluate_stage(problem, i, x, u, par, dt, s); st != P::Status::kOk) return st;
+  if (const auto st = evaluate_stage(problem, stage, x, u, s); st != P::Status::kOk) return st;
   out.cost = s.cost.v;
   put_gradient(s.cost, which, out.cost_gradient);
   for (int k = 0; k < P::kNx; ++k) {
@@ -212,9 +209,8 @@ template <class J, std::size_t kDim, OcpProblem P>
 // F, l_i, g_i and their Jacobians at v; with kHessian also the Hessian of
 // cost_weight l_i + w'F + mu'g (over the seeded inputs: zero elsewhere).
 template <bool kHessian, OcpProblem P>
-[[nodiscard]] typename P::Status stage_derivatives(const P& problem, int i,
+[[nodiscard]] typename P::Status stage_derivatives(const P& problem, const Stage<P::kNp>& stage,
                                                    const Eigen::Matrix<double, StageLayout<P>::kIn, 1>& v,
-                                                   const Values<double, P::kNp>& par, double dt,
                                                    double cost_weight,
                                                    const Eigen::Matrix<double, P::kNx, 1>& w,
                                                    const Eigen::Matrix<double, P::kNg, 1>& mu,
@@ -228,7 +224,7 @@ template <bool kHessian, OcpProblem P>
   using J = Jet<L::kIn, kCurved, kCurved ? L::kSeeds : L::kIn>;
   if constexpr (!kCurved) out.hessian.setZero();
   StageValues<P, J> s;
-  const Status st = detail::jet_pass(problem, i, v.data(), L::ordered(), par, dt, s, out);
+  const Status st = detail::jet_pass(problem, stage, v.data(), L::ordered(), s, out);
   if (st != Status::kOk) return st;
   if constexpr (kCurved) detail::weighted_hessian<J>(s, cost_weight, w, mu, out.hessian);
   return Status::kOk;
@@ -236,9 +232,8 @@ template <bool kHessian, OcpProblem P>
 
 // l_N, its gradient and (kHessian) cost_weight times its Hessian at x_N.
 template <bool kHessian, OcpProblem P>
-[[nodiscard]] typename P::Status terminal_derivatives(const P& problem,
+[[nodiscard]] typename P::Status terminal_derivatives(const P& problem, const Stage<P::kNp>& stage,
                                                       const Eigen::Matrix<double, P::kNx, 1>& x,
-                                                      const Values<double, P::kNp>& par,
                                                       double cost_weight, TerminalDerivatives<P>& out) {
   using L = StageLayout<P>;
   using Status = typename P::Status;
@@ -257,7 +252,7 @@ template <bool kHessian, OcpProblem P>
     using J = Jet<kDim, kSo>;
     Values<J, P::kNx> xj;
     detail::seed(x.data(), which, xj);
-    const J l = problem.terminal_cost(xj, par);
+    const J l = problem.terminal_cost(stage, xj);
     if (!std::isfinite(l.v)) return false;
     out.cost = l.v;
     detail::put_gradient(l, which, out.gradient);

@@ -119,17 +119,14 @@ struct ChannelBeatSettings {
   double min_wind = 0.5;
 };
 
-struct ChannelBeat {
-  static constexpr int kNx = kBeatStateDim, kNu = kBeatControlDim, kNp = 2, kN = 10;
-  static constexpr int kNg = 2, kNc = 0, kSubsteps = 1;
-  static constexpr InitialState kInitialState = InitialState::kFixed;
+struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
+  static constexpr int kNp = 2, kNg = 2;
   static constexpr Integrator kIntegrator = Integrator::kDiscrete;
   // Positions and the slack enter every function affinely (p' = v, the cost
   // -e_up' p_N, the channel rows): first derivatives only.
   static constexpr std::array<bool, kNx + kNu> kSeeded = {true, false, false, true, true, true,
                                                           true, true, false};
   static constexpr std::array<bool, kNx> kBoundedStates = {true, false, false, false, false, false};
-  static constexpr std::array<CouplingTerm, 0> kCoupling{};
   using Status = BeatStatus;
 
   ChannelBeatSettings task{};
@@ -141,21 +138,21 @@ struct ChannelBeat {
   // One interval: RK4 (one step, as the paper's NLP) of the paper's model in
   // the wind p, and the sail angle remembered.
   template <class T>
-  Status discrete_step(const Values<T, kNx>& x, const Values<T, kNu>& u, const Values<double, kNp>& wind,
-                       double dt, Values<T, kNx>& next) const {
+  Status discrete_step(const Stage<kNp>& s, const Values<T, kNx>& x, const Values<T, kNu>& u,
+                       Values<T, kNx>& next) const {
     State<T> boat, boat_next;
     for (int k = 0; k < kStateDim; ++k) boat[k] = x[k];
     const Control<T> c = {u[kOmega], u[kAlpha]};
-    const Wind w{wind[0], wind[1]};
+    const Wind w{s.p[0], s.p[1]};
     const auto f = [&](const State<T>& xs, State<T>& xdot) { return dynamics(xs, c, params, w, xdot); };
-    const ModelStatus s = rk4<1>(f, boat, dt, boat_next);
-    if (s != ModelStatus::kOk) return to_beat_status(s);
+    const ModelStatus st = rk4<1>(f, boat, s.dt, boat_next);
+    if (st != ModelStatus::kOk) return to_beat_status(st);
     for (int k = 0; k < kStateDim; ++k) next[k] = boat_next[k];
     next[kAlphaPrev] = u[kAlpha];
     return Status::kOk;
   }
   template <class T>
-  T stage_cost(int, const Values<T, kNx>& x, const Values<T, kNu>& u, const Values<double, kNp>&) const {
+  T stage_cost(const Stage<kNp>&, const Values<T, kNx>& x, const Values<T, kNu>& u) const {
     const T change = u[kAlpha] - x[kAlphaPrev];
     T cost = task.w_omega * square(u[kOmega]);
     cost += task.w_dalpha * square(change);
@@ -165,9 +162,9 @@ struct ChannelBeat {
   // -(e_up' p_N + kappa |v_N|^2 / 2): minus the distance made good against
   // the measured wind and the value of the speed the boat ends with.
   template <class T>
-  T terminal_cost(const Values<T, kNx>& x, const Values<double, kNp>& wind) const {
-    const double speed = std::hypot(wind[0], wind[1]);
-    const double ux = -wind[0] / speed, uy = -wind[1] / speed;
+  T terminal_cost(const Stage<kNp>& s, const Values<T, kNx>& x) const {
+    const double speed = std::hypot(s.p[0], s.p[1]);
+    const double ux = -s.p[0] / speed, uy = -s.p[1] / speed;
     T upwind = ux * x[kPx];
     upwind += uy * x[kPy];
     T energy = square(x[kVx]);
@@ -176,7 +173,7 @@ struct ChannelBeat {
     return -upwind;
   }
   template <class T>
-  void path_constraints(int, const Values<T, kNx>& x, const Values<T, kNu>& u, const Values<double, kNp>&,
+  void path_constraints(const Stage<kNp>&, const Values<T, kNx>& x, const Values<T, kNu>& u,
                         Values<T, kNg>& g) const {
     g[0] = x[kPy] - u[kSlack];     // <= W/2
     g[1] = -x[kPy] - u[kSlack];    // <= W/2

@@ -13,11 +13,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "sailopt/core/sqp.hpp"
 #include "sailopt/models/sailboat/model.hpp"
-#include "sailopt/ocp/condensing.hpp"
 #include "sailopt/ocp/problem.hpp"
 #include "sailopt/ocp/shooting_nlp.hpp"
+#include "sailopt/ocp/solver.hpp"
 
 namespace sailopt {
 
@@ -48,12 +47,10 @@ constexpr auto paper_coupling() {
 }  // namespace detail
 
 template <int kIntervals, Manoeuvre kManoeuvre>
-struct PaperProblem {
+struct PaperProblem : OcpDefaults<kStateDim, kControlDim, kIntervals> {
   static constexpr int kNx = kStateDim, kNu = kControlDim, kNp = 2, kN = kIntervals;
-  static constexpr int kNg = 0, kSubsteps = 1;
   static constexpr Manoeuvre kKind = kManoeuvre;
   static constexpr InitialState kInitialState = InitialState::kFree;
-  static constexpr Integrator kIntegrator = Integrator::kRk4;
   // Positions enter only through (4), p' = v: affinely, with constant coefficients.
   static constexpr std::array<bool, kNx + kNu> kSeeded = {true, false, false, true, true, true, true};
   static constexpr std::array<bool, kNx> kBoundedStates = {true, false, false, false, false};  // gamma
@@ -73,22 +70,18 @@ struct PaperProblem {
   ParamsStatus check() const { return check_params(params); }
 
   template <class T>
-  Status dynamics(const State<T>& x, const Control<T>& u, const Values<double, kNp>& wind,
-                  State<T>& xdot) const {
-    return sailopt::dynamics(x, u, params, Wind{wind[0], wind[1]}, xdot);
+  Status dynamics(const Stage<kNp>& s, const State<T>& x, const Control<T>& u, State<T>& xdot) const {
+    return sailopt::dynamics(x, u, params, Wind{s.p[0], s.p[1]}, xdot);
   }
   template <class T>
-  T stage_cost(int, const State<T>&, const Control<T>&, const Values<double, kNp>&) const {
+  T stage_cost(const Stage<kNp>&, const State<T>&, const Control<T>&) const {
     return T(0.0);
   }
   // -v_{z,x,N} (32), or -p_{z,x,N} (45) with erratum E2.
   template <class T>
-  T terminal_cost(const State<T>& x, const Values<double, kNp>&) const {
+  T terminal_cost(const Stage<kNp>&, const State<T>& x) const {
     return -x[kManoeuvre == Manoeuvre::kCloseHauled ? kVx : kPx];
   }
-  template <class T>
-  void path_constraints(int, const State<T>&, const Control<T>&, const Values<double, kNp>&,
-                        Values<T, kNg>&) const {}
 
   // dt, the wind (26), and the bounds (33)/(47): |omega| <= omega_l,
   // |alpha| <= phi_l, |gamma_i| <= phi_l at every node (erratum E3).
@@ -155,10 +148,6 @@ struct Scenario {
 inline constexpr Scenario kCloseHauledScenario{"close-hauled", 1, 0.1, 4.6432, 18};
 inline constexpr Scenario kTack7Scenario{"tack7", 7, 0.3, 4.2553, 49};
 inline constexpr Scenario kTack10Scenario{"tack10", 10, 0.3, 4.4115, 64};
-
-// The SQP on the condensed QP, for one of the shooting NLPs.
-template <class Nlp>
-using OcpSqp = Sqp<Nlp, CondensedSubproblem<Nlp>>;
 
 // Calls visit.template operator()<Nlp>(scenario) for each problem, in order.
 template <class Visitor>

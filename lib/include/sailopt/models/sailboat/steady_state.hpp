@@ -80,7 +80,7 @@ struct SteadyStateProblem : PaperProblem<1, Manoeuvre::kCloseHauled> {
 
   // -v_{x,N} (32): the speed on the course, or the VMG upwind; +v_{x,N} for downwind.
   template <class T>
-  T terminal_cost(const State<T>& x, const Values<double, kNp>&) const {
+  T terminal_cost(const Stage<kNp>&, const State<T>& x) const {
     if constexpr (kGoal == SteadyGoal::kDownwindVmg) return x[kVx];
     return -x[kVx];
   }
