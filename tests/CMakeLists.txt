@@ -151,13 +151,26 @@ add_test(NAME readme_shows_the_example
           -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/examples/double_integrator.cpp
           -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
 
+# Jets as a user writes them (mixed arithmetic, math spellings, float): a
+# small executable, so that it compiles in seconds.
+add_executable(sailopt_jet_tests test_jet.cpp)
+target_compile_options(sailopt_jet_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_jet_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_jet_tests)
+# Code that must not compile: test NAME builds compile_fail/SOURCE.cpp and
+# passes when the compiler's message matches REGEX.
+function(sailopt_compile_fail_test name source regex)
+  add_library(${source} OBJECT EXCLUDE_FROM_ALL compile_fail/${source}.cpp)
+  target_link_libraries(${source} PRIVATE sailopt::sailopt)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${source})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
 # A wrong user type gives a readable error naming the concept it misses.
-add_library(problem_without_status OBJECT EXCLUDE_FROM_ALL compile_fail/problem_without_status.cpp)
-target_link_libraries(problem_without_status PRIVATE sailopt::sailopt)
-add_test(NAME ocp_concept_rejects_a_bad_problem
-  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target problem_without_status)
-set_tests_properties(ocp_concept_rejects_a_bad_problem PROPERTIES
-  ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "constraints not satisfied.*OcpProblem|OcpProblem.*not satisfied")
+sailopt_compile_fail_test(ocp_concept_rejects_a_bad_problem problem_without_status
+  "constraints not satisfied.*OcpProblem|OcpProblem.*not satisfied")
+# std::sin(jet) is a compile error that names sin and the jet.
+sailopt_compile_fail_test(jet_std_sin_is_a_compile_error std_sin_of_a_jet
+  "no matching function for call to 'sin\\(const sailopt::Jet")
 
 # The C API from C99 (tests/capi/test_capi.c): every function and error code.
 add_executable(test_capi capi/test_capi.c)
