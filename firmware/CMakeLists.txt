@@ -1,6 +1,9 @@
-# The Cortex-M7 image for QEMU mps2-an500 and its tests (cross builds only,
-# toolchain cross/arm-none-eabi.cmake). Every image gets the startup code, the
-# linker script and the heap ban through sailopt_board.
+# The Cortex-M images and their tests (cross builds only, toolchain
+# cross/arm-none-eabi.cmake), for the board SAILOPT_BOARD, a folder of
+# boards/ (mps2-an500: QEMU's Cortex-M7 test board; stm32f405: the
+# STM32F405RG, run in QEMU as netduinoplus2). Every image gets the startup
+# code, the board's linker script and the heap ban through sailopt_board, and
+# a user's project makes its own images with sailopt_firmware_image().
 
 # Unoptimised, Eigen keeps branches that would free heap memory (dead at -O2:
 # fixed sizes never allocate), and the heap ban below rejects the link.
@@ -10,7 +13,7 @@ endif()
 
 # The budgets of the paper image sailopt_fw, checked when it links (stack
 # reserved + .data + .bss against the RAM budget, its flash against the flash
-# budget: mps2-an500.ld), by the image itself after its solves (static RAM +
+# budget: sections.ld), by the image itself after its solves (static RAM +
 # the measured peak stack against the RAM budget: main.cpp), and by the test
 # firmware_size. They stand where this tree's image fits, not yet at issue 12's
 # 24 KiB of RAM and 96 KiB of flash (README, Firmware).
@@ -24,32 +27,59 @@ set(default_stack_bytes 65536)
 set(default_ram_budget_bytes 81920)
 set(default_flash_budget_bytes 4194304)
 
-set(linker_script ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an500.ld)
+set(board_dir ${CMAKE_CURRENT_SOURCE_DIR}/boards/${SAILOPT_BOARD})
+if(NOT EXISTS ${board_dir}/board.ld)
+  message(FATAL_ERROR "SAILOPT_BOARD=${SAILOPT_BOARD}: no board folder ${board_dir}")
+endif()
+# The console: mps2-an500's is semihosting (newlib's rdimon syscalls, as
+# QEMU's semihosting expects them); every other board writes a UART and links
+# newlib's stubs (nosys), so that no semihosting call but the exit is linked.
+if(SAILOPT_BOARD STREQUAL "mps2-an500")
+  set(board_specs --specs=rdimon.specs)
+else()
+  set(board_specs --specs=nosys.specs)
+endif()
 
 # An OBJECT library, so that every object (vector table, __wrap__sbrk) is on
 # each image's link line rather than picked from an archive on demand.
-add_library(sailopt_board OBJECT startup.c board.cpp board_c.cpp format.cpp json_line.cpp no_heap.cpp)
-target_include_directories(sailopt_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(sailopt_board OBJECT startup.c ${board_dir}/port.c board.cpp board_c.cpp footprint.cpp format.cpp
+                                 json_line.cpp no_heap.cpp)
+target_include_directories(sailopt_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${board_dir})
+# Read by sailopt_firmware_image(), which may be called from any directory.
+set_target_properties(sailopt_board PROPERTIES
+  SAILOPT_LINKER_SCRIPTS "${board_dir}/board.ld;${CMAKE_CURRENT_SOURCE_DIR}/sections.ld")
 target_compile_features(sailopt_board PUBLIC cxx_std_20)
 # PUBLIC: warnings are errors in every firmware source, images included.
 target_compile_options(sailopt_board PUBLIC -Wall -Wextra -Wpedantic -Werror)
 target_link_options(sailopt_board INTERFACE
-  -T${linker_script}
+  -T${board_dir}/board.ld
+  -L${CMAKE_CURRENT_SOURCE_DIR}  # where board.ld finds sections.ld
   -nostartfiles           # startup.c is the only startup code
-  --specs=rdimon.specs    # newlib with semihosting syscalls
+  ${board_specs}
   -Wl,--gc-sections
   -Wl,--wrap=_sbrk        # the heap ban, see no_heap.cpp
   "-Wl,--defsym=__stack_size=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_STACK_BYTES>>,$<TARGET_PROPERTY:SAILOPT_STACK_BYTES>,${default_stack_bytes}>"
   "-Wl,--defsym=__ram_budget=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_RAM_BUDGET_BYTES>>,$<TARGET_PROPERTY:SAILOPT_RAM_BUDGET_BYTES>,${default_ram_budget_bytes}>"
   "-Wl,--defsym=__flash_budget=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_FLASH_BUDGET_BYTES>>,$<TARGET_PROPERTY:SAILOPT_FLASH_BUDGET_BYTES>,${default_flash_budget_bytes}>")
 
-# sailopt_firmware_image(<name> <source>...): an ELF image with a link map.
+# sailopt_firmware_image(<name> <source>...): an ELF image for the board,
+# with a link map beside it, from any directory of the build (examples/
+# cortex_m_image shows a user's image).
 function(sailopt_firmware_image name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE sailopt_board)
   target_link_options(${name} PRIVATE -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
-  set_target_properties(${name} PROPERTIES SUFFIX .elf LINK_DEPENDS ${linker_script})
+  get_target_property(scripts sailopt_board SAILOPT_LINKER_SCRIPTS)
+  set_target_properties(${name} PROPERTIES SUFFIX .elf LINK_DEPENDS "${scripts}")
 endfunction()
+
+# The project's own images and their tests; off when sailopt is a
+# subdirectory of a user's firmware project, which gets the board support and
+# sailopt_firmware_image() only.
+option(SAILOPT_FIRMWARE_IMAGES "Build sailopt's own firmware images and their tests" ${PROJECT_IS_TOP_LEVEL})
+if(NOT SAILOPT_FIRMWARE_IMAGES)
+  return()
+endif()
 
 sailopt_firmware_image(sailopt_fw main.cpp)
 target_link_libraries(sailopt_fw PRIVATE sailopt::sailopt)

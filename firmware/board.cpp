@@ -2,8 +2,8 @@
 
 #include <cstring>
 
+#include "board_port.h"
 #include "memory_map.h"
-#include "semihost.h"
 
 namespace {
 
@@ -24,18 +24,6 @@ constexpr std::uint64_t kPeriod = std::uint64_t{kReload} + 1;
 
 volatile std::uint32_t wraps = 0;  // SysTick interrupts since the counter was enabled
 std::uint64_t start_ticks = 0;
-
-// Console handle: SYS_WRITE0 would go to QEMU's stderr, a file opened as
-// ":tt" for writing is QEMU's stdout.
-std::uint32_t console() {
-  static std::uint32_t handle = [] {
-    constexpr char kName[] = ":tt";
-    constexpr std::uint32_t kModeWrite = 4;  // fopen mode "w"
-    const std::uint32_t args[3] = {reinterpret_cast<std::uint32_t>(kName), kModeWrite, sizeof(kName) - 1};
-    return semihost_call(kSemihostOpen, args);
-  }();
-  return handle;
-}
 
 // Ticks since SysTick was enabled (plus a constant). VAL counts down and
 // reloads kReload after 0; the wrap interrupt comes as VAL reaches 0, so while
@@ -67,7 +55,9 @@ void instruction_counter_start() {
   start_ticks = ticks();
 }
 
-std::uint64_t instruction_counter_read() { return (ticks() - start_ticks) * kInstructionsPerTick; }
+std::uint64_t instruction_counter_read() {
+  return (ticks() - start_ticks) * BOARD_INSTRUCTIONS_PER_TICK_NUM / BOARD_INSTRUCTIONS_PER_TICK_DEN;
+}
 
 void stack_paint() { stack_paint_below_sp(); }
 
@@ -88,10 +78,10 @@ std::size_t static_ram_bytes() {
 }
 
 std::size_t ram_budget_bytes() { return reinterpret_cast<std::uintptr_t>(__ram_budget); }
+std::size_t flash_bytes() { return reinterpret_cast<std::uintptr_t>(__flash_used); }
+std::size_t part_ram_bytes() { return reinterpret_cast<std::uintptr_t>(__part_ram_bytes); }
+std::size_t part_flash_bytes() { return reinterpret_cast<std::uintptr_t>(__part_flash_bytes); }
 
-void write(const char* text) {
-  const std::uint32_t args[3] = {console(), reinterpret_cast<std::uint32_t>(text), std::strlen(text)};
-  semihost_call(kSemihostWrite, args);
-}
+void write(const char* text) { board_port_write(text, std::strlen(text)); }
 
 }  // namespace board

@@ -1,5 +1,6 @@
-// Board support for the QEMU mps2-an500 image: instruction counter, stack
-// high-water mark, console output. Only firmware code includes this.
+// Board support shared by every board: instruction counter, stack high-water
+// mark, memory figures, console output (through the board's port.c). Only
+// firmware code includes this.
 #pragma once
 
 #include <cstddef>
@@ -7,11 +8,8 @@
 
 namespace board {
 
-// SysTick runs on the 25 MHz processor clock, which QEMU derives from its
-// virtual clock; with -icount shift=3 that clock advances 8 ns per instruction,
-// so one tick is exactly 5 instructions (checked by firmware_selftest).
-inline constexpr std::uint64_t kInstructionsPerTick = 5;
-
+// Instructions counted by SysTick under QEMU's -icount shift=3, at the
+// board's ratio of instructions to ticks (boards/<board>/board_config.h).
 // Starts (or restarts) counting. The first call enables SysTick.
 void instruction_counter_start();
 // Instructions executed since the last instruction_counter_start(), to within
@@ -31,8 +29,13 @@ std::size_t stack_size_bytes();
 std::size_t static_ram_bytes();
 // The RAM budget the image was linked with (static RAM + stack), bytes.
 std::size_t ram_budget_bytes();
+// Flash the image occupies (vector table .. .data's initial values), bytes.
+std::size_t flash_bytes();
+// The part's RAM (every region) and flash, bytes.
+std::size_t part_ram_bytes();
+std::size_t part_flash_bytes();
 
-// Writes a NUL-terminated string to QEMU's standard output (semihosting).
+// Writes a NUL-terminated string to the board's console.
 void write(const char* text);
 
 }  // namespace board

@@ -2,6 +2,7 @@
 #include "board_c.h"
 
 #include "board.hpp"
+#include "footprint.hpp"
 #include "format.hpp"
 
 extern "C" {
@@ -14,5 +15,6 @@ uint64_t board_instruction_counter_read(void) { return board::instruction_counte
 void board_stack_paint(void) { board::stack_paint(); }
 size_t board_stack_peak_bytes(void) { return board::stack_peak_bytes(); }
 size_t board_stack_size_bytes(void) { return board::stack_size_bytes(); }
+int board_write_footprint(size_t stack_peak_bytes) { return write_footprint(stack_peak_bytes) ? 1 : 0; }
 
 }  // extern "C"

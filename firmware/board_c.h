@@ -17,6 +17,8 @@ uint64_t board_instruction_counter_read(void);
 void board_stack_paint(void);
 size_t board_stack_peak_bytes(void);
 size_t board_stack_size_bytes(void);
+/* The footprint line (footprint.hpp); 0 if the RAM budget is exceeded. */
+int board_write_footprint(size_t stack_peak_bytes);
 
 #ifdef __cplusplus
 }

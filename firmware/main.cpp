@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "board.hpp"
+#include "footprint.hpp"
 #include "json_line.hpp"
 #include "phase_profile.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
@@ -109,22 +110,6 @@ bool run(const Scenario& s, std::size_t& stack_peak) {
   return out.status == SqpStatus::kSolved && stack_ok;
 }
 
-// The RAM the image needs, static + the deepest solve's stack, against the
-// budget it was linked with (the link itself checked static + reserved stack).
-bool ram_within_budget(std::size_t stack_peak) {
-  const std::size_t ram = board::static_ram_bytes() + stack_peak;
-  const bool ok = ram <= board::ram_budget_bytes();
-  JsonLine line;
-  line.text("summary", "footprint")
-      .integer("static_ram_bytes", static_cast<std::int64_t>(board::static_ram_bytes()))
-      .integer("stack_peak_bytes", static_cast<std::int64_t>(stack_peak))
-      .integer("ram_bytes", static_cast<std::int64_t>(ram))
-      .integer("ram_budget_bytes", static_cast<std::int64_t>(board::ram_budget_bytes()));
-  line.finish();
-  if (!ok) board::write("RAM budget exceeded\n");
-  return ok;
-}
-
 }  // namespace
 
 int main() {
@@ -135,7 +120,7 @@ int main() {
     ok = run<Ocp>(s, stack_peak) && ok;
     deepest = stack_peak > deepest ? stack_peak : deepest;
   });
-  ok = ram_within_budget(deepest) && ok;
+  ok = write_footprint(deepest) && ok;
   board::write(ok ? "DONE\nPASS\n" : "DONE\nFAIL\n");
   return ok ? 0 : 1;
 }

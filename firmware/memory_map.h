@@ -1,4 +1,4 @@
-/* Symbols of mps2-an500.ld and the stack paint, shared by startup.c (C) and
+/* Symbols of the linker scripts (sections.ld, boards/<board>/board.ld) and the stack paint, shared by startup.c (C) and
  * board.cpp (C++). */
 #pragma once
 #include <stdint.h>
@@ -11,7 +11,7 @@ extern const uint32_t __data_load[];
 extern uint32_t __bss_start[], __bss_end[];
 extern uint32_t __stack_bottom[], __stack_top[];
 /* Absolute symbols (--defsym): their addresses are the values, in bytes. */
-extern const char __ram_budget[];
+extern const char __ram_budget[], __flash_used[], __part_ram_bytes[], __part_flash_bytes[];
 #ifdef __cplusplus
 }
 #endif

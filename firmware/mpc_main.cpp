@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "board.hpp"
+#include "footprint.hpp"
 #include "json_line.hpp"
 #include "sailopt/models/sailboat/closed_loop.hpp"
 
@@ -76,7 +77,8 @@ int main() {
 
   const bool stack_ok = stack_peak < board::stack_size_bytes();
   if (!stack_ok) board::write("stack overflow\n");
-  const bool ok = stack_ok && !s.plant_failed && s.steps == settings.steps;
+  const bool footprint_ok = write_footprint(stack_peak);
+  const bool ok = stack_ok && footprint_ok && !s.plant_failed && s.steps == settings.steps;
   board::write(ok ? "DONE\nPASS\n" : "DONE\nFAIL\n");
   return ok ? 0 : 1;
 }

@@ -41,11 +41,11 @@ bool counter_is_calibrated() {
   JsonLine line;
   line.integer("loop_instructions", expected).integer("counted", difference);
   line.integer("counted_short_loop", static_cast<std::int64_t>(short_count)).finish();
-  // Allowed error: a tick of rounding plus the SysTick handler's 5
-  // instructions at each of the 2-3 wraps. A ratio other than 5 instructions
-  // per tick would be off by millions.
+  // Allowed error: a tick of rounding plus the SysTick handler's few
+  // instructions at each wrap (2-3 on mps2-an500, 16 on stm32f405). A wrong
+  // ratio of instructions to ticks would be off by millions.
   const std::int64_t error = difference - expected;
-  return check(error >= -50 && error <= 50, "instruction counter: one SysTick tick = 5 instructions");
+  return check(error >= -200 && error <= 200, "instruction counter: the board's instructions per SysTick tick");
 }
 
 // Touches `kBytes` of stack in its own frame.

@@ -1,11 +1,12 @@
-/* ARM semihosting (Thumb: BKPT 0xAB), the channel QEMU uses for the image's
- * output and exit status. Shared by startup.c (C) and board.cpp (C++). */
+/* ARM semihosting (Thumb: BKPT 0xAB), the channel through which an image in
+ * QEMU ends the run with an exit status (every board) and writes its output
+ * (mps2-an500). On a part with no debugger attached BKPT faults: only the
+ * boards' port.c use it. */
 #pragma once
 #include <stdint.h>
 
 enum {
   kSemihostOpen = 0x01,         /* arg: {name, mode, name length}; returns a handle */
-  kSemihostWrite0 = 0x04,       /* arg: NUL-terminated string, to QEMU's stderr */
   kSemihostWrite = 0x05,        /* arg: {handle, data, length} */
   kSemihostExitExtended = 0x20, /* arg: uint32_t[2] = {reason, status} */
   kSemihostApplicationExit = 0x20026 /* reason ADP_Stopped_ApplicationExit */

@@ -1,9 +1,14 @@
-/* Boot code for QEMU mps2-an500 (Cortex-M7, double-precision FPU): the vector
- * table and Reset_Handler. Written in C because C++ may not call main. */
+/* Boot code of every board: the vector table and Reset_Handler, around the
+ * board's own set-up and exit (board_port.h). Written in C because C++ may
+ * not call main. */
 #include <stdint.h>
 
+#include "board_port.h"
 #include "memory_map.h"
-#include "semihost.h"
+
+/* The QEMU machine of the board, in a section that is not loaded:
+ * cross/qemu-run.sh reads it to start the right machine. */
+__asm__(".pushsection .qemu_machine,\"\",%progbits\n\t.asciz \"" BOARD_QEMU_MACHINE "\"\n\t.popsection");
 
 int main(void);
 void __libc_init_array(void);
@@ -25,12 +30,14 @@ int __cxa_atexit(void (*destructor)(void*), void* object, void* dso) {
 }
 
 __attribute__((noreturn)) void Reset_Handler(void) {
+#ifdef __ARM_FP /* compiled for a hardware FPU (-mfpu=..., -mfloat-abi=hard) */
   /* CPACR (0xE000ED88) bits 20-23: full access to CP10 and CP11, the FPU.
    * Nothing before this point may execute an FP instruction; the barriers make
    * the new access rights visible to the instructions that follow. */
   volatile uint32_t* const cpacr = (volatile uint32_t*)0xE000ED88u;
   *cpacr |= 0xFu << 20;
   __asm__ volatile("dsb\n\tisb" ::: "memory");
+#endif
 
   const uint32_t* src = __data_load;
   for (uint32_t* dst = __data_start; dst < __data_end;) {
@@ -41,18 +48,21 @@ __attribute__((noreturn)) void Reset_Handler(void) {
   }
   stack_paint_below_sp();
 
+  board_port_init();
   __libc_init_array();
-  semihost_exit(main());
+  board_port_exit(main());
 }
 
 /* Any other exception is a bug (3 = HardFault, e.g. a stack overflow off the
- * bottom of RAM): report its number on stderr and end the run as a failure. */
+ * bottom of the stack's region; 16 + n = external interrupt n): report its
+ * number on the console and end the run as a failure. */
 __attribute__((noreturn, used)) static void report_unexpected_exception(uint32_t ipsr) {
-  static char text[] = "FAIL: unexpected exception ..\n";
-  text[27] = (char)('0' + ipsr / 10 % 10);
-  text[28] = (char)('0' + ipsr % 10);
-  semihost_call(kSemihostWrite0, text);
-  semihost_exit(1);
+  static char text[] = "FAIL: unexpected exception ...\n";
+  text[27] = (char)('0' + ipsr / 100 % 10);
+  text[28] = (char)('0' + ipsr / 10 % 10);
+  text[29] = (char)('0' + ipsr % 10);
+  board_port_write(text, sizeof text - 1);
+  board_port_exit(1);
 }
 
 /* The stack may be what failed, so the report runs on a fresh one. */
@@ -64,13 +74,17 @@ __attribute__((naked, noreturn)) static void Unexpected_Handler(void) {
       "b report_unexpected_exception");
 }
 
-/* Entry 0 is the initial stack pointer, the others are handlers (ARMv7-M). */
+/* Entry 0 is the initial stack pointer, the others are handlers (ARMv7-M):
+ * 15 system exceptions, then the board's external interrupts. */
 typedef union {
   void (*handler)(void);
   uint32_t* stack_top;
 } Vector;
 
-__attribute__((section(".isr_vector"), used)) static const Vector vector_table[16] = {
+enum { kSystemVectors = 16, kVectors = kSystemVectors + BOARD_EXTERNAL_INTERRUPTS };
+
+/* __extension__: GCC's range designator fills the external interrupts. */
+__extension__ __attribute__((section(".isr_vector"), used)) static const Vector vector_table[kVectors] = {
     {.stack_top = __stack_top},
     {.handler = Reset_Handler},
     {.handler = Unexpected_Handler}, /* NMI */
@@ -87,4 +101,7 @@ __attribute__((section(".isr_vector"), used)) static const Vector vector_table[1
     {0},
     {.handler = Unexpected_Handler}, /* PendSV */
     {.handler = SysTick_Handler},
+#if BOARD_EXTERNAL_INTERRUPTS > 0
+    [kSystemVectors... kVectors - 1] = {.handler = Unexpected_Handler},
+#endif
 };

@@ -84,8 +84,12 @@ static void solve_tack10(outcome* o) {
   if (sailopt_tack10_result(h, &o->result) != SAILOPT_OK) o->status = SAILOPT_ERROR_NO_RESULT;
 }
 
+/* The deepest stack of all solves and periods, for the footprint line. */
+static size_t deepest_stack;
+
 static int stack_ok(size_t stack_peak) {
   const int ok = stack_peak < board_stack_size_bytes();
+  if (stack_peak > deepest_stack) deepest_stack = stack_peak;
   if (!ok) board_write("stack overflow\n");
   return ok;
 }
@@ -185,7 +189,8 @@ int main(void) {
   const int tack10_ok = run(solve_tack10);
   const int sqp_ok = run_controller(SAILOPT_CONTROLLER_SQP, "sqp");
   const int rti_ok = run_controller(SAILOPT_CONTROLLER_RTI, "rti");
-  const int ok = close_hauled_ok && tack10_ok && sqp_ok && rti_ok;
+  const int footprint_ok = board_write_footprint(deepest_stack);
+  const int ok = close_hauled_ok && tack10_ok && sqp_ok && rti_ok && footprint_ok;
   board_write(ok ? "DONE\nPASS\n" : "DONE\nFAIL\n");
   return ok ? 0 : 1;
 }

@@ -1,17 +1,11 @@
-/* Memory map of QEMU's mps2-an500 (Cortex-M7): 4 MiB for code at 0 (the
- * vector table sits at 0), 4 MiB of RAM at 0x20000000.
+/* The sections of every board (included by boards/<board>/board.ld, which
+ * defines the regions FLASH, RAM and STACK_RAM and the part's sizes).
  *
- * The stack comes first in RAM, so an overflow runs off the bottom of RAM and
- * faults instead of corrupting .data/.bss. firmware/CMakeLists.txt passes
- * __stack_size, __ram_budget and __flash_budget with --defsym; the link fails
- * if stack, .data and .bss together exceed the RAM budget, or the image's
- * flash (everything up to the end of .data's load image) the flash budget. */
-MEMORY
-{
-  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
-  RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
-}
-
+ * firmware/CMakeLists.txt passes __stack_size, __ram_budget and
+ * __flash_budget with --defsym; the link fails if stack, .data and .bss
+ * together exceed the RAM budget, or the image's flash (everything up to the
+ * end of .data's load image) the flash budget, and, through the regions'
+ * lengths, if the image does not fit the part. */
 ENTRY(Reset_Handler)
 
 SECTIONS
@@ -54,7 +48,7 @@ SECTIONS
     . += __stack_size;
     . = ALIGN(8);
     __stack_top = .;
-  } > RAM
+  } > STACK_RAM
 
   /* Initial values live in FLASH; Reset_Handler copies them. */
   .data : ALIGN(4) {
@@ -77,8 +71,11 @@ SECTIONS
   end = __bss_end;
   __end__ = __bss_end;
 
-  ASSERT(__bss_end - ORIGIN(RAM) <= __ram_budget,
+  /* Read by board::flash_bytes(): the bytes a programmer writes to flash. */
+  __flash_used = __data_load + SIZEOF(.data) - ORIGIN(FLASH);
+
+  ASSERT(__stack_size + (__bss_end - __data_start) <= __ram_budget,
          "RAM budget exceeded: stack + .data + .bss > __ram_budget")
-  ASSERT(__data_load + SIZEOF(.data) - ORIGIN(FLASH) <= __flash_budget,
+  ASSERT(__flash_used <= __flash_budget,
          "flash budget exceeded: .isr_vector .. .data > __flash_budget")
 }
