@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // std::sin(jet) is rejected at compile time (the standard forbids overloads
 // in std): the error names sin and the jet type; users write
 // `using std::sin; sin(x)` or `sailopt::sin(x)` (core/jet.hpp).

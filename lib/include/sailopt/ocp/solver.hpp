@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The OCP solver: the SQP (core/sqp.hpp) on the condensed QP of a shooting
 // NLP (ocp/condensing.hpp), for any OcpProblem P:
 //   sailopt::OcpSqp<sailopt::ShootingNlp<P>> sqp;
