@@ -3,8 +3,17 @@
 // hessian_structure(): lower triangle, row >= col): the same function values
 // and the same exact first and second derivatives the SQP uses, so a
 // difference between the two solvers is a difference of algorithm only.
-// The values passed to Ipopt are the NLP's dense matrices read at the
-// structural positions; MUMPS factorises only those.
+// The values passed to Ipopt come from the NLP's sparse derivatives when it
+// has them (ShootingNlp::sparse_gradients, sparse_hessian: any N, on the
+// heap), else from its dense matrices read at the structural positions;
+// MUMPS factorises only those.
+//
+// Fixed variables (x_l = x_u, a fixed x_0): Ipopt 3.11 takes them out of
+// the problem and returns zero bound multipliers for them, so its point
+// would show a stationarity residual of the size of their costates. Any
+// multiplier is admissible for a variable fixed by both bounds; the one of
+// the KKT point makes its stationarity row zero, and finalize's result
+// carries that one (y_bound_j = -(grad f + J'y)_j).
 //
 // Ipopt (3.11, TNLP interface) solves
 //   min f(x)  s.t.  g_l <= g(x) <= g_u,  x_l <= x <= x_u
@@ -23,7 +32,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "kkt.hpp"
 
@@ -118,6 +129,10 @@ class IpoptAdapter final : public Ipopt::TNLP {
       : nlp_(nlp), x0_(x0), out_(out), y0_(y0), y_bound0_(y_bound0) {
     Nlp::jacobian_structure(jac_rows_.data(), jac_cols_.data());
     Nlp::hessian_structure(hess_rows_.data(), hess_cols_.data());
+    if constexpr (!SparseNlp<Nlp>) {
+      jac_ = std::make_unique<typename Nlp::Jacobian>();
+      hess_ = std::make_unique<typename Nlp::Hessian>();
+    }
   }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac,
@@ -185,7 +200,7 @@ class IpoptAdapter final : public Ipopt::TNLP {
       return true;
     }
     if (!derivatives_at(x)) return false;
-    for (int k = 0; k < kJacNnz; ++k) values[k] = jac_(jac_rows_[k], jac_cols_[k]);
+    std::copy(jac_values_.begin(), jac_values_.end(), values);
     return true;
   }
   bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
@@ -199,9 +214,13 @@ class IpoptAdapter final : public Ipopt::TNLP {
     const Vector xv = Eigen::Map<const Vector>(x);
     const ConVector y = Eigen::Map<const ConVector>(lambda);
     ++out_.hessian_evaluations;
-    if (!nlp_.lagrangian_hessian(xv, obj_factor, y, hess_) || !hess_.allFinite()) return false;
-    for (int k = 0; k < kHessNnz; ++k) values[k] = hess_(hess_rows_[k], hess_cols_[k]);
-    return true;
+    if constexpr (SparseNlp<Nlp>) {
+      if (!nlp_.sparse_hessian(xv, obj_factor, y, values)) return false;
+    } else {
+      if (!nlp_.lagrangian_hessian(xv, obj_factor, y, *hess_)) return false;
+      for (int k = 0; k < kHessNnz; ++k) values[k] = (*hess_)(hess_rows_[k], hess_cols_[k]);
+    }
+    return std::all_of(values, values + kHessNnz, [](double v) { return std::isfinite(v); });
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number,
@@ -239,8 +258,14 @@ class IpoptAdapter final : public Ipopt::TNLP {
     if (!derivatives_valid_ || xv != derivatives_x_) {
       derivatives_x_ = xv;
       ++out_.derivative_evaluations;
-      derivatives_ok_ =
-          nlp_.gradients(derivatives_x_, grad_, jac_) && grad_.allFinite() && jac_.allFinite();
+      if constexpr (SparseNlp<Nlp>) {
+        derivatives_ok_ = nlp_.sparse_gradients(derivatives_x_, grad_, jac_values_.data());
+      } else {
+        derivatives_ok_ = nlp_.gradients(derivatives_x_, grad_, *jac_);
+        for (int k = 0; k < kJacNnz; ++k) jac_values_[k] = (*jac_)(jac_rows_[k], jac_cols_[k]);
+      }
+      derivatives_ok_ = derivatives_ok_ && grad_.allFinite() &&
+                        std::all_of(jac_values_.begin(), jac_values_.end(), [](double v) { return std::isfinite(v); });
       derivatives_valid_ = true;
     }
     return derivatives_ok_;
@@ -251,15 +276,16 @@ class IpoptAdapter final : public Ipopt::TNLP {
   IpoptOutcome<Nlp>& out_;
   const ConVector* y0_;
   const Vector* y_bound0_;
-  std::array<int, kJacNnz> jac_rows_{}, jac_cols_{};
-  std::array<int, kHessNnz> hess_rows_{}, hess_cols_{};
+  std::vector<int> jac_rows_ = std::vector<int>(kJacNnz), jac_cols_ = std::vector<int>(kJacNnz);
+  std::vector<int> hess_rows_ = std::vector<int>(kHessNnz), hess_cols_ = std::vector<int>(kHessNnz);
+  std::vector<double> jac_values_ = std::vector<double>(kJacNnz);
   bool values_valid_ = false, values_ok_ = false;
   bool derivatives_valid_ = false, derivatives_ok_ = false;
   Vector values_x_, derivatives_x_, grad_;
   double f_ = 0.0;
   ConVector c_;
-  typename Nlp::Jacobian jac_;
-  typename Nlp::Hessian hess_;
+  std::unique_ptr<typename Nlp::Jacobian> jac_;  // dense NLPs only
+  std::unique_ptr<typename Nlp::Hessian> hess_;
 };
 
 template <class Nlp>
@@ -301,6 +327,12 @@ IpoptOutcome<Nlp> detail::solve(Nlp& nlp, const typename Nlp::Vector& x0,
   out.success = run.success;
   out.status = run.status;
   out.solve_time_us = run.time_us;
+  typename Nlp::Vector xl, xu, lagrangian;
+  nlp.bounds(xl, xu);
+  if (lagrangian_gradient(nlp, out.x, out.y, lagrangian)) {
+    for (int j = 0; j < Nlp::kVars; ++j)
+      if (xl[j] == xu[j]) out.y_bound[j] = -lagrangian[j];  // fixed: the KKT multiplier (header comment)
+  }
   out.kkt = kkt_residuals(nlp, out.x, out.y, out.y_bound);
   return out;
 }

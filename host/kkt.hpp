@@ -6,8 +6,11 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <concepts>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <vector>
 
 namespace sailopt {
 
@@ -39,6 +42,34 @@ double constraint_violation(Nlp& nlp, const typename Nlp::Vector& x,
   return std::isnan(v) ? std::numeric_limits<double>::infinity() : v;
 }
 
+// An NLP that gives its Jacobian as values at listed positions
+// (ShootingNlp::sparse_gradients): then no dense kCons x kVars matrix is
+// formed, which for an OCP at large N no stack holds.
+template <class Nlp>
+concept SparseNlp = requires(Nlp& nlp, const typename Nlp::Vector& x, typename Nlp::Vector& g, double* v,
+                             int* rows) {
+  { nlp.sparse_gradients(x, g, v) } -> std::same_as<bool>;
+  Nlp::jacobian_structure(rows, rows);
+};
+
+// grad f + J'y at x, on the heap for any size; false if the NLP fails there.
+template <class Nlp>
+bool lagrangian_gradient(Nlp& nlp, const typename Nlp::Vector& x, const typename Nlp::ConVector& y,
+                         typename Nlp::Vector& out) {
+  if constexpr (SparseNlp<Nlp>) {
+    std::vector<int> rows(Nlp::kJacobianNonzeros), cols(Nlp::kJacobianNonzeros);
+    std::vector<double> values(Nlp::kJacobianNonzeros);
+    Nlp::jacobian_structure(rows.data(), cols.data());
+    if (!nlp.sparse_gradients(x, out, values.data())) return false;
+    for (int k = 0; k < Nlp::kJacobianNonzeros; ++k) out[cols[k]] += values[k] * y[rows[k]];
+  } else {
+    const auto jac = std::make_unique<typename Nlp::Jacobian>();
+    if (!nlp.gradients(x, out, *jac)) return false;
+    out += jac->transpose() * y;
+  }
+  return true;
+}
+
 template <class Nlp>
 NlpKkt kkt_residuals(Nlp& nlp, const typename Nlp::Vector& x, const typename Nlp::ConVector& y,
                      const typename Nlp::Vector& y_bound) {
@@ -46,13 +77,12 @@ NlpKkt kkt_residuals(Nlp& nlp, const typename Nlp::Vector& x, const typename Nlp
   double f;
   typename Nlp::ConVector c;
   typename Nlp::Vector grad;
-  typename Nlp::Jacobian jac;
-  if (!nlp.evaluate(x, f, c) || !nlp.gradients(x, grad, jac)) return k;
+  if (!nlp.evaluate(x, f, c) || !lagrangian_gradient(nlp, x, y, grad)) return k;
   typename Nlp::Vector xl, xu;
   nlp.bounds(xl, xu);
   typename Nlp::IneqVector cl, cu;
   nlp.inequality_bounds(cl, cu);
-  k.stationarity = (grad + jac.transpose() * y + y_bound).template lpNorm<Eigen::Infinity>();
+  k.stationarity = (grad + y_bound).template lpNorm<Eigen::Infinity>();
   k.feasibility = constraint_violation(nlp, x, c);
   k.complementarity = 0.0;
   // y_i <= 0 belongs to the lower side, y_i >= 0 to the upper (nlp.hpp).

@@ -5,8 +5,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "sailopt/core/sqp.hpp"
-#include "sailopt/ocp/condensing.hpp"
+#include "sailopt/ocp/solver.hpp"
 
 struct Cart : sailopt::OcpDefaults<2, 1, 20> {
   // x = (position m, velocity m/s), u = force N, 20 intervals; no parameters.
@@ -48,7 +47,7 @@ int main() {
   Nlp nlp;
   Nlp::Vector x0;
   if (!nlp.initial_guess(x0)) return 1;
-  auto sqp = std::make_unique<sailopt::Sqp<Nlp, sailopt::CondensedSubproblem<Nlp>>>();  // large: not on the stack
+  auto sqp = std::make_unique<sailopt::OcpSqp<Nlp>>();  // large: not on the stack
   const auto& r = sqp->solve(nlp, x0);
   std::printf("%s after %d iterations, final position %.3g m\n", sailopt::to_string(r.status), r.iterations,
               r.x[Nlp::state_index(Cart::kN, 0)]);

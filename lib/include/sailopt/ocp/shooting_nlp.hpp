@@ -196,6 +196,12 @@ class ShootingNlp {
       kN * kStride * (kStride + 1) / 2 + kTerminalSeeds * (kTerminalSeeds + 1) / 2;
   static void jacobian_structure(int* rows, int* cols);
   static void hessian_structure(int* rows, int* cols);
+  // The same derivatives as gradients() and lagrangian_hessian(), as values
+  // in the order of jacobian_structure() and hessian_structure(): what a
+  // sparse solver needs, without the dense matrices (whose size grows with
+  // N^2 and soon exceeds any stack).
+  [[nodiscard]] bool sparse_gradients(const Vector& x, Vector& grad, double* jacobian_values);
+  [[nodiscard]] bool sparse_hessian(const Vector& x, double obj_factor, const ConVector& y, double* hessian_values);
 
  private:
   bool evaluate_stage_at(const Vector& x, int i, StageValues<P, double>& s) {
@@ -284,6 +290,51 @@ void ShootingNlp<P>::hessian_structure(int* rows, int* cols) {
   const auto seeded = StageLayout<P>::seeded();  // x_N: the seeded states' pairs
   for (int a = 0; a < kTerminalSeeds; ++a)
     for (int b = 0; b <= a; ++b) put(kStride * kN + seeded[a], kStride * kN + seeded[b]);
+}
+
+template <class P>
+bool ShootingNlp<P>::sparse_gradients(const Vector& x, Vector& grad, double* values) {
+  grad.setZero();
+  StageDerivatives<P> d;
+  const StateVec none = StateVec::Zero();
+  int n = 0;
+  for (int i = 0; i < kN; ++i) {  // jacobian_structure's order
+    if (!stage_derivatives_at<false>(i, x, none, Eigen::Matrix<double, kNg, 1>::Zero(), d)) return false;
+    stage_input(grad, i) += d.cost_gradient;
+    for (int k = 0; k < kNx; ++k) {
+      for (int j = 0; j < kStride; ++j) values[n++] = d.jacobian(k, j);
+      values[n++] = -1.0;
+    }
+    for (int g = 0; g < kNg; ++g)
+      for (int j = 0; j < kStride; ++j) values[n++] = d.g_jacobian(g, j);
+  }
+  TerminalDerivatives<P> t;
+  if (!terminal_derivatives_at<false>(x, t)) return false;
+  state(grad, kN) += t.gradient;
+  for (const CouplingTerm& term : P::kCoupling) values[n++] = term.coefficient;
+  return true;
+}
+
+template <class P>
+bool ShootingNlp<P>::sparse_hessian(const Vector& x, double obj_factor, const ConVector& y, double* values) {
+  StageDerivatives<P> d;
+  int n = 0;
+  for (int i = 0; i < kN; ++i) {  // hessian_structure's order
+    const StateVec w = y.template segment<kNx>(kNx * i);
+    const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(kEq + kNg * i);
+    const StageInput v = stage_input(x, i);
+    if (!record(stage_derivatives<true>(problem_, stage(i), v, obj_factor, w, mu, d))) return false;
+    const auto h = dense_hessian(d);
+    for (int a = 0; a < kStride; ++a)
+      for (int b = 0; b <= a; ++b) values[n++] = h(a, b);
+  }
+  TerminalDerivatives<P> t;
+  const StateVec xn = state(x, kN);
+  if (!record(terminal_derivatives<true>(problem_, stage(kN), xn, obj_factor, t))) return false;
+  const auto seeded = StageLayout<P>::seeded();
+  for (int a = 0; a < kTerminalSeeds; ++a)
+    for (int b = 0; b <= a; ++b) values[n++] = t.hessian(seeded[a], seeded[b]);
+  return true;
 }
 
 }  // namespace sailopt
