@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "sailopt/ocp/shooting_nlp.hpp"
 #include "sailopt/ocp/stage.hpp"
@@ -76,12 +77,18 @@ struct CheckRandom {
 };
 
 // An AD derivative column against its differences, relative to the
-// column's size; the largest error seen is kept in `worst`.
+// column's size; the largest error seen is kept in `worst`. `differenced`
+// is the size of what was differenced: its rounding, kRoundingUlps ulps
+// divided by h, is allowed on top (steep models, such as the sailboat's
+// stall exponentials far from its guess, reach values of 1e7).
+inline constexpr double kRoundingUlps = 1e3;
 template <class Fd, class Ad>
-bool agrees(const Fd& fd, const Ad& ad, double tolerance, double& worst) {
-  const double error = (ad - fd).cwiseAbs().maxCoeff() / (1.0 + fd.cwiseAbs().maxCoeff());
+bool agrees(const Fd& fd, const Ad& ad, double differenced, double h, double tolerance, double& worst) {
+  const double size = 1.0 + fd.cwiseAbs().maxCoeff();
+  const double error = (ad - fd).cwiseAbs().maxCoeff() / size;
   worst = std::max(worst, error);
-  return error <= tolerance;
+  const double rounding = kRoundingUlps * std::numeric_limits<double>::epsilon() * differenced / h;
+  return error <= tolerance + rounding / size;
 }
 
 template <class Nlp>
@@ -169,12 +176,14 @@ class DerivativeChecker {
         return;
       }
       const Outputs fd_column = (fp - fm) / (2.0 * h);
-      if (!agrees(fd_column, jac.col(k), s_.tolerance, r.jacobian_error)) {
+      const double outputs = std::max(fp.cwiseAbs().maxCoeff(), fm.cwiseAbs().maxCoeff());
+      if (!agrees(fd_column, jac.col(k), outputs, h, s_.tolerance, r.jacobian_error)) {
         (void)fail(r, DerivativeCheckStatus::kWrongJacobian, i, k);
         return;
       }
       const Input fd_hessian = (g_plus - g_minus) / (2.0 * h);
-      if (!agrees(fd_hessian, hessian.col(k), s_.tolerance, r.hessian_error)) {
+      const double slopes = std::max(g_plus.cwiseAbs().maxCoeff(), g_minus.cwiseAbs().maxCoeff());
+      if (!agrees(fd_hessian, hessian.col(k), slopes, h, s_.tolerance, r.hessian_error)) {
         const bool seeded = P::kSeeded[k];
         (void)fail(r, seeded ? DerivativeCheckStatus::kWrongHessian : DerivativeCheckStatus::kMaskHidesDependence,
                    i, k);
@@ -210,12 +219,13 @@ class DerivativeChecker {
         return;
       }
       const Eigen::Matrix<double, 1, 1> fd{(lp - lm) / (2.0 * h)}, ad{t.gradient[k]};
-      if (!agrees(fd, ad, s_.tolerance, r.jacobian_error)) {
+      if (!agrees(fd, ad, std::max(std::abs(lp), std::abs(lm)), h, s_.tolerance, r.jacobian_error)) {
         (void)fail(r, DerivativeCheckStatus::kWrongJacobian, Nlp::kN, k);
         return;
       }
       const Eigen::Matrix<double, kNx, 1> fd_hessian = (tp.gradient - tm.gradient) / (2.0 * h);
-      if (!agrees(fd_hessian, t.hessian.col(k), s_.tolerance, r.hessian_error)) {
+      const double slopes = std::max(tp.gradient.cwiseAbs().maxCoeff(), tm.gradient.cwiseAbs().maxCoeff());
+      if (!agrees(fd_hessian, t.hessian.col(k), slopes, h, s_.tolerance, r.hessian_error)) {
         (void)fail(r, P::kSeeded[k] ? DerivativeCheckStatus::kWrongHessian : DerivativeCheckStatus::kMaskHidesDependence,
                    Nlp::kN, k);
         return;
