@@ -17,13 +17,22 @@ target_include_directories(sailopt_host INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sailopt_host INTERFACE sailopt::sailopt)
 
 if(IPOPT_FOUND)
+  # Also the installed package's component ipopt (find_package(sailopt
+  # COMPONENTS ipopt), target sailopt::ipopt): ipopt_solver.hpp and kkt.hpp
+  # in <prefix>/include/sailopt/ipopt, for a user's own cross-checks.
+  include(GNUInstallDirs)
   add_library(sailopt_ipopt STATIC ipopt_solver.cpp)
   add_library(sailopt::ipopt ALIAS sailopt_ipopt)
-  target_include_directories(sailopt_ipopt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(sailopt_ipopt PROPERTIES EXPORT_NAME ipopt)
+  target_include_directories(sailopt_ipopt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sailopt/ipopt>)
   target_link_libraries(sailopt_ipopt PUBLIC PkgConfig::IPOPT sailopt::sailopt)
   target_compile_definitions(sailopt_ipopt PUBLIC SAILOPT_HAVE_IPOPT=1)
   target_compile_options(sailopt_ipopt PRIVATE ${host_warnings})
   target_link_libraries(sailopt_host INTERFACE sailopt_ipopt)
+  install(TARGETS sailopt_ipopt EXPORT sailoptIpoptTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES ipopt_solver.hpp kkt.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sailopt/ipopt)
+  install(EXPORT sailoptIpoptTargets NAMESPACE sailopt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sailopt)
 endif()
 if(NLOPT_FOUND)
   add_library(sailopt_nlopt STATIC nlopt_solver.cpp)

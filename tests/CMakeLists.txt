@@ -201,11 +201,22 @@ add_test(NAME readme_shows_the_storage_sizes
 # find_package(sailopt) and pkg-config (tests/consumer).
 add_test(NAME consumer_uses_the_installed_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
-          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+          -DGENERATOR=${CMAKE_GENERATOR} -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 # COST: ctest -j starts the most costly tests first; without the measured
 # costs of an earlier run (a fresh clone), it has only these, so the longest
 # tests (seconds, measured) do not start last and run alone at the end.
 set_tests_properties(consumer_uses_the_installed_package PROPERTIES TIMEOUT 600 COST 30)
+# With Ipopt, the consumer also builds the cart-pole's cross-check against
+# the installed component ipopt; these run it.
+if(TARGET sailopt_ipopt)
+  set_tests_properties(consumer_uses_the_installed_package PROPERTIES FIXTURES_SETUP installed_package)
+  foreach(n IN ITEMS 20 40 80)
+    set(test "example cart-pole: SQP against Ipopt through the installed ipopt component, N = ${n}")
+    add_test(NAME ${test} COMMAND ${CMAKE_CURRENT_BINARY_DIR}/consumer/cart_pole/cart_pole_crosscheck ${n})
+    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED installed_package)
+  endforeach()
+endif()
 # The README shows the consumer's files as they are.
 foreach(snippet CMakeLists.txt main.c pkgconfig.sh)
   string(MAKE_C_IDENTIFIER ${snippet} name)

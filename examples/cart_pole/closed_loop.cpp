@@ -1,7 +1,9 @@
 // Receding horizon: every 50 ms the controller solves the 1 s swing-up from
 // the measured state and applies the first force; the plant is the same
 // model integrated with ten RK4 steps per period. Prints the angle over 3 s
-// and when the pole is up.
+// and after when the pole stays up (|theta| <= 0.05 rad to the end).
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -20,7 +22,7 @@ int main() {
   controller->reset(x, {});
   const Problem plant;
   const sailopt::Values<double, 0> none{};
-  double up_at = -1.0, worst_last_second = 0.0;
+  double up_from = 0.0, worst_last_second = 0.0;
   std::printf("  t s   theta rad     F N  status\n");
   for (int k = 0; k < kSteps; ++k) {
     const auto r = controller->step(x, {});
@@ -32,11 +34,11 @@ int main() {
     if (sailopt::rk4<kPlantSteps>(f, xs, period, next) != Problem::Status::kOk) return 1;
     x << next[0], next[1], next[2], next[3];
     const double t = (k + 1) * period;
-    if (std::abs(x[1]) <= 0.05 && up_at < 0.0) up_at = t;
+    if (std::abs(x[1]) > 0.05) up_from = t;  // not yet up for good
     if (t > kSteps * period - 1.0 + 1e-9) worst_last_second = std::max(worst_last_second, std::abs(x[1]));
     std::printf("%5.2f %10.4f %8.2f  %s\n", t, x[1], r.u[0], sailopt::to_string(r.status));
   }
-  std::printf("upright (|theta| <= 0.05 rad) at t = %.2f s; largest |theta| over the last second %.2e rad\n",
-              up_at, worst_last_second);
-  return up_at > 0.0 && up_at <= 1.5 && worst_last_second <= 0.05 ? 0 : 1;
+  std::printf("upright (|theta| <= 0.05 rad) after t = %.2f s; largest |theta| over the last second %.2e rad\n",
+              up_from, worst_last_second);
+  return up_from <= 1.5 && worst_last_second <= 0.05 ? 0 : 1;
 }

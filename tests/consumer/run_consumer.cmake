@@ -32,3 +32,13 @@ set(ENV{PKG_CONFIG_PATH} ${pc_dir})
 step("pkg-config" pkg-config --cflags --libs sailopt)
 step("build (pkg-config)" sh ${src}/pkgconfig.sh ${WORK}/consumer_c_pkgconfig)
 step("consumer_c (pkg-config)" ${WORK}/consumer_c_pkgconfig)
+
+# The component ipopt, if this sailopt has it: the cart-pole's cross-check
+# built against the installed tree only (Debug: the fastest compile).
+file(GLOB ipopt_targets ${prefix}/*/cmake/sailopt/sailoptIpoptTargets.cmake
+     ${prefix}/*/*/cmake/sailopt/sailoptIpoptTargets.cmake)
+if(ipopt_targets AND EXAMPLES)
+  step("configure (component ipopt)" ${CMAKE_COMMAND} -S ${EXAMPLES}/cart_pole -B ${WORK}/cart_pole -G ${GENERATOR}
+       -DCMAKE_BUILD_TYPE=Debug -DCMAKE_PREFIX_PATH=${prefix})
+  step("build (component ipopt)" ${CMAKE_COMMAND} --build ${WORK}/cart_pole --target cart_pole_crosscheck)
+endif()
