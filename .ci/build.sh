@@ -20,9 +20,10 @@ fi
 jobs=$(nproc)
 fw=$PWD/build/firmware/firmware
 cmake --preset firmware >/dev/null & firmware=$!
+cmake --preset firmware-stm32f405 >/dev/null & stm32=$!  # the STM32F405 board's images
 cmake --preset host -DSAILOPT_FIRMWARE_ELF="$fw/sailopt_fw.elf" \
   -DSAILOPT_MPC_FIRMWARE_ELF="$fw/sailopt_mpc_fw.elf" "$@" >/dev/null & host=$!
-targets="firmware host"
+targets="firmware firmware-stm32f405 host"
 if $test_builds; then
   # The host without Ipopt (SAILOPT_WITH_IPOPT=OFF, Ipopt installed but not
   # used), at -O0 (the test executables set their own -O1).
@@ -32,6 +33,7 @@ if $test_builds; then
   targets="$targets noipopt fuzz_qp fuzz_sqp"
 fi
 wait $firmware
+wait $stm32
 wait $host
 # shellcheck disable=SC2086
 make --no-print-directory -f .ci/builds.mk -j"$jobs" $targets

@@ -6,9 +6,11 @@
 # Unix Makefiles). One make instead of one build after the other: no core
 # waits for the last file of one tree while the next tree is still to start.
 #   make -f .ci/builds.mk -j2 firmware host [noipopt fuzz_qp fuzz_sqp]
-.PHONY: firmware host noipopt fuzz_qp fuzz_sqp
+.PHONY: firmware firmware-stm32f405 host noipopt fuzz_qp fuzz_sqp
 firmware:
 	+$(MAKE) -C build/firmware
+firmware-stm32f405:
+	+$(MAKE) -C build/firmware-stm32f405
 host:
 	+$(MAKE) -C build/host
 # The CLI and the peer-free host tests only (.ci/test.sh says why).

@@ -20,6 +20,9 @@ jobs=$(nproc)
 # On all cores too; the longest tests carry a COST (tests/CMakeLists.txt), so
 # that they start first.
 ctest --test-dir build/firmware --output-on-failure -j"$jobs"
+# The STM32F405's images; its closed loop in software double is a benchmark
+# (firmware/CMakeLists.txt), outside this command.
+ctest --test-dir build/firmware-stm32f405 --output-on-failure -j"$jobs" -LE benchmark
 ctest --test-dir build/host --output-on-failure -j"$jobs" -E '^qp_sanitized$'
 ctest --test-dir build/host-noipopt --output-on-failure -j"$jobs" -R '^(cli\.|structure: |nlopt: )'
 # ---- begin: reliability ----------------------------------------------

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-2-Clause
-"""Instructions per function of a firmware image in QEMU (mps2-an500).
+"""Instructions per function of a firmware image in QEMU (any board).
 
     cross/qemu-profile.py IMAGE.elf [--from SYMBOL] [--top N]
 

@@ -12,6 +12,12 @@ if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   message(FATAL_ERROR "The firmware builds as Release or RelWithDebInfo (-O2), not Debug.")
 endif()
 
+set(board_dir ${CMAKE_CURRENT_SOURCE_DIR}/boards/${SAILOPT_BOARD})
+if(NOT EXISTS ${board_dir}/board.ld)
+  message(FATAL_ERROR "SAILOPT_BOARD=${SAILOPT_BOARD}: no board folder ${board_dir}")
+endif()
+include(${board_dir}/board.cmake)  # board_specs, board_flash_bytes, board_has_flash_budgets
+
 # The budgets of the paper image sailopt_fw, checked when it links (stack
 # reserved + .data + .bss against the RAM budget, its flash against the flash
 # budget: sections.ld), by the image itself after its solves (static RAM +
@@ -21,25 +27,15 @@ endif()
 set(SAILOPT_FW_STACK_BYTES 43008 CACHE STRING "Stack reserved for sailopt_fw, bytes")
 set(SAILOPT_FW_RAM_BUDGET_BYTES 45056 CACHE STRING "RAM sailopt_fw may use: stack + .data + .bss, bytes")
 set(SAILOPT_FW_FLASH_BUDGET_BYTES 163840 CACHE STRING "Flash sailopt_fw may use: .isr_vector .. .data, bytes")
+if(NOT board_has_flash_budgets)
+  set(SAILOPT_FW_FLASH_BUDGET_BYTES ${board_flash_bytes})
+endif()
 # Images without budgets of their own (target properties SAILOPT_STACK_BYTES,
 # SAILOPT_RAM_BUDGET_BYTES, SAILOPT_FLASH_BUDGET_BYTES) reserve 64 KiB of
 # stack within 80 KiB of RAM, and may fill the flash region.
 set(default_stack_bytes 65536)
 set(default_ram_budget_bytes 81920)
-set(default_flash_budget_bytes 4194304)
-
-set(board_dir ${CMAKE_CURRENT_SOURCE_DIR}/boards/${SAILOPT_BOARD})
-if(NOT EXISTS ${board_dir}/board.ld)
-  message(FATAL_ERROR "SAILOPT_BOARD=${SAILOPT_BOARD}: no board folder ${board_dir}")
-endif()
-# The console: mps2-an500's is semihosting (newlib's rdimon syscalls, as
-# QEMU's semihosting expects them); every other board writes a UART and links
-# newlib's stubs (nosys), so that no semihosting call but the exit is linked.
-if(SAILOPT_BOARD STREQUAL "mps2-an500")
-  set(board_specs --specs=rdimon.specs)
-else()
-  set(board_specs --specs=nosys.specs)
-endif()
+set(default_flash_budget_bytes ${board_flash_bytes})
 
 # An OBJECT library, so that every object (vector table, __wrap__sbrk) is on
 # each image's link line rather than picked from an archive on demand.
@@ -108,6 +104,9 @@ endif()
 set(SAILOPT_MPC_FW_STACK_BYTES 57344)  # bytes
 set(SAILOPT_MPC_FW_RAM_BUDGET_BYTES 122880)  # bytes
 set(SAILOPT_MPC_FW_FLASH_BUDGET_BYTES 98304)  # bytes
+if(NOT board_has_flash_budgets)
+  set(SAILOPT_MPC_FW_FLASH_BUDGET_BYTES ${board_flash_bytes})
+endif()
 foreach(variant sailopt_mpc_fw sailopt_mpc_rti_fw)
   sailopt_firmware_image(${variant} mpc_main.cpp)
   target_link_libraries(${variant} PRIVATE sailopt::sailopt)
@@ -131,6 +130,17 @@ set_target_properties(sailopt_c_example_fw PROPERTIES SAILOPT_STACK_BYTES ${SAIL
 sailopt_firmware_image(heap_canary heap_canary.cpp)
 set_target_properties(heap_canary PROPERTIES EXCLUDE_FROM_ALL TRUE)
 
+# One byte beyond the part's RAM or flash, so they must fail to link; built
+# only by the tests firmware_link_fails_beyond_part_*. Their budgets are the
+# whole address space, so that the part's regions are what the link checks.
+foreach(kind ram flash)
+  sailopt_firmware_image(part_canary_${kind} part_canary.cpp)
+  string(TOUPPER ${kind} KIND)
+  target_compile_definitions(part_canary_${kind} PRIVATE SAILOPT_CANARY_${KIND}=${board_${kind}_bytes})
+  set_target_properties(part_canary_${kind} PROPERTIES EXCLUDE_FROM_ALL TRUE SAILOPT_STACK_BYTES 1024
+                        SAILOPT_RAM_BUDGET_BYTES 0x7FFFFFFF SAILOPT_FLASH_BUDGET_BYTES 0x7FFFFFFF)
+endforeach()
+
 if(SAILOPT_BUILD_TESTS)
   # Run in QEMU through CMAKE_CROSSCOMPILING_EMULATOR (cross/qemu-run.sh).
   add_test(NAME firmware_runs COMMAND sailopt_fw)
@@ -140,10 +150,12 @@ if(SAILOPT_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS"
     FAIL_REGULAR_EXPRESSION "FAIL")
   # ... and the C example's last control period of each mode, a safe control
-  # that is no fallback, then PASS.
+  # that is no fallback, then its footprint line (every controller image) and
+  # PASS.
   set(period_ok "[^\r\n]*\"fallback\":0,\"safe\":1,")
+  set(footprint_ok "\"summary\":\"footprint\",[^\r\n]*\"ram_bytes\":[0-9]+,[^\r\n]*\"flash_bytes\":[0-9]+")
   set_tests_properties(firmware_c_example_runs PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"mode\":\"sqp\",\"step\":3,${period_ok}.*\"mode\":\"rti\",\"step\":3,${period_ok}.*DONE[\r\n]+PASS"
+    PASS_REGULAR_EXPRESSION "\"mode\":\"sqp\",\"step\":3,${period_ok}.*\"mode\":\"rti\",\"step\":3,${period_ok}.*${footprint_ok}.*DONE[\r\n]+PASS"
     FAIL_REGULAR_EXPRESSION "FAIL")
 
   # Instruction counts, like all the output, must be the same on every run.
@@ -157,13 +169,26 @@ if(SAILOPT_BUILD_TESTS)
   set_tests_properties(firmware_heap_ban PROPERTIES
     ENVIRONMENT LC_ALL=C
     PASS_REGULAR_EXPRESSION "undefined reference to .sailopt_heap_is_forbidden_on_target")
+  foreach(kind ram flash)
+    string(TOUPPER ${kind} KIND)
+    add_test(NAME firmware_link_fails_beyond_part_${kind}
+      COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target part_canary_${kind})
+    set_tests_properties(firmware_link_fails_beyond_part_${kind} PROPERTIES
+      ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "region .${KIND}. overflowed")
+  endforeach()
 
   find_program(SAILOPT_ARM_SIZE arm-none-eabi-size REQUIRED)
   add_test(NAME mpc_firmware_runs COMMAND sailopt_mpc_fw)
   set_tests_properties(mpc_firmware_runs PROPERTIES
-    PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900
+    PASS_REGULAR_EXPRESSION "\"summary\":\"mpc\".*${footprint_ok}.*DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900
     ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900
     COST 5)  # the longest of these tests (seconds): ctest -j starts it first
+  # On a single-precision FPU (the M4F) double runs in software, about 16
+  # times the M7's instructions: the closed loop takes minutes in QEMU, so it
+  # is a benchmark there (ctest -L benchmark), outside the test command.
+  if(SAILOPT_CPU_FLAGS MATCHES "-mfpu=fpv[45]-sp")
+    set_tests_properties(mpc_firmware_runs PROPERTIES LABELS benchmark)
+  endif()
   add_test(NAME mpc_firmware_size
     COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_mpc_fw>
             -DFLASH_BUDGET=${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES} -DRAM_BUDGET=${SAILOPT_MPC_FW_RAM_BUDGET_BYTES}
