@@ -1,7 +1,10 @@
 # SPDX-License-Identifier: BSD-2-Clause
-# The Cortex-M7 image for QEMU mps2-an500 and its tests (cross builds only,
-# toolchain cross/arm-none-eabi.cmake). Every image gets the startup code, the
-# linker script and the heap ban through sailopt_board.
+# The Cortex-M images and their tests (cross builds only, toolchain
+# cross/arm-none-eabi.cmake), for the board SAILOPT_BOARD, a folder of
+# boards/ (mps2-an500: QEMU's Cortex-M7 test board; stm32f405: the
+# STM32F405RG, run in QEMU as netduinoplus2). Every image gets the startup
+# code, the board's linker script and the heap ban through sailopt_board, and
+# a user's project makes its own images with sailopt_firmware_image().
 
 # Unoptimised, Eigen keeps branches that would free heap memory (dead at -O2:
 # fixed sizes never allocate), and the heap ban below rejects the link.
@@ -9,47 +12,71 @@ if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   message(FATAL_ERROR "The firmware builds as Release or RelWithDebInfo (-O2), not Debug.")
 endif()
 
+set(board_dir ${CMAKE_CURRENT_SOURCE_DIR}/boards/${SAILOPT_BOARD})
+if(NOT EXISTS ${board_dir}/board.ld)
+  message(FATAL_ERROR "SAILOPT_BOARD=${SAILOPT_BOARD}: no board folder ${board_dir}")
+endif()
+include(${board_dir}/board.cmake)  # board_specs, board_flash_bytes, board_has_flash_budgets
+
 # The budgets of the paper image sailopt_fw, checked when it links (stack
 # reserved + .data + .bss against the RAM budget, its flash against the flash
-# budget: mps2-an500.ld), by the image itself after its solves (static RAM +
+# budget: sections.ld), by the image itself after its solves (static RAM +
 # the measured peak stack against the RAM budget: main.cpp), and by the test
-# firmware_size. They stand where this tree's image fits, with a margin.
+# firmware_size. They stand where this tree's image fits, not yet at issue 12's
+# 24 KiB of RAM and 96 KiB of flash (README, Firmware).
 set(SAILOPT_FW_STACK_BYTES 43008 CACHE STRING "Stack reserved for sailopt_fw, bytes")
 set(SAILOPT_FW_RAM_BUDGET_BYTES 45056 CACHE STRING "RAM sailopt_fw may use: stack + .data + .bss, bytes")
 set(SAILOPT_FW_FLASH_BUDGET_BYTES 163840 CACHE STRING "Flash sailopt_fw may use: .isr_vector .. .data, bytes")
+if(NOT board_has_flash_budgets)
+  set(SAILOPT_FW_FLASH_BUDGET_BYTES ${board_flash_bytes})
+endif()
 # Images without budgets of their own (target properties SAILOPT_STACK_BYTES,
 # SAILOPT_RAM_BUDGET_BYTES, SAILOPT_FLASH_BUDGET_BYTES) reserve 64 KiB of
 # stack within 80 KiB of RAM, and may fill the flash region.
 set(default_stack_bytes 65536)
 set(default_ram_budget_bytes 81920)
-set(default_flash_budget_bytes 4194304)
-
-set(linker_script ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an500.ld)
+set(default_flash_budget_bytes ${board_flash_bytes})
 
 # An OBJECT library, so that every object (vector table, __wrap__sbrk) is on
 # each image's link line rather than picked from an archive on demand.
-add_library(sailopt_board OBJECT startup.c board.cpp board_c.cpp format.cpp json_line.cpp no_heap.cpp)
-target_include_directories(sailopt_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(sailopt_board OBJECT startup.c ${board_dir}/port.c board.cpp board_c.cpp footprint.cpp format.cpp
+                                 json_line.cpp no_heap.cpp)
+target_include_directories(sailopt_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${board_dir})
+# Read by sailopt_firmware_image(), which may be called from any directory.
+set_target_properties(sailopt_board PROPERTIES
+  SAILOPT_LINKER_SCRIPTS "${board_dir}/board.ld;${CMAKE_CURRENT_SOURCE_DIR}/sections.ld")
 target_compile_features(sailopt_board PUBLIC cxx_std_20)
 # PUBLIC: warnings are errors in every firmware source, images included.
 target_compile_options(sailopt_board PUBLIC -Wall -Wextra -Wpedantic -Werror)
 target_link_options(sailopt_board INTERFACE
-  -T${linker_script}
+  -T${board_dir}/board.ld
+  -L${CMAKE_CURRENT_SOURCE_DIR}  # where board.ld finds sections.ld
   -nostartfiles           # startup.c is the only startup code
-  --specs=rdimon.specs    # newlib with semihosting syscalls
+  ${board_specs}
   -Wl,--gc-sections
   -Wl,--wrap=_sbrk        # the heap ban, see no_heap.cpp
   "-Wl,--defsym=__stack_size=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_STACK_BYTES>>,$<TARGET_PROPERTY:SAILOPT_STACK_BYTES>,${default_stack_bytes}>"
   "-Wl,--defsym=__ram_budget=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_RAM_BUDGET_BYTES>>,$<TARGET_PROPERTY:SAILOPT_RAM_BUDGET_BYTES>,${default_ram_budget_bytes}>"
   "-Wl,--defsym=__flash_budget=$<IF:$<BOOL:$<TARGET_PROPERTY:SAILOPT_FLASH_BUDGET_BYTES>>,$<TARGET_PROPERTY:SAILOPT_FLASH_BUDGET_BYTES>,${default_flash_budget_bytes}>")
 
-# sailopt_firmware_image(<name> <source>...): an ELF image with a link map.
+# sailopt_firmware_image(<name> <source>...): an ELF image for the board,
+# with a link map beside it, from any directory of the build (examples/
+# cortex_m_image shows a user's image).
 function(sailopt_firmware_image name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE sailopt_board)
   target_link_options(${name} PRIVATE -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
-  set_target_properties(${name} PROPERTIES SUFFIX .elf LINK_DEPENDS ${linker_script})
+  get_target_property(scripts sailopt_board SAILOPT_LINKER_SCRIPTS)
+  set_target_properties(${name} PROPERTIES SUFFIX .elf LINK_DEPENDS "${scripts}")
 endfunction()
+
+# The project's own images and their tests; off when sailopt is a
+# subdirectory of a user's firmware project, which gets the board support and
+# sailopt_firmware_image() only.
+option(SAILOPT_FIRMWARE_IMAGES "Build sailopt's own firmware images and their tests" ${PROJECT_IS_TOP_LEVEL})
+if(NOT SAILOPT_FIRMWARE_IMAGES)
+  return()
+endif()
 
 sailopt_firmware_image(sailopt_fw main.cpp)
 target_link_libraries(sailopt_fw PRIVATE sailopt::sailopt)
@@ -68,15 +95,18 @@ if(SAILOPT_PHASE_PROFILE)
   set_target_properties(sailopt_profile_fw PROPERTIES EXCLUDE_FROM_ALL TRUE)
 endif()
 
-# The controller's closed loop, full SQP and real-time iteration.
+# The controller's closed loop (issue 11), full SQP and real-time iteration.
 # Its controller lives in .bss (56 KB), so it reserves less stack than the
-# paper image, and its own RAM budget. The full-SQP image has a
-# flash budget of 96 KiB (checked at link time and by mpc_firmware_size); the
+# paper image, and its own RAM budget. The full-SQP image has issue 12's
+# flash budget, 96 KiB (checked at link time and by mpc_firmware_size); the
 # RTI image, which also carries the RTI's phases and the blocks'
 # eigen-decompositions, may fill the flash region.
 set(SAILOPT_MPC_FW_STACK_BYTES 57344)  # bytes
 set(SAILOPT_MPC_FW_RAM_BUDGET_BYTES 122880)  # bytes
 set(SAILOPT_MPC_FW_FLASH_BUDGET_BYTES 98304)  # bytes
+if(NOT board_has_flash_budgets)
+  set(SAILOPT_MPC_FW_FLASH_BUDGET_BYTES ${board_flash_bytes})
+endif()
 foreach(variant sailopt_mpc_fw sailopt_mpc_rti_fw)
   sailopt_firmware_image(${variant} mpc_main.cpp)
   target_link_libraries(${variant} PRIVATE sailopt::sailopt)
@@ -100,6 +130,17 @@ set_target_properties(sailopt_c_example_fw PROPERTIES SAILOPT_STACK_BYTES ${SAIL
 sailopt_firmware_image(heap_canary heap_canary.cpp)
 set_target_properties(heap_canary PROPERTIES EXCLUDE_FROM_ALL TRUE)
 
+# One byte beyond the part's RAM or flash, so they must fail to link; built
+# only by the tests firmware_link_fails_beyond_part_*. Their budgets are the
+# whole address space, so that the part's regions are what the link checks.
+foreach(kind ram flash)
+  sailopt_firmware_image(part_canary_${kind} part_canary.cpp)
+  string(TOUPPER ${kind} KIND)
+  target_compile_definitions(part_canary_${kind} PRIVATE SAILOPT_CANARY_${KIND}=${board_${kind}_bytes})
+  set_target_properties(part_canary_${kind} PROPERTIES EXCLUDE_FROM_ALL TRUE SAILOPT_STACK_BYTES 1024
+                        SAILOPT_RAM_BUDGET_BYTES 0x7FFFFFFF SAILOPT_FLASH_BUDGET_BYTES 0x7FFFFFFF)
+endforeach()
+
 if(SAILOPT_BUILD_TESTS)
   # Run in QEMU through CMAKE_CROSSCOMPILING_EMULATOR (cross/qemu-run.sh).
   add_test(NAME firmware_runs COMMAND sailopt_fw)
@@ -109,10 +150,12 @@ if(SAILOPT_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS"
     FAIL_REGULAR_EXPRESSION "FAIL")
   # ... and the C example's last control period of each mode, a safe control
-  # that is no fallback, then PASS.
+  # that is no fallback, then its footprint line (every controller image) and
+  # PASS.
   set(period_ok "[^\r\n]*\"fallback\":0,\"safe\":1,")
+  set(footprint_ok "\"summary\":\"footprint\",[^\r\n]*\"ram_bytes\":[0-9]+,[^\r\n]*\"flash_bytes\":[0-9]+")
   set_tests_properties(firmware_c_example_runs PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"mode\":\"sqp\",\"step\":3,${period_ok}.*\"mode\":\"rti\",\"step\":3,${period_ok}.*DONE[\r\n]+PASS"
+    PASS_REGULAR_EXPRESSION "\"mode\":\"sqp\",\"step\":3,${period_ok}.*\"mode\":\"rti\",\"step\":3,${period_ok}.*${footprint_ok}.*DONE[\r\n]+PASS"
     FAIL_REGULAR_EXPRESSION "FAIL")
 
   # Instruction counts, like all the output, must be the same on every run.
@@ -126,13 +169,26 @@ if(SAILOPT_BUILD_TESTS)
   set_tests_properties(firmware_heap_ban PROPERTIES
     ENVIRONMENT LC_ALL=C
     PASS_REGULAR_EXPRESSION "undefined reference to .sailopt_heap_is_forbidden_on_target")
+  foreach(kind ram flash)
+    string(TOUPPER ${kind} KIND)
+    add_test(NAME firmware_link_fails_beyond_part_${kind}
+      COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target part_canary_${kind})
+    set_tests_properties(firmware_link_fails_beyond_part_${kind} PROPERTIES
+      ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "region .${KIND}. overflowed")
+  endforeach()
 
   find_program(SAILOPT_ARM_SIZE arm-none-eabi-size REQUIRED)
   add_test(NAME mpc_firmware_runs COMMAND sailopt_mpc_fw)
   set_tests_properties(mpc_firmware_runs PROPERTIES
-    PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900
+    PASS_REGULAR_EXPRESSION "\"summary\":\"mpc\".*${footprint_ok}.*DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900
     ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900
     COST 5)  # the longest of these tests (seconds): ctest -j starts it first
+  # On a single-precision FPU (the M4F) double runs in software, about 16
+  # times the M7's instructions: the closed loop takes minutes in QEMU, so it
+  # is a benchmark there (ctest -L benchmark), outside the test command.
+  if(SAILOPT_CPU_FLAGS MATCHES "-mfpu=fpv[45]-sp")
+    set_tests_properties(mpc_firmware_runs PROPERTIES LABELS benchmark)
+  endif()
   add_test(NAME mpc_firmware_size
     COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_mpc_fw>
             -DFLASH_BUDGET=${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES} -DRAM_BUDGET=${SAILOPT_MPC_FW_RAM_BUDGET_BYTES}

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "board.hpp"
+#include "footprint.hpp"
 #include "json_line.hpp"
 #include "sailopt/models/sailboat/closed_loop.hpp"
 
@@ -17,10 +18,10 @@ namespace {
 using namespace sailopt;
 
 #ifdef SAILOPT_MPC_RTI
-using MpcController = Controller<ChannelBeatNlp, ControllerMode::kRti>;
+using MpcController = Controller<ChannelBeat, ControllerMode::kRti>;
 constexpr const char* kMode = "rti";
 #else
-using MpcController = Controller<ChannelBeatNlp, ControllerMode::kSqp>;
+using MpcController = Controller<ChannelBeat, ControllerMode::kSqp>;
 constexpr const char* kMode = "sqp";
 #endif
 
@@ -77,7 +78,8 @@ int main() {
 
   const bool stack_ok = stack_peak < board::stack_size_bytes();
   if (!stack_ok) board::write("stack overflow\n");
-  const bool ok = stack_ok && !s.plant_failed && s.steps == settings.steps;
+  const bool footprint_ok = write_footprint(stack_peak);
+  const bool ok = stack_ok && footprint_ok && !s.plant_failed && s.steps == settings.steps;
   board::write(ok ? "DONE\nPASS\n" : "DONE\nFAIL\n");
   return ok ? 0 : 1;
 }

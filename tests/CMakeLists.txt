@@ -39,6 +39,13 @@ target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2 sail
 target_link_libraries(sailopt_tests PRIVATE sailopt::host)
 catch_discover_tests(sailopt_tests)
 
+# The model writer's API: derivative check, the grid's home, the cold start.
+add_executable(sailopt_api_tests test_problem_api.cpp)
+target_link_libraries(sailopt_api_tests PRIVATE sailopt_test_main sailopt::sailopt Catch2::Catch2)
+target_include_directories(sailopt_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sailopt_api_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+catch_discover_tests(sailopt_api_tests)
+
 # The host's peers and their adapters: the sparsity the NLPs declare, Ipopt
 # and the SQP-Ipopt cross-check (if the build has Ipopt), NLopt SLSQP (if
 # it has NLopt). A build without them still builds and runs the rest.
@@ -147,13 +154,28 @@ function(sailopt_doc_shows name doc snippet)
 endfunction()
 sailopt_doc_shows(readme_shows_the_example README.md examples/double_integrator/main.cpp)
 
-# A wrong user type gives a readable error naming the concept it misses.
-add_library(problem_without_status OBJECT EXCLUDE_FROM_ALL compile_fail/problem_without_status.cpp)
-target_link_libraries(problem_without_status PRIVATE sailopt::sailopt)
-add_test(NAME ocp_concept_rejects_a_bad_problem
-  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target problem_without_status)
-set_tests_properties(ocp_concept_rejects_a_bad_problem PROPERTIES
-  ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "constraints not satisfied.*OcpProblem|OcpProblem.*not satisfied")
+# Jets as a user writes them (mixed arithmetic, math spellings, float): a
+# small executable, so that it compiles in seconds.
+add_executable(sailopt_jet_tests test_jet.cpp)
+target_compile_options(sailopt_jet_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_jet_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_jet_tests)
+# Code that must not compile: test NAME builds compile_fail/SOURCE.cpp and
+# passes when the compiler's message matches REGEX.
+function(sailopt_compile_fail_test name source regex)
+  add_library(${source} OBJECT EXCLUDE_FROM_ALL compile_fail/${source}.cpp)
+  target_link_libraries(${source} PRIVATE sailopt::sailopt)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${source})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+# A wrong user type gives an error whose message names what it misses.
+sailopt_compile_fail_test(ocp_concept_rejects_a_bad_problem problem_without_status
+  "OcpProblem: needs an enum Status")
+sailopt_compile_fail_test(ocp_concept_names_a_missing_guess problem_without_guess
+  "OcpProblem: needs void defaults.*initial_guess")
+# std::sin(jet) is a compile error that names sin and the jet.
+sailopt_compile_fail_test(jet_std_sin_is_a_compile_error std_sin_of_a_jet
+  "no matching function for call to 'sin\\(const sailopt::Jet")
 
 # The C API from C99 (tests/capi/test_capi.c): every function and error code.
 add_executable(test_capi capi/test_capi.c)
@@ -185,7 +207,8 @@ add_test(NAME readme_shows_the_storage_sizes
 # find_package(sailopt) and pkg-config (tests/consumer).
 add_test(NAME consumer_uses_the_installed_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
-          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+          -DGENERATOR=${CMAKE_GENERATOR} -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 # The source tree added to a user's project (add_subdirectory), which gets
 # the library only (tests/subdirectory).
 add_test(NAME consumer_add_subdirectory_gets_the_library_only
@@ -196,6 +219,16 @@ set_tests_properties(consumer_add_subdirectory_gets_the_library_only PROPERTIES 
 # costs of an earlier run (a fresh clone), it has only these, so the longest
 # tests (seconds, measured) do not start last and run alone at the end.
 set_tests_properties(consumer_uses_the_installed_package PROPERTIES TIMEOUT 600 COST 30)
+# With Ipopt, the consumer also builds the cart-pole's cross-check against
+# the installed component ipopt; these run it.
+if(TARGET sailopt_ipopt)
+  set_tests_properties(consumer_uses_the_installed_package PROPERTIES FIXTURES_SETUP installed_package)
+  foreach(n IN ITEMS 20 40 80)
+    set(test "example cart-pole: SQP against Ipopt through the installed ipopt component, N = ${n}")
+    add_test(NAME ${test} COMMAND ${CMAKE_CURRENT_BINARY_DIR}/consumer/cart_pole/cart_pole_crosscheck ${n})
+    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED installed_package)
+  endforeach()
+endif()
 # The documents show the consumer's files as they are.
 sailopt_doc_shows(readme_shows_consumer_CMakeLists_txt README.md tests/consumer/CMakeLists.txt)
 sailopt_doc_shows(readme_shows_consumer_main_c docs/c-api.md tests/consumer/main.c)

@@ -1,8 +1,5 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # The close-hauled problem through the C API (main.c, C11 for _Alignas).
-if(CMAKE_CROSSCOMPILING)
-  return()
-endif()
 add_executable(example_c_api main.c)
 set_target_properties(example_c_api PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(example_c_api PRIVATE -Wall -Wextra -Wpedantic -Werror)

@@ -1,8 +1,5 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # The sailboat's channel beat in closed loop, 120 s (main.cpp).
-if(CMAKE_CROSSCOMPILING)
-  return()
-endif()
 add_executable(example_channel_beat main.cpp)
 target_link_libraries(example_channel_beat PRIVATE sailopt::sailopt)
 target_compile_options(example_channel_beat PRIVATE -O2 -Wall -Wextra -Wpedantic -Werror)

@@ -11,7 +11,7 @@
 
 int main() {
   using namespace sailopt;
-  using Mpc = Controller<ChannelBeatNlp, ControllerMode::kSqp>;
+  using Mpc = Controller<ChannelBeat, ControllerMode::kSqp>;
   auto controller = std::make_unique<Mpc>(ChannelBeat{}, ControllerSettings{});  // large: not on the stack
   const ClosedLoopSettings loop{};  // 400 steps, the seeded wind, the plant 10 RK4 steps per period
   const auto no_clock = [] { return std::uint64_t{0}; };

@@ -1,9 +1,6 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # A cart on a rail brought to rest with least effort (main.cpp; README.md
 # shows it).
-if(CMAKE_CROSSCOMPILING)
-  return()
-endif()
 add_executable(example_double_integrator main.cpp)
 target_link_libraries(example_double_integrator PRIVATE sailopt::sailopt)
 target_compile_options(example_double_integrator PRIVATE -Wall -Wextra -Wpedantic -Werror)

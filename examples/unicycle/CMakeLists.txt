@@ -1,8 +1,5 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # A second model: a unicycle around an obstacle (unicycle.hpp, main.cpp).
-if(CMAKE_CROSSCOMPILING)
-  return()
-endif()
 add_executable(example_unicycle main.cpp)
 target_link_libraries(example_unicycle PRIVATE sailopt::sailopt)
 target_compile_options(example_unicycle PRIVATE -Wall -Wextra -Wpedantic -Werror)

@@ -20,8 +20,10 @@
 
 namespace sailopt {
 
-template <OcpProblem P>
+template <class P>
 class ShootingNlp {
+  static_assert(check_problem<P>());
+
  public:
   using Problem = P;
   using EvalStatus = typename P::Status;
@@ -58,6 +60,8 @@ class ShootingNlp {
   const Data& data() const { return data_; }
   Data& data() { return data_; }  // the controller's measured x0 and parameters go here
   double dt() const { return data_.dt; }
+  // Stage i's evaluation point: data().dt and data().parameters (i = N: the terminal cost).
+  Stage<P::kNp> stage(int i) const { return {i, data_.dt, data_.parameters}; }
   EvalStatus last_eval_status() const { return eval_status_; }
 
   [[nodiscard]] OcpDataStatus check() const;
@@ -94,7 +98,7 @@ class ShootingNlp {
     }
     Values<double, kNx> xn;
     for (int k = 0; k < kNx; ++k) xn[k] = x[state_index(kN, k)];
-    const double terminal = problem_.terminal_cost(xn, data_.parameters);
+    const double terminal = problem_.terminal_cost(stage(kN), xn);
     if (!record(std::isfinite(terminal) ? EvalStatus::kOk : EvalStatus::kNonFinite)) return false;
     objective += terminal;
     coupling_residual(x, c);
@@ -108,12 +112,12 @@ class ShootingNlp {
                                           const Eigen::Matrix<double, kNg, 1>& mu,
                                           StageDerivatives<P>& d) {
     const StageInput v = stage_input(x, i);
-    return record(stage_derivatives<kHessian>(problem_, i, v, data_.parameters, data_.dt, 1.0, w, mu, d));
+    return record(stage_derivatives<kHessian>(problem_, stage(i), v, 1.0, w, mu, d));
   }
   template <bool kHessian>
   [[nodiscard]] bool terminal_derivatives_at(const Vector& x, TerminalDerivatives<P>& d) {
     const StateVec xn = state(x, kN);
-    return record(terminal_derivatives<kHessian>(problem_, xn, data_.parameters, 1.0, d));
+    return record(terminal_derivatives<kHessian>(problem_, stage(kN), xn, 1.0, d));
   }
 
   // Dense derivatives, for generic algorithms, Ipopt and tests.
@@ -146,13 +150,13 @@ class ShootingNlp {
       const StateVec w = y.template segment<kNx>(kNx * i);
       const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(kEq + kNg * i);
       const StageInput v = stage_input(x, i);
-      if (!record(stage_derivatives<true>(problem_, i, v, data_.parameters, data_.dt, obj_factor, w, mu, d)))
+      if (!record(stage_derivatives<true>(problem_, stage(i), v, obj_factor, w, mu, d)))
         return false;
       hess.template block<kStride, kStride>(kStride * i, kStride * i) = dense_hessian(d);
     }
     TerminalDerivatives<P> t;
     const StateVec xn = state(x, kN);
-    if (!record(terminal_derivatives<true>(problem_, xn, data_.parameters, obj_factor, t))) return false;
+    if (!record(terminal_derivatives<true>(problem_, stage(kN), xn, obj_factor, t))) return false;
     hess.template block<kNx, kNx>(kStride * kN, kStride * kN) = t.hessian;
     return true;
   }
@@ -193,6 +197,12 @@ class ShootingNlp {
       kN * kStride * (kStride + 1) / 2 + kTerminalSeeds * (kTerminalSeeds + 1) / 2;
   static void jacobian_structure(int* rows, int* cols);
   static void hessian_structure(int* rows, int* cols);
+  // The same derivatives as gradients() and lagrangian_hessian(), as values
+  // in the order of jacobian_structure() and hessian_structure(): what a
+  // sparse solver needs, without the dense matrices (whose size grows with
+  // N^2 and soon exceeds any stack).
+  [[nodiscard]] bool sparse_gradients(const Vector& x, Vector& grad, double* jacobian_values);
+  [[nodiscard]] bool sparse_hessian(const Vector& x, double obj_factor, const ConVector& y, double* hessian_values);
 
  private:
   bool evaluate_stage_at(const Vector& x, int i, StageValues<P, double>& s) {
@@ -200,7 +210,7 @@ class ShootingNlp {
     Values<double, kNu> ui;
     for (int k = 0; k < kNx; ++k) xi[k] = x[state_index(i, k)];
     for (int k = 0; k < kNu; ++k) ui[k] = x[control_index(i, k)];
-    return record(evaluate_stage(problem_, i, xi, ui, data_.parameters, data_.dt, s));
+    return record(evaluate_stage(problem_, stage(i), xi, ui, s));
   }
   void coupling_residual(const Vector& x, ConVector& c) const {
     c.template segment<kNc>(kContinuity) = -data_.coupling_rhs;
@@ -218,7 +228,7 @@ class ShootingNlp {
   EvalStatus eval_status_ = EvalStatus::kOk;
 };
 
-template <OcpProblem P>
+template <class P>
 OcpDataStatus ShootingNlp<P>::check() const {
   if constexpr (requires { problem_.check(); }) {
     if (problem_.check() != decltype(problem_.check()){}) return OcpDataStatus::kBadModel;
@@ -248,7 +258,7 @@ OcpDataStatus ShootingNlp<P>::check() const {
   return OcpDataStatus::kOk;
 }
 
-template <OcpProblem P>
+template <class P>
 void ShootingNlp<P>::jacobian_structure(int* rows, int* cols) {
   int n = 0;
   const auto put = [&](int r, int c) {
@@ -267,7 +277,7 @@ void ShootingNlp<P>::jacobian_structure(int* rows, int* cols) {
   for (const CouplingTerm& t : P::kCoupling) put(kContinuity + t.row, state_index(t.at_end ? kN : 0, t.component));
 }
 
-template <OcpProblem P>
+template <class P>
 void ShootingNlp<P>::hessian_structure(int* rows, int* cols) {
   int n = 0;
   const auto put = [&](int r, int c) {
@@ -281,6 +291,51 @@ void ShootingNlp<P>::hessian_structure(int* rows, int* cols) {
   const auto seeded = StageLayout<P>::seeded();  // x_N: the seeded states' pairs
   for (int a = 0; a < kTerminalSeeds; ++a)
     for (int b = 0; b <= a; ++b) put(kStride * kN + seeded[a], kStride * kN + seeded[b]);
+}
+
+template <class P>
+bool ShootingNlp<P>::sparse_gradients(const Vector& x, Vector& grad, double* values) {
+  grad.setZero();
+  StageDerivatives<P> d;
+  const StateVec none = StateVec::Zero();
+  int n = 0;
+  for (int i = 0; i < kN; ++i) {  // jacobian_structure's order
+    if (!stage_derivatives_at<false>(i, x, none, Eigen::Matrix<double, kNg, 1>::Zero(), d)) return false;
+    stage_input(grad, i) += d.cost_gradient;
+    for (int k = 0; k < kNx; ++k) {
+      for (int j = 0; j < kStride; ++j) values[n++] = d.jacobian(k, j);
+      values[n++] = -1.0;
+    }
+    for (int g = 0; g < kNg; ++g)
+      for (int j = 0; j < kStride; ++j) values[n++] = d.g_jacobian(g, j);
+  }
+  TerminalDerivatives<P> t;
+  if (!terminal_derivatives_at<false>(x, t)) return false;
+  state(grad, kN) += t.gradient;
+  for (const CouplingTerm& term : P::kCoupling) values[n++] = term.coefficient;
+  return true;
+}
+
+template <class P>
+bool ShootingNlp<P>::sparse_hessian(const Vector& x, double obj_factor, const ConVector& y, double* values) {
+  StageDerivatives<P> d;
+  int n = 0;
+  for (int i = 0; i < kN; ++i) {  // hessian_structure's order
+    const StateVec w = y.template segment<kNx>(kNx * i);
+    const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(kEq + kNg * i);
+    const StageInput v = stage_input(x, i);
+    if (!record(stage_derivatives<true>(problem_, stage(i), v, obj_factor, w, mu, d))) return false;
+    const auto h = dense_hessian(d);
+    for (int a = 0; a < kStride; ++a)
+      for (int b = 0; b <= a; ++b) values[n++] = h(a, b);
+  }
+  TerminalDerivatives<P> t;
+  const StateVec xn = state(x, kN);
+  if (!record(terminal_derivatives<true>(problem_, stage(kN), xn, obj_factor, t))) return false;
+  const auto seeded = StageLayout<P>::seeded();
+  for (int a = 0; a < kTerminalSeeds; ++a)
+    for (int b = 0; b <= a; ++b) values[n++] = t.hessian(seeded[a], seeded[b]);
+  return true;
 }
 
 }  // namespace sailopt
