@@ -22,8 +22,7 @@ include(${board_dir}/board.cmake)  # board_specs, board_flash_bytes, board_has_f
 # reserved + .data + .bss against the RAM budget, its flash against the flash
 # budget: sections.ld), by the image itself after its solves (static RAM +
 # the measured peak stack against the RAM budget: main.cpp), and by the test
-# firmware_size. They stand where this tree's image fits, not yet at issue 12's
-# 24 KiB of RAM and 96 KiB of flash (README, Firmware).
+# firmware_size. They stand where this tree's image fits, with a margin.
 set(SAILOPT_FW_STACK_BYTES 43008 CACHE STRING "Stack reserved for sailopt_fw, bytes")
 set(SAILOPT_FW_RAM_BUDGET_BYTES 45056 CACHE STRING "RAM sailopt_fw may use: stack + .data + .bss, bytes")
 set(SAILOPT_FW_FLASH_BUDGET_BYTES 163840 CACHE STRING "Flash sailopt_fw may use: .isr_vector .. .data, bytes")
@@ -95,10 +94,10 @@ if(SAILOPT_PHASE_PROFILE)
   set_target_properties(sailopt_profile_fw PROPERTIES EXCLUDE_FROM_ALL TRUE)
 endif()
 
-# The controller's closed loop (issue 11), full SQP and real-time iteration.
+# The controller's closed loop, full SQP and real-time iteration.
 # Its controller lives in .bss (56 KB), so it reserves less stack than the
-# paper image, and its own RAM budget. The full-SQP image has issue 12's
-# flash budget, 96 KiB (checked at link time and by mpc_firmware_size); the
+# paper image, and its own RAM budget. The full-SQP image has a
+# flash budget of 96 KiB (checked at link time and by mpc_firmware_size); the
 # RTI image, which also carries the RTI's phases and the blocks'
 # eigen-decompositions, may fill the flash region.
 set(SAILOPT_MPC_FW_STACK_BYTES 57344)  # bytes

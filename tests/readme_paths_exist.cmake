@@ -6,7 +6,8 @@
 # backticks (a word with a slash, such as `lib/include/sailopt.h` or
 # `ocp/problem.hpp`) may be named from the root, from the document's
 # folder or from the library's include folders. Generated paths (build/...,
-# <prefix>/...) and patterns (*, ...) are not files of the tree.
+# <prefix>/...), patterns (*, ...) and names in capitals (A_NUM/DEN) are
+# not files of the tree.
 file(GLOB docs ${ROOT}/docs/*.md)
 list(PREPEND docs ${ROOT}/README.md)
 set(bases "" "lib/include/sailopt/" "lib/include/" "lib/include/sailopt/models/sailboat/")
@@ -35,7 +36,7 @@ foreach(doc IN LISTS docs)
   foreach(path IN LISTS paths)
     string(REGEX REPLACE "^`(.*)`$" "\\1" path "${path}")
     string(REGEX REPLACE "/$" "" path "${path}")
-    if(path MATCHES "^build/" OR path MATCHES "^[0-9]" OR NOT path MATCHES "[A-Za-z]" OR NOT path MATCHES "/")
+    if(path MATCHES "^build/" OR path MATCHES "^[0-9]" OR NOT path MATCHES "[a-z]" OR NOT path MATCHES "/")
       continue()
     endif()
     set(found FALSE)

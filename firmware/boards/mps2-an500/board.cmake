@@ -5,7 +5,7 @@
 set(board_specs --specs=rdimon.specs)
 # The code region of board.ld: what an image without a budget may fill.
 set(board_flash_bytes 4194304)
-# The flash budgets below (issue 12's) are measured on this board's code.
+# The flash budgets below are measured on this board's code.
 set(board_has_flash_budgets TRUE)
 # The RAM region of board.ld that holds .data and .bss, bytes.
 set(board_ram_bytes 4194304)
