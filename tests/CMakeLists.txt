@@ -214,7 +214,7 @@ add_test(NAME consumer_uses_the_installed_package
 add_test(NAME consumer_add_subdirectory_gets_the_library_only
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/subdirectory
           -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/subdirectory/run_subdirectory.cmake)
-set_tests_properties(consumer_add_subdirectory_gets_the_library_only PROPERTIES TIMEOUT 600 COST 30)
+set_tests_properties(consumer_add_subdirectory_gets_the_library_only PROPERTIES TIMEOUT 600 COST 20)
 # COST: ctest -j starts the most costly tests first; without the measured
 # costs of an earlier run (a fresh clone), it has only these, so the longest
 # tests (seconds, measured) do not start last and run alone at the end.

@@ -1,16 +1,16 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # A project that adds sailopt's source tree to its own build:
 #   cmake -S . -B build -DSAILOPT_SOURCE_DIR=<sailopt's source tree>
-# It gets the library (sailopt::sailopt, sailopt::sailopt_c) and nothing
-# else: no programs, firmware images, tests or examples of sailopt's.
+# It gets the libraries (sailopt::sailopt, sailopt::sailopt_c) and nothing
+# else: no programs, firmware images, tests or examples of sailopt's. It
+# builds its own program only (the C API's library builds on demand).
 cmake_minimum_required(VERSION 3.25)
 project(sailopt_subdirectory_consumer LANGUAGES C CXX)
-set(CMAKE_C_STANDARD 11)
 
 add_subdirectory(${SAILOPT_SOURCE_DIR} sailopt)
 
-add_executable(consumer_c ${SAILOPT_SOURCE_DIR}/tests/consumer/main.c)
-target_link_libraries(consumer_c PRIVATE sailopt::sailopt_c)
+add_executable(consumer_cpp main.cpp)  # the header-only library: a small QP
+target_link_libraries(consumer_cpp PRIVATE sailopt::sailopt)
 
 # sailopt's own targets here may only be its libraries.
 function(sailopt_targets dir out)
