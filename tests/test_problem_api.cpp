@@ -1,10 +1,12 @@
 // What a user writing a model meets: the derivative check, the grid's one
 // home (data().dt), and the controller's cold start.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
 #include "../examples/cart_pole/cart_pole.hpp"
+#include "kkt.hpp"
 #include "models/unicycle.hpp"
 #include "sailopt/models/sailboat/channel_beat.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
@@ -31,7 +33,61 @@ void check_mask_is_right(const P& problem = P{}) {
   CHECK(r.points == 3);
 }
 
+// The unicycle from a guess straight through the obstacle (no steering),
+// as controls the NLP simulates.
+struct StraightGuess : unicycle::Problem {
+  template <class StateVec, class Controls>
+  void initial_guess(StateVec&, Controls& u) const {
+    for (int i = 0; i < kN; ++i) u[i] << (i < kN / 2 ? 0.5 : -0.5), 0.0;
+  }
+};
+
+// The same with a guess of every state: a path over the obstacle (its top
+// at py = 1.05, 0.1 m above the obstacle's 0.95), the heading along it, the
+// speed rising and falling; the controls are the differences along it.
+struct AroundGuess : unicycle::Problem {
+  template <class States, class Controls>
+  void initial_trajectory(States& x, Controls& u) const {
+    constexpr double kPi = 3.141592653589793;
+    for (int i = 0; i <= kN; ++i) {
+      const double s = static_cast<double>(i) / kN;
+      const double px = kTargetX * s, slope = 1.05 * kPi / kTargetX * std::cos(kPi * s);
+      x[i] << px, 1.05 * std::sin(kPi * s), std::atan(slope), 1.4 * std::sin(kPi * s);
+    }
+    for (int i = 0; i < kN; ++i) {
+      const auto d = (x[i + 1] - x[i]) / kDt;
+      u[i] << std::clamp(d[3], -1.0, 1.0), std::clamp(d[2], -1.5, 1.5);
+    }
+  }
+};
+
+template <class P>
+int verified_iterations(const char* name) {
+  using Nlp = ShootingNlp<P>;
+  auto nlp = std::make_unique<Nlp>();
+  typename Nlp::Vector guess;
+  REQUIRE(nlp->initial_guess(guess));
+  auto sqp = std::make_unique<OcpSqp<Nlp>>();
+  const auto& r = sqp->solve(*nlp, guess);
+  const NlpKkt k = kkt_residuals(*nlp, r.x, r.y, r.y_bound);
+  INFO(name << ": " << to_string(r.status) << " after " << r.iterations << " iterations, objective " << r.objective
+            << "; independent check " << k.stationarity << ", " << k.feasibility << ", " << k.complementarity);
+  REQUIRE(r.solved());
+  // The SQP's tolerances (settings.hpp), re-measured by the independent check.
+  CHECK(k.stationarity <= 1e-8);
+  CHECK(k.feasibility <= 1e-9);
+  CHECK(k.complementarity <= 1e-9);
+  return r.iterations;
+}
+
 }  // namespace
+
+TEST_CASE("a guess with states around the obstacle solves in fewer iterations than one through it", "[ocp]") {
+  const int through = verified_iterations<StraightGuess>("through");
+  const int around = verified_iterations<AroundGuess>("around");
+  INFO("through " << through << ", around " << around);
+  CHECK(around < through);
+}
 
 TEST_CASE("check_derivatives names the input a wrong mask hides", "[derivative_check]") {
   auto nlp = std::make_unique<ShootingNlp<WrongMask>>();

@@ -135,11 +135,18 @@ concept HasStatus = requires {
   { P::Status::kNonFinite };
 };
 template <class P>
+concept GuessesTrajectory = requires(const P& p, std::array<Eigen::Matrix<double, P::kNx, 1>, P::kN + 1>& x,
+                                     std::array<Eigen::Matrix<double, P::kNu, 1>, P::kN>& u) {
+  p.initial_trajectory(x, u);
+};
+template <class P>
 concept HasGuesses = requires(const P& p, OcpData<P>& d, Eigen::Matrix<double, P::kNx, 1>& x0,
                               std::array<Eigen::Matrix<double, P::kNu, 1>, P::kN>& u) {
   p.defaults(d);
+} && (GuessesTrajectory<P> || requires(const P& p, Eigen::Matrix<double, P::kNx, 1>& x0,
+                                       std::array<Eigen::Matrix<double, P::kNu, 1>, P::kN>& u) {
   p.initial_guess(x0, u);
-};
+});
 }  // namespace detail
 
 // What a user's problem type provides (OcpDefaults supplies the trivial ones):
@@ -159,7 +166,11 @@ concept HasGuesses = requires(const P& p, OcpData<P>& d, Eigen::Matrix<double, P
 //   T stage_cost(s, x, u); T terminal_cost(s, x)  (s.index = N);
 //   void path_constraints(s, x, u, g)  (g has kNg entries);
 //   void defaults(OcpData<P>&): dt, bounds, parameters, x0, coupling rhs;
-//   void initial_guess(x0, controls): the guess the NLP simulates forward.
+//   void initial_guess(x0, controls): the guess the NLP simulates forward,
+//     or void initial_trajectory(states, controls): a guess of every node's
+//     state (x_0..x_N, x_0 replaced by data().x0 if fixed) and the controls,
+//     taken as it is (multiple shooting's lifting: a path around an
+//     obstacle need not be a simulated one).
 // Optional: S check() const, the problem's own constants (a model's
 //   parameters); a value-initialised S means valid, any other value names
 //   what is not, and ShootingNlp::check() then returns kBadModel.
@@ -191,7 +202,8 @@ constexpr bool check_problem() {
                 "Values<T, kNg>& g) const, for any scalar T");
   static_assert(detail::HasGuesses<P>,
                 "OcpProblem: needs void defaults(OcpData<P>&) const and void initial_guess(StateVec& x0, "
-                "std::array<ControlVec, kN>& u) const");
+                "std::array<ControlVec, kN>& u) const (or initial_trajectory(std::array<StateVec, kN + 1>&, "
+                "std::array<ControlVec, kN>&))");
   return OcpProblem<P>;
 }
 

@@ -161,16 +161,30 @@ class ShootingNlp {
   }
 
   // The problem's guess of x_0 (data().x0 if fixed) and of the controls,
-  // the later states by forward simulation.
+  // the later states by forward simulation; or its whole trajectory
+  // (initial_trajectory), checked to evaluate at every stage.
   [[nodiscard]] bool initial_guess(Vector& x) {
     x.setZero();
-    StateVec x0 = data_.x0;
     std::array<Eigen::Matrix<double, kNu, 1>, kN> u{};
-    problem_.initial_guess(x0, u);
-    if constexpr (P::kInitialState == InitialState::kFixed) x0 = data_.x0;
-    state(x, 0) = x0;
-    for (int i = 0; i < kN; ++i) control(x, i) = u[i];
-    return simulate(x);
+    if constexpr (detail::GuessesTrajectory<P>) {
+      std::array<StateVec, kN + 1> states;
+      states.fill(data_.x0);
+      problem_.initial_trajectory(states, u);
+      if constexpr (P::kInitialState == InitialState::kFixed) states[0] = data_.x0;
+      for (int i = 0; i <= kN; ++i) state(x, i) = states[i];
+      for (int i = 0; i < kN; ++i) control(x, i) = u[i];
+      StageValues<P, double> s;
+      for (int i = 0; i < kN; ++i)
+        if (!evaluate_stage_at(x, i, s)) return false;
+      return true;
+    } else {
+      StateVec x0 = data_.x0;
+      problem_.initial_guess(x0, u);
+      if constexpr (P::kInitialState == InitialState::kFixed) x0 = data_.x0;
+      state(x, 0) = x0;
+      for (int i = 0; i < kN; ++i) control(x, i) = u[i];
+      return simulate(x);
+    }
   }
   // x_{i+1} = F(x_i, u_i) from x_0 and the controls in x.
   [[nodiscard]] bool simulate(Vector& x) {
