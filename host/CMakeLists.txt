@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The host side: report and solver drivers (sailopt_host), the optional
 # peers Ipopt (sailopt_ipopt) and NLopt SLSQP (sailopt_nlopt), the CLI and
 # the benchmarks. Peers are host only, so they never reach lib/ or firmware/.
@@ -76,3 +77,6 @@ endif()
 add_executable(bench_qp EXCLUDE_FROM_ALL bench_qp.cpp)
 target_link_libraries(bench_qp PRIVATE sailopt::sailopt)
 target_compile_options(bench_qp PRIVATE -O3 ${host_warnings})
+
+# The scripts' interpreter (host/plots/CMakeLists.txt: build/host/sailopt-python).
+add_subdirectory(plots)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
@@ -61,7 +62,7 @@ target_compile_options(sailopt_host_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -
 target_link_libraries(sailopt_host_tests PRIVATE sailopt::host Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_host_tests)
 
-# The CLI's error paths (SPEC.md: non-zero exit, one line on stderr).
+# The CLI's error paths (non-zero exit, one line on stderr).
 set(cli_expect sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 set(cli $<TARGET_FILE:sailopt_cli>)
 add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 8 -- ${cli})
@@ -89,7 +90,7 @@ else()
     COMMAND ${cli_expect} 2 "^sailopt: crosscheck needs Ipopt" -- ${cli} crosscheck)
 endif()
 
-# The controller and its closed loop (issue 11): a small executable of its own.
+# The controller and its closed loop: a small executable of its own.
 add_executable(sailopt_mpc_tests test_mpc.cpp)
 target_compile_definitions(sailopt_mpc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(sailopt_mpc_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
@@ -128,7 +129,7 @@ if(SAILOPT_QP_SANITIZE)
   add_test(NAME qp_sanitized COMMAND sailopt_qp_tests_sanitized)
 endif()
 if(TARGET sailopt_polar)
-  # The polar diagram (issue 16): a small executable of its own, linked with
+  # The polar diagram: a small executable of its own, linked with
   # the sweep library of `sailopt polar`, so the main test binary is not rebuilt.
   add_executable(sailopt_polar_tests test_polar.cpp)
   target_include_directories(sailopt_polar_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -158,15 +159,28 @@ add_test(NAME readme_shows_the_example
           -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/examples/double_integrator.cpp
           -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
 
-# A wrong user type gives an error whose message names what it misses.
-function(sailopt_compile_fail source test message)
+# Jets as a user writes them (mixed arithmetic, math spellings, float): a
+# small executable, so that it compiles in seconds.
+add_executable(sailopt_jet_tests test_jet.cpp)
+target_compile_options(sailopt_jet_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_jet_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_jet_tests)
+# Code that must not compile: test NAME builds compile_fail/SOURCE.cpp and
+# passes when the compiler's message matches REGEX.
+function(sailopt_compile_fail_test name source regex)
   add_library(${source} OBJECT EXCLUDE_FROM_ALL compile_fail/${source}.cpp)
   target_link_libraries(${source} PRIVATE sailopt::sailopt)
-  add_test(NAME ${test} COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${source})
-  set_tests_properties(${test} PROPERTIES ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "OcpProblem: ${message}")
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${source})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "${regex}")
 endfunction()
-sailopt_compile_fail(problem_without_status ocp_concept_rejects_a_bad_problem "needs an enum Status")
-sailopt_compile_fail(problem_without_guess ocp_concept_names_a_missing_guess "needs void defaults.*initial_guess")
+# A wrong user type gives an error whose message names what it misses.
+sailopt_compile_fail_test(ocp_concept_rejects_a_bad_problem problem_without_status
+  "OcpProblem: needs an enum Status")
+sailopt_compile_fail_test(ocp_concept_names_a_missing_guess problem_without_guess
+  "OcpProblem: needs void defaults.*initial_guess")
+# std::sin(jet) is a compile error that names sin and the jet.
+sailopt_compile_fail_test(jet_std_sin_is_a_compile_error std_sin_of_a_jet
+  "no matching function for call to 'sin\\(const sailopt::Jet")
 
 # The C API from C99 (tests/capi/test_capi.c): every function and error code.
 add_executable(test_capi capi/test_capi.c)
@@ -225,7 +239,7 @@ foreach(snippet CMakeLists.txt main.c pkgconfig.sh)
             -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/consumer/${snippet} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
 endforeach()
 
-# The SQP's robustness sets (issue 13), tests/robustness/: a measuring program
+# The SQP's robustness sets, tests/robustness/: a measuring program
 # sqp_robustness 200 --ipopt measures the full sets, SQP beside Ipopt.
 if(TARGET sailopt_ipopt)
   add_executable(sqp_robustness EXCLUDE_FROM_ALL robustness/sqp_robustness.cpp)
@@ -239,4 +253,19 @@ if(TARGET sailopt_ipopt)
     sailopt_test_instances)
   target_compile_options(sailopt_robustness_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
   catch_discover_tests(sailopt_robustness_tests)
+endif()
+
+# The main job's steps (.ci/main-job.sh) at small size, so that a main job
+# that cannot finish fails here: every program and script it runs, the
+# scripts with the configured interpreter (sailopt-python), each output file
+# checked to exist and not be empty. Needs the benchmark program (built by
+# the fixture) and both peers.
+if(TARGET sailopt_bench AND TARGET sailopt_polar)
+  add_test(NAME main_job_small_builds_the_benchmark
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target sailopt_bench)
+  set_tests_properties(main_job_small_builds_the_benchmark PROPERTIES FIXTURES_SETUP main_job TIMEOUT 900 COST 40)
+  add_test(NAME main_job_small
+    COMMAND ${PROJECT_SOURCE_DIR}/.ci/main-job.sh --small ${CMAKE_BINARY_DIR} none
+            ${CMAKE_CURRENT_BINARY_DIR}/main_job/report ${CMAKE_CURRENT_BINARY_DIR}/main_job/figures)
+  set_tests_properties(main_job_small PROPERTIES FIXTURES_REQUIRED main_job TIMEOUT 900 COST 40)
 endif()

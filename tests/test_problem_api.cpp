@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // What a user writing a model meets: the derivative check, the grid's one
 // home (data().dt), and the controller's cold start.
 #include <catch2/catch.hpp>

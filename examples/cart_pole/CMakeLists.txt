@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The pendulum on a cart: built inside sailopt's tree, or on its own
 # against an installed sailopt (cmake -S examples/cart_pole -B build
 # -DCMAKE_PREFIX_PATH=<prefix>), where the cross-check needs the ipopt

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The pendulum on a cart of acados' getting-started example, as an
 // OcpProblem: swing the pole up from hanging (theta = pi) to upright
 // (theta = 0) and hold it, the cart pushed by a force |F| <= 80 N.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Receding horizon: every 50 ms the controller solves the 1 s swing-up from
 // the measured state and applies the first force; the plant is the same
 // model integrated with ten RK4 steps per period. Prints the angle over 3 s

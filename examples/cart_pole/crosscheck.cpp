@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The swing-up at N = 20, 40 or 80 intervals (argument), solved by the SQP
 // and by Ipopt (the sailopt::ipopt component) from the same guess: the
 // objectives, and the SQP's KKT residuals from the independent check.

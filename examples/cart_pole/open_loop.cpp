@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The swing-up as one optimal-control problem: from hanging at rest to
 // upright within the 1 s horizon, 20 intervals.
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Must not compile: a problem on OcpDefaults without initial_guess. The
 // message names the missing member, before ShootingNlp's constructor would
 // call it. Built only by the test ocp_concept_names_a_missing_guess.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // A check a user runs on a new model before solving with it: the AD's
 // first and second derivatives of every stage (F, l_i, g_i over v = (x_i,
 // u_i)) and of l_N (over x_N) against central differences, at given points
