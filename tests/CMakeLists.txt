@@ -107,6 +107,13 @@ target_compile_options(sailopt_qp_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UN
 target_link_libraries(sailopt_qp_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_qp_tests)
 
+# The QP and the SQP in float (the float defaults of settings.hpp): a small executable.
+add_executable(sailopt_float_tests test_qp_float.cpp test_sqp_float.cpp)
+target_include_directories(sailopt_float_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sailopt_float_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_float_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_float_tests)
+
 # QP sanitizer build (ASan + UBSan, -O1, any finding aborts). Off by default; .ci/test.sh turns it on.
 option(SAILOPT_QP_SANITIZE "Build and register the QP tests under ASan + UBSan" OFF)
 if(SAILOPT_QP_SANITIZE)

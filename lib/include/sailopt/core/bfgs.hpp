@@ -3,19 +3,22 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
+#include <type_traits>
 
 namespace sailopt {
 
-template <int kDim>
-void damped_bfgs_update(Eigen::Matrix<double, kDim, kDim>& b, const Eigen::Matrix<double, kDim, 1>& s,
-                        const Eigen::Matrix<double, kDim, 1>& y) {
-  const Eigen::Matrix<double, kDim, 1> bs = b * s;
-  const double sbs = s.dot(bs);
-  if (!(sbs > 1e-300)) return;  // no step in this block: nothing to learn
-  const double sy = s.dot(y);
+template <int kDim, class Scalar>
+void damped_bfgs_update(Eigen::Matrix<Scalar, kDim, kDim>& b, const Eigen::Matrix<std::type_identity_t<Scalar>, kDim, 1>& s,
+                        const Eigen::Matrix<std::type_identity_t<Scalar>, kDim, 1>& y) {
+  const Eigen::Matrix<Scalar, kDim, 1> bs = b * s;
+  const Scalar sbs = s.dot(bs);
+  // No step in this block (s'Bs below the smallest normal): nothing to learn.
+  if (!(sbs > std::numeric_limits<Scalar>::min())) return;
+  const Scalar sy = s.dot(y);
   // Powell: mix y with Bs so that s'r >= 0.2 s'Bs.
-  const double theta = sy >= 0.2 * sbs ? 1.0 : 0.8 * sbs / (sbs - sy);
-  const Eigen::Matrix<double, kDim, 1> r = theta * y + (1.0 - theta) * bs;
+  const Scalar theta = sy >= Scalar(0.2) * sbs ? Scalar(1) : Scalar(0.8) * sbs / (sbs - sy);
+  const Eigen::Matrix<Scalar, kDim, 1> r = theta * y + (Scalar(1) - theta) * bs;
   b += r * r.transpose() / s.dot(r) - bs * bs.transpose() / sbs;
 }
 

@@ -21,15 +21,16 @@ class DenseSubproblem {
   static constexpr int kVars = Nlp::kVars, kEq = Nlp::kEq, kIneq = Nlp::kIneq;
   static constexpr int kCons = kEq + kIneq;
   static constexpr int kQpVars = kVars + 1, kQpIneq = kIneq;
-  using Vector = Eigen::Matrix<double, kVars, 1>;
-  using ConVector = Eigen::Matrix<double, kCons, 1>;
-  using Qp = QpSolver<kQpVars, kEq, kIneq, NoProbe, QpHessian::kDefinite>;  // the SQP convexifies
-  using QpData = QpProblem<kQpVars, kEq, kIneq>;
-  using QpOut = QpResult<kQpVars, kEq, kIneq>;
+  using Scalar = NlpScalar<Nlp>;
+  using Vector = Eigen::Matrix<Scalar, kVars, 1>;
+  using ConVector = Eigen::Matrix<Scalar, kCons, 1>;
+  using Qp = QpSolver<kQpVars, kEq, kIneq, NoProbe, QpHessian::kDefinite, Scalar>;  // the SQP convexifies
+  using QpData = QpProblem<kQpVars, kEq, kIneq, Scalar>;
+  using QpOut = QpResult<kQpVars, kEq, kIneq, Scalar>;
 
   [[nodiscard]] bool linearise(Nlp& nlp, const Vector& x, const ConVector& y, HessianMode mode) {
     if (!nlp.gradients(x, grad_, jac_)) return false;
-    return mode == HessianMode::kBfgs || nlp.lagrangian_hessian(x, 1.0, y, hess_);
+    return mode == HessianMode::kBfgs || nlp.lagrangian_hessian(x, Scalar(1), y, hess_);
   }
   void reset_quasi_newton() { hess_.setIdentity(); }
   void bfgs_update(const Vector& s, const Vector& dy) { damped_bfgs_update(hess_, s, dy); }
@@ -38,15 +39,15 @@ class DenseSubproblem {
   void lagrangian_gradient(const ConVector& y, Vector& out) const {
     out = grad_ + jac_.transpose() * y;
   }
-  double objective_slope(const Vector& d) const { return grad_.dot(d); }
+  Scalar objective_slope(const Vector& d) const { return grad_.dot(d); }
   void jacobian_times(const Vector& d, ConVector& out) const { out = jac_ * d; }
 
   // min 1/2 d'Hd + grad'd + w xi  s.t. linearised constraints relaxed by xi.
   void assemble(const Nlp& nlp, const Vector& x, const ConVector& c, const Vector& xl,
-                const Vector& xu, double elastic_weight, QpData& qp) const {
+                const Vector& xu, Scalar elastic_weight, QpData& qp) const {
     qp.H.setZero();
     qp.H.template topLeftCorner<kVars, kVars>() = hess_;
-    qp.H(kVars, kVars) = elastic_weight > 0 ? elastic_weight : 1.0;
+    qp.H(kVars, kVars) = elastic_weight > 0 ? elastic_weight : Scalar(1);
     qp.g.template head<kVars>() = grad_;
     qp.g[kVars] = elastic_weight;
     // c_E + J_E d = xi c_E
@@ -54,23 +55,23 @@ class DenseSubproblem {
     qp.A.col(kVars) = -c.template head<kEq>();
     qp.b = -c.template head<kEq>();
     // cl <= c_I + J_I d + xi shift <= cu
-    Eigen::Matrix<double, kIneq, 1> cl, cu;
+    Eigen::Matrix<Scalar, kIneq, 1> cl, cu;
     nlp.inequality_bounds(cl, cu);
     qp.C.template leftCols<kVars>() = jac_.template bottomRows<kIneq>();
     for (int i = 0; i < kIneq; ++i) {
-      const double ci = c[kEq + i];
+      const Scalar ci = c[kEq + i];
       qp.C(i, kVars) = violation_shift(ci, cl[i], cu[i]);
       qp.cl[i] = cl[i] - ci;
       qp.cu[i] = cu[i] - ci;
     }
     qp.xl.template head<kVars>() = xl - x;
     qp.xu.template head<kVars>() = xu - x;
-    qp.xl[kVars] = 0.0;
-    qp.xu[kVars] = elastic_weight > 0 ? 1.0 : 0.0;
+    qp.xl[kVars] = Scalar(0);
+    qp.xu[kVars] = elastic_weight > 0 ? Scalar(1) : Scalar(0);
   }
 
   void recover(const ConVector&, const QpOut& r, Vector& d, ConVector& y,
-               Vector& y_bound, double& xi) const {
+               Vector& y_bound, Scalar& xi) const {
     d = r.x.template head<kVars>();
     xi = r.x[kVars];
     y.template head<kEq>() = r.y_eq;
@@ -80,8 +81,8 @@ class DenseSubproblem {
 
  private:
   Vector grad_ = Vector::Zero();
-  Eigen::Matrix<double, kCons, kVars> jac_ = Eigen::Matrix<double, kCons, kVars>::Zero();
-  Eigen::Matrix<double, kVars, kVars> hess_ = Eigen::Matrix<double, kVars, kVars>::Identity();
+  Eigen::Matrix<Scalar, kCons, kVars> jac_ = Eigen::Matrix<Scalar, kCons, kVars>::Zero();
+  Eigen::Matrix<Scalar, kVars, kVars> hess_ = Eigen::Matrix<Scalar, kVars, kVars>::Identity();
 };
 
 }  // namespace sailopt

@@ -14,14 +14,27 @@
 
 namespace sailopt {
 
+// The scalar an NLP computes in: its member type Scalar, double if it has none.
+template <class Nlp>
+struct NlpScalarOf {
+  using type = double;
+};
+template <class Nlp>
+  requires requires { typename Nlp::Scalar; }
+struct NlpScalarOf<Nlp> {
+  using type = typename Nlp::Scalar;
+};
+template <class Nlp>
+using NlpScalar = typename NlpScalarOf<Nlp>::type;
+
 template <class Nlp>
 concept DenseNlp =
     requires { requires Nlp::kVars >= 1 && Nlp::kEq >= 0 && Nlp::kIneq >= 0; typename Nlp::EvalStatus; } &&
-    requires(Nlp& nlp, const Nlp& cnlp, const Eigen::Matrix<double, Nlp::kVars, 1>& x,
-             Eigen::Matrix<double, Nlp::kVars, 1>& v, Eigen::Matrix<double, Nlp::kIneq, 1>& iv,
-             Eigen::Matrix<double, Nlp::kEq + Nlp::kIneq, 1>& c,
-             Eigen::Matrix<double, Nlp::kEq + Nlp::kIneq, Nlp::kVars>& jac,
-             Eigen::Matrix<double, Nlp::kVars, Nlp::kVars>& hess, double& f) {
+    requires(Nlp& nlp, const Nlp& cnlp, const Eigen::Matrix<NlpScalar<Nlp>, Nlp::kVars, 1>& x,
+             Eigen::Matrix<NlpScalar<Nlp>, Nlp::kVars, 1>& v, Eigen::Matrix<NlpScalar<Nlp>, Nlp::kIneq, 1>& iv,
+             Eigen::Matrix<NlpScalar<Nlp>, Nlp::kEq + Nlp::kIneq, 1>& c,
+             Eigen::Matrix<NlpScalar<Nlp>, Nlp::kEq + Nlp::kIneq, Nlp::kVars>& jac,
+             Eigen::Matrix<NlpScalar<Nlp>, Nlp::kVars, Nlp::kVars>& hess, NlpScalar<Nlp>& f) {
       cnlp.bounds(v, v);
       cnlp.inequality_bounds(iv, iv);
       { nlp.evaluate(x, f, c) } -> std::same_as<bool>;
@@ -36,10 +49,11 @@ constexpr const char* to_string(EvalOk) { return "ok"; }
 
 // Relaxation of an inequality row that the current point violates: the
 // elastic QP (Powell) scales every linearised violation by (1 - xi).
-inline double violation_shift(double c, double lower, double upper) {
+template <class Scalar>
+Scalar violation_shift(Scalar c, Scalar lower, Scalar upper) {
   if (c < lower) return lower - c;
   if (c > upper) return upper - c;
-  return 0.0;
+  return Scalar(0);
 }
 
 }  // namespace sailopt

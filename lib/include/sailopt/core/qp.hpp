@@ -113,15 +113,15 @@ inline const char* to_string(QpStatus status) {
 // std::array, which has the same interface (element access, blocks,
 // assignment from any expression) and no size check. Such an object belongs in
 // static storage (a global or a static local), never on the stack.
-template <int kRows, int kCols>
+template <int kRows, int kCols, class Scalar = double>
 struct QpStorage {  // a base, so that it exists before the Map that points into it
-  alignas(16) std::array<double, static_cast<std::size_t>(kRows) * kCols> data_{};
+  alignas(16) std::array<Scalar, static_cast<std::size_t>(kRows) * kCols> data_{};
 };
-template <int kRows, int kCols>
-class QpMappedMatrix : private QpStorage<kRows, kCols>,
-                       public Eigen::Map<Eigen::Matrix<double, kRows, kCols>, Eigen::Aligned16> {
-  using Store = QpStorage<kRows, kCols>;
-  using Base = Eigen::Map<Eigen::Matrix<double, kRows, kCols>, Eigen::Aligned16>;
+template <int kRows, int kCols, class Scalar = double>
+class QpMappedMatrix : private QpStorage<kRows, kCols, Scalar>,
+                       public Eigen::Map<Eigen::Matrix<Scalar, kRows, kCols>, Eigen::Aligned16> {
+  using Store = QpStorage<kRows, kCols, Scalar>;
+  using Base = Eigen::Map<Eigen::Matrix<Scalar, kRows, kCols>, Eigen::Aligned16>;
 
  public:
   QpMappedMatrix() : Store(), Base(Store::data_.data()) {}
@@ -137,14 +137,14 @@ class QpMappedMatrix : private QpStorage<kRows, kCols>,
   }
 };
 
-template <int kRows, int kCols>
+template <int kRows, int kCols, class Scalar = double>
 inline constexpr bool kQpFitsEigenLimit =
     EIGEN_STACK_ALLOCATION_LIMIT == 0 ||
-    static_cast<long long>(sizeof(double)) * kRows * kCols <= EIGEN_STACK_ALLOCATION_LIMIT;
+    static_cast<long long>(sizeof(Scalar)) * kRows * kCols <= EIGEN_STACK_ALLOCATION_LIMIT;
 
-template <int kRows, int kCols>
-using QpMatrix = std::conditional_t<kQpFitsEigenLimit<kRows, kCols>, Eigen::Matrix<double, kRows, kCols>,
-                                    QpMappedMatrix<kRows, kCols>>;
+template <int kRows, int kCols, class Scalar = double>
+using QpMatrix = std::conditional_t<kQpFitsEigenLimit<kRows, kCols, Scalar>, Eigen::Matrix<Scalar, kRows, kCols>,
+                                    QpMappedMatrix<kRows, kCols, Scalar>>;
 
 // The real size limits: every index (constraints, both sides, the packed
 // triangle of R) fits an int. Memory is the practical limit: a solver takes
@@ -158,17 +158,17 @@ inline constexpr bool kQpSizeValid =
 
 // Only the lower triangle of H is read (H is taken as symmetric). Infinite
 // bounds (std::numeric_limits<double>::infinity()) mean "absent".
-template <int kVars, int kEq, int kIneq>
+template <int kVars, int kEq, int kIneq, class Scalar = double>
 struct QpProblem {
   static_assert(kQpSizeValid<kVars, kEq, kIneq>,
                 "0 < kVars, 0 <= kEq <= kVars, 0 <= kIneq, and every index fits an int");
-  QpMatrix<kVars, kVars> H;   // n x n, symmetric positive semidefinite
-  QpMatrix<kVars, 1> g;       // n
-  QpMatrix<kEq, kVars> A;     // me x n
-  QpMatrix<kEq, 1> b;         // me
-  QpMatrix<kIneq, kVars> C;   // mi x n
-  QpMatrix<kIneq, 1> cl, cu;  // mi, cl <= cu
-  QpMatrix<kVars, 1> xl, xu;  // n, xl <= xu
+  QpMatrix<kVars, kVars, Scalar> H;   // n x n, symmetric positive semidefinite
+  QpMatrix<kVars, 1, Scalar> g;       // n
+  QpMatrix<kEq, kVars, Scalar> A;     // me x n
+  QpMatrix<kEq, 1, Scalar> b;         // me
+  QpMatrix<kIneq, kVars, Scalar> C;   // mi x n
+  QpMatrix<kIneq, 1, Scalar> cl, cu;  // mi, cl <= cu
+  QpMatrix<kVars, 1, Scalar> xl, xu;  // n, xl <= xu
 };
 
 // -1 active at the lower bound, +1 at the upper bound, 0 inactive. Fixed rows
@@ -187,21 +187,23 @@ struct QpWorkingSet {
 // Infinity norms at the returned point: stationarity |Hx+g+A'y+C'y+yb|,
 // feasibility = largest violation of any constraint (absolute), and
 // complementarity = max |y_i| * |slack to the side y_i belongs to|.
-struct QpKkt {
-  double stationarity, feasibility, complementarity;
+template <class Scalar = double>
+struct BasicQpKkt {
+  Scalar stationarity, feasibility, complementarity;
 };
+using QpKkt = BasicQpKkt<double>;
 
-template <int kVars, int kEq, int kIneq>
+template <int kVars, int kEq, int kIneq, class Scalar = double>
 struct QpResult {
   QpStatus status;
   int iterations;  // loop passes (working-set changes, re-solves, proximal steps)
-  QpMatrix<kVars, 1> x;
-  QpMatrix<kEq, 1> y_eq;
-  QpMatrix<kIneq, 1> y_ineq;
-  QpMatrix<kVars, 1> y_bound;
+  QpMatrix<kVars, 1, Scalar> x;
+  QpMatrix<kEq, 1, Scalar> y_eq;
+  QpMatrix<kIneq, 1, Scalar> y_ineq;
+  QpMatrix<kVars, 1, Scalar> y_bound;
   QpWorkingSet<kVars, kIneq> working_set;
-  QpKkt kkt;
-  double objective;  // 1/2 x'Hx + g'x at x
+  BasicQpKkt<Scalar> kkt;
+  Scalar objective;  // 1/2 x'Hx + g'x at x
 };
 
 // The Hessians a solver type takes. kSemidefinite: any positive
@@ -214,20 +216,21 @@ struct QpResult {
 enum class QpHessian : unsigned char { kSemidefinite, kDefinite };
 
 // Probe: a profiling build's counter of each step (core/probe.hpp).
-template <int kVars, int kEq, int kIneq, class Probe = NoProbe, QpHessian kHessian = QpHessian::kSemidefinite>
+template <int kVars, int kEq, int kIneq, class Probe = NoProbe, QpHessian kHessian = QpHessian::kSemidefinite,
+          class Scalar = double>
 class QpSolver {
   static_assert(kQpSizeValid<kVars, kEq, kIneq>,
                 "0 < kVars, 0 <= kEq <= kVars, 0 <= kIneq, and every index fits an int");
   static constexpr bool kProximal = kHessian == QpHessian::kSemidefinite;
 
  public:
-  using Problem = QpProblem<kVars, kEq, kIneq>;
-  using Result = QpResult<kVars, kEq, kIneq>;
+  using Problem = QpProblem<kVars, kEq, kIneq, Scalar>;
+  using Result = QpResult<kVars, kEq, kIneq, Scalar>;
   using WorkingSet = QpWorkingSet<kVars, kIneq>;
 
   // Solves qp; the result lives in the solver until the next solve.
   // warm_start: a working set (e.g. a previous result's) to start from.
-  [[nodiscard]] const Result& solve(const Problem& qp, const QpSettings& settings = {},
+  [[nodiscard]] const Result& solve(const Problem& qp, const BasicQpSettings<Scalar>& settings = {},
                                     const WorkingSet* warm_start = nullptr) {
     qp_ = &qp;
     set_ = settings;
@@ -270,8 +273,8 @@ class QpSolver {
   static constexpr int kRows = kEq + kIneq;    // general rows: A then C
   static constexpr int kCons = kRows + kVars;  // then the bounds
   static constexpr int kPacked = kVars * (kVars + 1) / 2;
-  static constexpr double kInf = std::numeric_limits<double>::infinity();
-  using Vec = Eigen::Matrix<double, kVars, 1>;
+  static constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  using Vec = Eigen::Matrix<Scalar, kVars, 1>;
   using Scope = typename Probe::Scope;
 
   bool definite_only() const { return !kProximal || set_.definite_only; }
@@ -282,7 +285,7 @@ class QpSolver {
   static constexpr signed char kSettled = 2;   // never a candidate (redundant, absent)
 
   // ---- constraint access: id in [0,kEq) A rows, [kEq,kRows) C rows, then bounds
-  double row_dot(int id, const Vec& v) const {
+  Scalar row_dot(int id, const Vec& v) const {
     if constexpr (kEq > 0) {
       if (id < kEq) return qp_->A.row(id).dot(v);
     }
@@ -291,7 +294,7 @@ class QpSolver {
     }
     return v[id - kRows];
   }
-  void add_row(int id, double alpha, Vec& v) const {  // v += alpha * row(id)'
+  void add_row(int id, Scalar alpha, Vec& v) const {  // v += alpha * row(id)'
     if constexpr (kEq > 0) {
       if (id < kEq) {
         v += alpha * qp_->A.row(id).transpose();
@@ -306,7 +309,7 @@ class QpSolver {
     }
     v[id - kRows] += alpha;
   }
-  double lower_of(int id) const {
+  Scalar lower_of(int id) const {
     if constexpr (kEq > 0) {
       if (id < kEq) return qp_->b[id];
     }
@@ -315,7 +318,7 @@ class QpSolver {
     }
     return qp_->xl[id - kRows];
   }
-  double upper_of(int id) const {
+  Scalar upper_of(int id) const {
     if constexpr (kEq > 0) {
       if (id < kEq) return qp_->b[id];
     }
@@ -326,13 +329,13 @@ class QpSolver {
   }
   bool is_equality(int id) const { return id < kEq || lower_of(id) == upper_of(id); }
   // One-sided form n'x >= rhs with n = sigma*row: rhs = sigma * (bound of that side).
-  double rhs(int id, int sigma) const { return sigma > 0 ? lower_of(id) : -upper_of(id); }
+  Scalar rhs(int id, int sigma) const { return sigma > 0 ? lower_of(id) : -upper_of(id); }
   // s = n'x - rhs (< 0: violated).
-  double slack(int id, int sigma) const { return sigma * row_dot(id, x_) - rhs(id, sigma); }
+  Scalar slack(int id, int sigma) const { return sigma * row_dot(id, x_) - rhs(id, sigma); }
   // d = J' n for n = sigma*row(id): d_j = sigma * J(:,j)'row (columns of J
   // are contiguous; no temporary copy of the row).
   void load_d(int id, int sigma) {
-    const double sg = sigma;
+    const Scalar sg = sigma;
     if constexpr (kEq > 0) {
       if (id < kEq) {
         const auto row = qp_->A.row(id);
@@ -350,8 +353,8 @@ class QpSolver {
     d_ = sg * J_.row(id - kRows).transpose();
   }
 
-  double& rr(int i, int j) { return rpack_[static_cast<std::size_t>(j * (j + 1) / 2 + i)]; }
-  double rr(int i, int j) const { return rpack_[static_cast<std::size_t>(j * (j + 1) / 2 + i)]; }
+  Scalar& rr(int i, int j) { return rpack_[static_cast<std::size_t>(j * (j + 1) / 2 + i)]; }
+  Scalar rr(int i, int j) const { return rpack_[static_cast<std::size_t>(j * (j + 1) / 2 + i)]; }
 
   // out = H x with H symmetric, lower triangle read.
   void sym_mul(const Vec& x, Vec& out) const {
@@ -366,7 +369,7 @@ class QpSolver {
     }
   }
 
-  double tol_dist() const { return set_.feasibility_tol * (1.0 + x_.template lpNorm<Eigen::Infinity>()); }
+  Scalar tol_dist() const { return set_.feasibility_tol * (1.0 + x_.template lpNorm<Eigen::Infinity>()); }
 
   // ---- set-up
   QpStatus check_inputs() {
@@ -376,16 +379,16 @@ class QpSolver {
     if (!qp.g.allFinite() || !qp.A.allFinite() || !qp.b.allFinite() || !qp.C.allFinite())
       return QpStatus::kNumericalFailure;
     for (int id = 0; id < kCons; ++id) {
-      const double lo = lower_of(id), up = upper_of(id);
+      const Scalar lo = lower_of(id), up = upper_of(id);
       if (std::isnan(lo) || std::isnan(up)) return QpStatus::kNumericalFailure;
     }
     QpStatus status = QpStatus::kOptimal;
-    const double ftol = set_.feasibility_tol;
+    const Scalar ftol = set_.feasibility_tol;
     for (int id = 0; id < kCons; ++id) {
-      const double lo = lower_of(id), up = upper_of(id);
+      const Scalar lo = lower_of(id), up = upper_of(id);
       norm_[static_cast<std::size_t>(id)] = 1.0;
       if (id < kRows) {
-        const double nrm = id < kEq ? row_norm_eq(id) : row_norm_ineq(id - kEq);
+        const Scalar nrm = id < kEq ? row_norm_eq(id) : row_norm_ineq(id - kEq);
         if (!std::isfinite(nrm)) return QpStatus::kNumericalFailure;
         norm_[static_cast<std::size_t>(id)] = nrm;
         if (nrm == 0.0) {  // all-zero row: 0 must lie in [lo, up] (its own certificate)
@@ -453,12 +456,12 @@ class QpSolver {
     }
     return certify_point();
   }
-  double row_norm_eq(int i) const {
+  Scalar row_norm_eq(int i) const {
     if constexpr (kEq > 0) return qp_->A.row(i).norm();
     (void)i;
     return 0.0;
   }
-  double row_norm_ineq(int i) const {
+  Scalar row_norm_ineq(int i) const {
     if constexpr (kIneq > 0) return qp_->C.row(i).norm();
     (void)i;
     return 0.0;
@@ -477,21 +480,21 @@ class QpSolver {
   bool cholesky() {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpCholesky);
     const auto& H = qp_->H;
-    double hmax = 0.0;
+    Scalar hmax = 0.0;
     for (int i = 0; i < kVars; ++i) hmax = std::fmax(hmax, std::fabs(H(i, i) + prox_eps_));
-    const double pivot_min = set_.hessian_pivot_tol * hmax;
+    const Scalar pivot_min = set_.hessian_pivot_tol * hmax;
     if (!(hmax > 0.0)) return false;
     // The inner products unrolled (at -O2 GCC keeps them as loops, whose
     // overhead on the Cortex-M7 is most of their cost; the same sums).
     for (int j = 0; j < kVars; ++j) {  // column Cholesky
-      double djj = H(j, j) + prox_eps_;
+      Scalar djj = H(j, j) + prox_eps_;
       #pragma GCC unroll 4
       for (int k = 0; k < j; ++k) djj -= J_(j, k) * J_(j, k);
       if (!(djj > pivot_min)) return false;
-      const double ljj = std::sqrt(djj);
+      const Scalar ljj = std::sqrt(djj);
       J_(j, j) = ljj;
       for (int i = j + 1; i < kVars; ++i) {
-        double s = H(i, j);
+        Scalar s = H(i, j);
         #pragma GCC unroll 4
         for (int k = 0; k < j; ++k) s -= J_(i, k) * J_(j, k);
         J_(i, j) = s / ljj;
@@ -505,7 +508,7 @@ class QpSolver {
     for (int j = 0; j < kVars; ++j) {
       J_(j, j) = 1.0 / J_(j, j);
       for (int i = j + 1; i < kVars; ++i) {
-        double s = 0.0;
+        Scalar s = 0.0;
         #pragma GCC unroll 4  // as in cholesky
         for (int k = j; k < i; ++k) s += J_(i, k) * J_(k, j);  // L(i,k) M(k,j); (i,j) read before write
         J_(i, j) = -s / J_(i, i);                              // L(i,i) not yet overwritten
@@ -519,8 +522,8 @@ class QpSolver {
       }
   }
 
-  double h_abs_max() const {
-    double m = 0.0;
+  Scalar h_abs_max() const {
+    Scalar m = 0.0;
     for (int j = 0; j < kVars; ++j)
       for (int i = j; i < kVars; ++i) m = std::fmax(m, std::fabs(qp_->H(i, j)));
     return m;
@@ -535,7 +538,7 @@ class QpSolver {
     const auto& H = qp_->H;
     for (int j = 0; j < kVars; ++j)
       for (int i = j; i < kVars; ++i) J_(i, j) = J_(j, i) = H(i, j);
-    const double tol = set_.semidefinite_tol * h_abs_max();
+    const Scalar tol = set_.semidefinite_tol * h_abs_max();
     for (int k = 0; k < kVars; ++k) {
       int p = k;
       for (int i = k + 1; i < kVars; ++i)
@@ -548,7 +551,7 @@ class QpSolver {
       }
       J_.row(k).swap(J_.row(p));
       J_.col(k).swap(J_.col(p));
-      const double l = std::sqrt(J_(k, k));
+      const Scalar l = std::sqrt(J_(k, k));
       for (int i = k + 1; i < kVars; ++i) J_(i, k) /= l;
       for (int j = k + 1; j < kVars; ++j)
         for (int i = j; i < kVars; ++i) J_(j, i) = J_(i, j) -= J_(i, k) * J_(j, k);
@@ -557,24 +560,24 @@ class QpSolver {
   }
   // eps of the proximal term: proximal_weight times the scale of H, or of g
   // for an LP (then one proximal step moves x by up to 1/proximal_weight).
-  double proximal_eps() const {
-    const double h = h_abs_max(), g = qp_->g.template lpNorm<Eigen::Infinity>();
-    const double s = h > 0.0 ? h : g;
+  Scalar proximal_eps() const {
+    const Scalar h = h_abs_max(), g = qp_->g.template lpNorm<Eigen::Infinity>();
+    const Scalar s = h > 0.0 ? h : g;
     return set_.proximal_weight * (s > 0.0 ? s : 1.0);
   }
 
   // ---- working-set linear algebra
   // With d_ = J'n loaded: |d|^2 and |d2|^2 (components q..n-1).
-  void d_norms(double& dsq, double& d2sq) const {
+  void d_norms(Scalar& dsq, Scalar& d2sq) const {
     dsq = 0.0;
     d2sq = 0.0;
     for (int j = 0; j < kVars; ++j) {
-      const double v = d_[j] * d_[j];
+      const Scalar v = d_[j] * d_[j];
       dsq += v;
       if (j >= q_) d2sq += v;
     }
   }
-  bool dependent(double dsq, double d2sq) const {
+  bool dependent(Scalar dsq, Scalar d2sq) const {
     return d2sq <= set_.dependency_tol * set_.dependency_tol * dsq;
   }
   // z = J2 d2 (primal direction).
@@ -592,7 +595,7 @@ class QpSolver {
   // v[0..q) <- R^-T v[0..q).
   void solve_rt(Vec& v) const {
     for (int i = 0; i < q_; ++i) {
-      double s = v[i];
+      Scalar s = v[i];
       for (int k = 0; k < i; ++k) s -= rr(k, i) * v[k];
       v[i] = s / rr(i, i);
     }
@@ -602,26 +605,26 @@ class QpSolver {
     for (int i = 0; i < q_; ++i) r_[i] = d_[i];
     solve_r(r_);
   }
-  static void givens(double a, double b, double& c, double& s, double& h) {
+  static void givens(Scalar a, Scalar b, Scalar& c, Scalar& s, Scalar& h) {
     h = std::hypot(a, b);
     c = a / h;
     s = b / h;
   }
-  void rotate_cols(int a, int b, double c, double s) {  // [Ja Jb] <- [Ja Jb] G
+  void rotate_cols(int a, int b, Scalar c, Scalar s) {  // [Ja Jb] <- [Ja Jb] G
     for (int i = 0; i < kVars; ++i) {
-      const double ja = J_(i, a), jb = J_(i, b);
+      const Scalar ja = J_(i, a), jb = J_(i, b);
       J_(i, a) = c * ja + s * jb;
       J_(i, b) = -s * ja + c * jb;
     }
   }
   // Append constraint (id, sigma) with multiplier u; d_ must hold J'n for the
   // current J. Rotations zero d[q+1..n-1] into d[q]: J <- J G, R(:,q) = d[0..q].
-  void push_active(int id, int sigma, double u) {
+  void push_active(int id, int sigma, Scalar u) {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpPush);
     if (q_ < 0 || q_ >= kVars) return;  // unreachable: dependent normals are never pushed
     for (int j = kVars - 1; j > q_; --j) {
       if (d_[j] == 0.0) continue;
-      double c, s, h;
+      Scalar c, s, h;
       givens(d_[j - 1], d_[j], c, s, h);
       d_[j - 1] = h;
       d_[j] = 0.0;
@@ -645,11 +648,11 @@ class QpSolver {
       // column j takes old column j+1 (rows 0..j+1) with earlier rotations.
       for (int i = 0; i <= j + 1; ++i) col_[i] = rr(i, j + 1);
       for (int m = k; m < j; ++m) {
-        const double a = col_[m], b = col_[m + 1];
+        const Scalar a = col_[m], b = col_[m + 1];
         col_[m] = rc_[m] * a + rs_[m] * b;
         col_[m + 1] = -rs_[m] * a + rc_[m] * b;
       }
-      double c, s, h;
+      Scalar c, s, h;
       if (col_[j + 1] == 0.0) {
         c = 1.0;
         s = 0.0;
@@ -676,7 +679,7 @@ class QpSolver {
       if (dropable(j) && u_[j] < 0.0) u_[j] = 0.0;
   }
   // Full step length t along (z, -r, +1): x += t z, u -= t r.
-  void take_step(double t, bool move_x) {
+  void take_step(Scalar t, bool move_x) {
     if (move_x) x_ += t * z_;
     for (int j = 0; j < q_; ++j) u_[j] -= t * r_[j];
   }
@@ -720,12 +723,12 @@ class QpSolver {
   }
   // Scaled residual of the working-set KKT system (for accepting refinement);
   // leaves the stationarity residual in tmp_.
-  double kkt_measure() {
+  Scalar kkt_measure() {
     stationarity_residual(tmp_);
-    double gscale = 1.0 + qp_->g.template lpNorm<Eigen::Infinity>();
+    Scalar gscale = 1.0 + qp_->g.template lpNorm<Eigen::Infinity>();
     for (int j = 0; j < q_; ++j) gscale = std::fmax(gscale, std::fabs(u_[j]) * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])]);
-    double m = tmp_.template lpNorm<Eigen::Infinity>() / gscale;
-    const double xs = 1.0 + x_.template lpNorm<Eigen::Infinity>();
+    Scalar m = tmp_.template lpNorm<Eigen::Infinity>() / gscale;
+    const Scalar xs = 1.0 + x_.template lpNorm<Eigen::Infinity>();
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
       const int id = active_id_[jj];
@@ -750,11 +753,11 @@ class QpSolver {
       const auto ii = static_cast<std::size_t>(id);
       if (state_[ii] != kFree || !is_equality(id)) continue;
       load_d(id, 1);
-      double dsq, d2sq;
+      Scalar dsq, d2sq;
       d_norms(dsq, d2sq);
       if (dependent(dsq, d2sq)) {  // in the span of earlier equalities
         if (forced_ > 0) solve_working_set();
-        const double s0 = row_dot(id, x_) - lower_of(id);
+        const Scalar s0 = row_dot(id, x_) - lower_of(id);
         if (std::fabs(s0) > tol_dist() * norm_[ii]) {
           const int sigma = s0 > 0.0 ? -1 : 1;  // orient so that n'x - rhs < 0
           load_d(id, sigma);
@@ -783,7 +786,7 @@ class QpSolver {
       if (side == 1 && upper_of(id) < kInf) sigma = -1;
       if (sigma == 0) continue;
       load_d(id, sigma);
-      double dsq, d2sq;
+      Scalar dsq, d2sq;
       d_norms(dsq, d2sq);
       if (dependent(dsq, d2sq)) continue;
       push_active(id, sigma, 0.0);
@@ -812,16 +815,16 @@ class QpSolver {
   // times the largest |u_j| |n_j|, at least 1) and re-solve on the smaller
   // working set, until none is left; then clamp the remaining ones to >= 0.
   // Restores the invariant after forced adds or a refinement step.
-  QpStatus restore_dual_feasibility(double threshold) {
+  QpStatus restore_dual_feasibility(Scalar threshold) {
     for (;;) {
-      double scale = 1.0;
+      Scalar scale = 1.0;
       for (int j = 0; j < q_; ++j)
         scale = std::fmax(scale, std::fabs(u_[j]) * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])]);
       int k = -1;
-      double worst = -threshold * scale;
+      Scalar worst = -threshold * scale;
       for (int j = 0; j < q_; ++j) {
         if (!dropable(j)) continue;
-        const double v = u_[j] * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])];
+        const Scalar v = u_[j] * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])];
         if (v < worst) {
           worst = v;
           k = j;
@@ -838,8 +841,8 @@ class QpSolver {
   }
 
   // Largest distance by which the working set's constraints miss equality.
-  double working_set_drift() const {
-    double m = 0.0;
+  Scalar working_set_drift() const {
+    Scalar m = 0.0;
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
       const int id = active_id_[jj];
@@ -850,14 +853,14 @@ class QpSolver {
 
   // Most violated free one-sided constraint by distance; false if none.
   bool most_violated(int& id_out, int& sigma_out) const {
-    double best = tol_dist();
+    Scalar best = tol_dist();
     id_out = -1;
     sigma_out = 1;
     for (int id = kEq; id < kCons; ++id) {
       if (state_[static_cast<std::size_t>(id)] != kFree) continue;
-      const double v = row_dot(id, x_);
-      const double inv = 1.0 / norm_[static_cast<std::size_t>(id)];
-      const double lo = (lower_of(id) - v) * inv, up = (v - upper_of(id)) * inv;
+      const Scalar v = row_dot(id, x_);
+      const Scalar inv = 1.0 / norm_[static_cast<std::size_t>(id)];
+      const Scalar lo = (lower_of(id) - v) * inv, up = (v - upper_of(id)) * inv;
       if (lo > best) {
         best = lo;
         id_out = id;
@@ -904,26 +907,26 @@ class QpSolver {
   }
 
   QpStatus add_violated(int id, int sigma) {
-    const double nrm_p = norm_[static_cast<std::size_t>(id)];
-    double up = 0.0;  // multiplier of p, grown by partial steps
+    const Scalar nrm_p = norm_[static_cast<std::size_t>(id)];
+    Scalar up = 0.0;  // multiplier of p, grown by partial steps
     bool corrected = false;
     for (;;) {
       if (iterations_ >= max_iterations_) return QpStatus::kIterationLimit;
       load_d(id, sigma);
-      double dsq, d2sq;
+      Scalar dsq, d2sq;
       d_norms(dsq, d2sq);
       const bool dep = dependent(dsq, d2sq);
       dual_direction();
       // Ratio test: largest dual step keeping the dropable multipliers >= 0.
       int k = -1;
-      double t1 = kInf, rk = 0.0;
+      Scalar t1 = kInf, rk = 0.0;
       for (int j = 0; j < q_; ++j) {
         if (!dropable(j)) continue;
-        const double rj = r_[j];
+        const Scalar rj = r_[j];
         if (!(rj * norm_[static_cast<std::size_t>(active_id_[static_cast<std::size_t>(j)])] >
               set_.multiplier_tol * nrm_p))
           continue;
-        const double t = u_[j] / rj;
+        const Scalar t = u_[j] / rj;
         if (t < t1 || (t == t1 && rj > rk)) {
           t1 = t;
           k = j;
@@ -952,8 +955,8 @@ class QpSolver {
         continue;
       }
       primal_direction();
-      const double s = slack(id, sigma);
-      const double t2 = s < 0.0 ? -s / d2sq : 0.0;  // z'n_p = |d2|^2
+      const Scalar s = slack(id, sigma);
+      const Scalar t2 = s < 0.0 ? -s / d2sq : 0.0;  // z'n_p = |d2|^2
       if (k < 0 || t2 <= t1) {  // full step: p joins the working set
         take_step(t2, true);
         up += t2;
@@ -981,10 +984,10 @@ class QpSolver {
   // Otherwise the claim is unproven: kNumericalFailure.
   QpStatus infeasible_if_certified(int id, int sigma) {
     tmp_.setZero();
-    double beta = 0.0, scale_w = 0.0, scale_b = 0.0;
-    auto add = [&](int cid, int csigma, double lambda) {
+    Scalar beta = 0.0, scale_w = 0.0, scale_b = 0.0;
+    auto add = [&](int cid, int csigma, Scalar lambda) {
       add_row(cid, csigma * lambda, tmp_);
-      const double r = rhs(cid, csigma);
+      const Scalar r = rhs(cid, csigma);
       beta += lambda * r;
       scale_w += std::fabs(lambda) * row_abs_sum(cid);
       scale_b += std::fabs(lambda * r);
@@ -992,15 +995,15 @@ class QpSolver {
     add(id, sigma, 1.0);
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
-      const double lambda = dropable(j) ? std::fmax(0.0, -r_[j]) : -r_[j];
+      const Scalar lambda = dropable(j) ? std::fmax(0.0, -r_[j]) : -r_[j];
       if (lambda != 0.0) add(active_id_[jj], active_sigma_[jj], lambda);
     }
-    const double tol = set_.certify_tol, w1 = tmp_.template lpNorm<1>();
-    const double reach = w1 * (1.0 + x_.template lpNorm<Eigen::Infinity>()) / tol;
+    const Scalar tol = set_.certify_tol, w1 = tmp_.template lpNorm<1>();
+    const Scalar reach = w1 * (1.0 + x_.template lpNorm<Eigen::Infinity>()) / tol;
     const bool ok = w1 <= tol * scale_w && beta > tol * scale_b + reach;
     return ok ? QpStatus::kInfeasible : QpStatus::kNumericalFailure;
   }
-  double row_abs_sum(int id) const {  // |row|_1
+  Scalar row_abs_sum(int id) const {  // |row|_1
     if constexpr (kEq > 0) {
       if (id < kEq) return qp_->A.row(id).template lpNorm<1>();
     }
@@ -1009,7 +1012,7 @@ class QpSolver {
     }
     return 1.0;
   }
-  double row_abs_dot(int id, const Vec& v) const {  // sum_j |row_j v_j|
+  Scalar row_abs_dot(int id, const Vec& v) const {  // sum_j |row_j v_j|
     if constexpr (kEq > 0) {
       if (id < kEq) return qp_->A.row(id).cwiseAbs().dot(v.cwiseAbs());
     }
@@ -1029,13 +1032,13 @@ class QpSolver {
   // when the problem is unbounded. Ends on the certificate, a verified ray,
   // or the iteration limit.
   QpStatus proximal_loop() {
-    double last_step = kInf;
+    Scalar last_step = kInf;
     for (;;) {
       fill_result(result_);
       // Past the certificate, steps go on while they shrink (each costs a
       // re-solve and cuts the error by ~eps / (eps + lambda)) down to
       // feasibility_tol: the certificate bounds the residual, not x's error.
-      const double step = (x_ - xc_).template lpNorm<Eigen::Infinity>();
+      const Scalar step = (x_ - xc_).template lpNorm<Eigen::Infinity>();
       const bool settled = !(step > tol_dist()) || !(step < last_step) || iterations_ >= max_iterations_;
       last_step = step;
       if (settled && certified(result_)) return QpStatus::kOptimal;
@@ -1056,15 +1059,15 @@ class QpSolver {
   // and row'd (d_i for a bound) moves only towards infinite sides.
   bool descent_ray() {
     z_ = x_ - xc_;
-    const double m = z_.template lpNorm<Eigen::Infinity>();
+    const Scalar m = z_.template lpNorm<Eigen::Infinity>();
     if (!(m > 0.0)) return false;
     z_ /= m;
-    const double tol = set_.ray_tol;
+    const Scalar tol = set_.ray_tol;
     sym_mul(z_, tmp_);
     if (!(tmp_.template lpNorm<Eigen::Infinity>() <= tol * h_abs_max())) return false;
     if (!(qp_->g.dot(z_) < -tol * qp_->g.template lpNorm<1>())) return false;
     for (int id = 0; id < kCons; ++id) {
-      const double v = row_dot(id, z_), t = tol * row_abs_sum(id);
+      const Scalar v = row_dot(id, z_), t = tol * row_abs_sum(id);
       if (v > t && upper_of(id) < kInf) return false;
       if (v < -t && lower_of(id) > -kInf) return false;
     }
@@ -1090,7 +1093,7 @@ class QpSolver {
   //    (the last term is the floor of the unit x scale, like feasibility_tol's 1 + |x|).
   bool certified(const Result& res) {
     const Problem& qp = *qp_;
-    const double tol = set_.certify_tol;
+    const Scalar tol = set_.certify_tol;
     if (!res.x.allFinite() || !std::isfinite(res.objective)) return false;
     col_.setZero();  // s
     const auto& H = qp.H;
@@ -1107,12 +1110,12 @@ class QpSolver {
     z_ = col_ + res.y_bound.cwiseAbs();
     if constexpr (kEq > 0) z_.noalias() += qp.A.cwiseAbs().transpose() * res.y_eq.cwiseAbs();
     if constexpr (kIneq > 0) z_.noalias() += qp.C.cwiseAbs().transpose() * res.y_ineq.cwiseAbs();
-    const double rounding = (kVars + kRows + 1) * std::numeric_limits<double>::epsilon() *
+    const Scalar rounding = (kVars + kRows + 1) * std::numeric_limits<Scalar>::epsilon() *
                             z_.template lpNorm<Eigen::Infinity>();
     if (!(res.kkt.stationarity + rounding <= tol * col_.template lpNorm<Eigen::Infinity>())) return false;
     for (int id = 0; id < kCons; ++id) {
-      const double v = row_dot(id, res.x), av = row_abs_dot(id, res.x) + row_abs_sum(id);
-      const double lo = lower_of(id), up = upper_of(id), y = multiplier_of(res, id);
+      const Scalar v = row_dot(id, res.x), av = row_abs_dot(id, res.x) + row_abs_sum(id);
+      const Scalar lo = lower_of(id), up = upper_of(id), y = multiplier_of(res, id);
       if (lo > -kInf && !(lo - v <= tol * (av + std::fabs(lo)))) return false;
       if (up < kInf && !(v - up <= tol * (av + std::fabs(up)))) return false;
       if (y < 0.0 && !(v - lo <= tol * (av + std::fabs(lo)))) return false;
@@ -1120,7 +1123,7 @@ class QpSolver {
     }
     return true;
   }
-  static double multiplier_of(const Result& res, int id) {
+  static Scalar multiplier_of(const Result& res, int id) {
     if constexpr (kEq > 0) {
       if (id < kEq) return res.y_eq[id];
     }
@@ -1134,13 +1137,13 @@ class QpSolver {
   // scaled KKT residual drops (signs are restored by the caller).
   void refine() {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpRefine);
-    double m0 = kkt_measure();
+    Scalar m0 = kkt_measure();
     for (int it = 0; it < set_.refinement_steps; ++it) {
       if (m0 == 0.0) return;
       x_save_ = x_;
       u_save_ = u_;
       newton_step();  // from the residual kkt_measure left in tmp_
-      const double m1 = kkt_measure();
+      const Scalar m1 = kkt_measure();
       if (!(m1 < m0)) {
         x_ = x_save_;
         u_ = u_save_;
@@ -1159,7 +1162,7 @@ class QpSolver {
     res.status = status;
     res.iterations = iterations_;
     if (status == QpStatus::kOptimal) return res;
-    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
     res.x.setConstant(nan);
     res.y_eq.setConstant(nan);
     res.y_ineq.setConstant(nan);
@@ -1182,7 +1185,7 @@ class QpSolver {
       const auto jj = static_cast<std::size_t>(j);
       const int id = active_id_[jj];
       const int sigma = active_sigma_[jj];
-      const double y = -sigma * u_[j];  // published sign convention
+      const Scalar y = -sigma * u_[j];  // published sign convention
       const signed char side =
           is_equality(id) ? static_cast<signed char>(y > 0.0 ? 1 : -1) : static_cast<signed char>(-sigma);
       if (id < kEq) {
@@ -1216,11 +1219,11 @@ class QpSolver {
     if constexpr (kIneq > 0) tmp_.noalias() += qp.C.transpose() * res.y_ineq;
     tmp_ += res.y_bound;
     res.kkt.stationarity = tmp_.template lpNorm<Eigen::Infinity>();
-    double feas = 0.0, comp = 0.0;
+    Scalar feas = 0.0, comp = 0.0;
     for (int id = 0; id < kCons; ++id) {
-      const double v = row_dot(id, res.x), lo = lower_of(id), up = upper_of(id);
+      const Scalar v = row_dot(id, res.x), lo = lower_of(id), up = upper_of(id);
       feas = std::fmax(feas, std::fmax(lo - v, v - up));
-      const double y = id < kEq ? res.y_eq[id] : id < kRows ? res.y_ineq[id - kEq] : res.y_bound[id - kRows];
+      const Scalar y = id < kEq ? res.y_eq[id] : id < kRows ? res.y_ineq[id - kEq] : res.y_bound[id - kRows];
       if (y < 0.0) comp = std::fmax(comp, -y * std::fabs(v - lo));
       if (y > 0.0) comp = std::fmax(comp, y * std::fabs(up - v));
     }
@@ -1229,13 +1232,13 @@ class QpSolver {
   }
 
   const Problem* qp_ = nullptr;
-  QpSettings set_{};
+  BasicQpSettings<Scalar> set_{};
   int max_iterations_ = 0;
   int iterations_ = 0;
   int q_ = 0;  // working-set size
   int forced_ = 0;  // entries appended by add_equalities/add_warm_start, not yet solved for
-  QpMatrix<kVars, kVars> J_;              // L^-T Q, n x n
-  std::array<double, kPacked> rpack_{};    // R, q x q upper triangular, column-packed
+  QpMatrix<kVars, kVars, Scalar> J_;              // L^-T Q, n x n
+  std::array<Scalar, kPacked> rpack_{};    // R, q x q upper triangular, column-packed
   Vec x_, u_;          // iterate; multipliers u_[0..q) of the working set (GI sign, >= 0)
   Vec d_, z_, r_;      // J'n_p (n), primal direction (n), dual direction (q)
   Vec tmp_, col_;      // scratch (n)
@@ -1244,12 +1247,12 @@ class QpSolver {
   struct NoProximalTerm {};  // a kDefinite solver has none
   using ProximalVec = std::conditional_t<kProximal, Vec, NoProximalTerm>;
   [[no_unique_address]] ProximalVec xc_, g_shift_;  // proximal centre x_k and the linear term -eps x_k
-  double prox_eps_ = 0.0;  // eps of the proximal term, 0 when H is definite
+  Scalar prox_eps_ = 0.0;  // eps of the proximal term, 0 when H is definite
   bool have_cholesky_ = false;  // J_ holds H's Cholesky factor L (solve's definite_only test)
   std::array<int, kVars> active_id_{};
   std::array<signed char, kVars> active_sigma_{};
   std::array<signed char, kCons> state_{};
-  std::array<double, kCons> norm_{};  // 2-norm of each row (1 for bounds)
+  std::array<Scalar, kCons> norm_{};  // 2-norm of each row (1 for bounds)
   Result result_{};
 };
 

@@ -141,26 +141,29 @@ constexpr const char* to_string(SqpStatus s) {
   return "unknown";
 }
 
-struct KktResiduals {
-  double stationarity = std::numeric_limits<double>::infinity();
-  double feasibility = std::numeric_limits<double>::infinity();
-  double complementarity = std::numeric_limits<double>::infinity();
+template <class Scalar = double>
+struct BasicKktResiduals {
+  Scalar stationarity = std::numeric_limits<Scalar>::infinity();
+  Scalar feasibility = std::numeric_limits<Scalar>::infinity();
+  Scalar complementarity = std::numeric_limits<Scalar>::infinity();
 };
+using KktResiduals = BasicKktResiduals<double>;
 
 // What the SQP needs of a QP subproblem type (DenseSubproblem,
 // CondensedSubproblem): linearise at x, assemble the QP, map its solution back.
 template <class S, class Nlp>
 concept QpSubproblemFor =
     requires { typename S::Qp; typename S::QpData; typename S::QpOut; S::kQpVars; S::kQpIneq; } &&
-    requires(S& s, const S& cs, Nlp& nlp, const Eigen::Matrix<double, Nlp::kVars, 1>& x,
-             Eigen::Matrix<double, Nlp::kVars, 1>& v, const Eigen::Matrix<double, Nlp::kEq + Nlp::kIneq, 1>& c,
-             Eigen::Matrix<double, Nlp::kEq + Nlp::kIneq, 1>& cv, typename S::QpData& qp,
-             const typename S::QpOut& out, double& xi) {
+    requires(S& s, const S& cs, Nlp& nlp, const Eigen::Matrix<NlpScalar<Nlp>, Nlp::kVars, 1>& x,
+             Eigen::Matrix<NlpScalar<Nlp>, Nlp::kVars, 1>& v,
+             const Eigen::Matrix<NlpScalar<Nlp>, Nlp::kEq + Nlp::kIneq, 1>& c,
+             Eigen::Matrix<NlpScalar<Nlp>, Nlp::kEq + Nlp::kIneq, 1>& cv, typename S::QpData& qp,
+             const typename S::QpOut& out, NlpScalar<Nlp>& xi) {
       { s.linearise(nlp, x, c, HessianMode::kExact) } -> std::same_as<bool>;
       s.reset_quasi_newton();
       s.bfgs_update(x, x);
       cs.lagrangian_gradient(c, v);
-      { cs.objective_slope(x) } -> std::convertible_to<double>;
+      { cs.objective_slope(x) } -> std::convertible_to<NlpScalar<Nlp>>;
       cs.jacobian_times(x, cv);
       cs.assemble(nlp, x, c, x, x, 1.0, qp);
       cs.recover(c, out, v, cv, v, xi);
@@ -168,7 +171,7 @@ concept QpSubproblemFor =
 
 // The status of a solve keeps its cause: the QP's status of a kQpFailure and
 // the problem's own status of a kEvaluationFailure.
-template <int kVars, int kCons, class EvalStatus>
+template <int kVars, int kCons, class EvalStatus, class Scalar = double>
 struct [[nodiscard]] SqpResult {
   SqpStatus status = SqpStatus::kInvalidInput;
   QpStatus qp_status = QpStatus::kOptimal;     // the failing QP's status (kQpFailure)
@@ -178,11 +181,11 @@ struct [[nodiscard]] SqpResult {
   int qp_iterations = 0;
   int qp_solves = 0;       // QP solves past their convexity test, elastic and second-order correction ones included
   int factorisations = 0;  // convexity tests (QP calls: each starts with the Cholesky factorisation of its Hessian)
-  double objective = std::numeric_limits<double>::quiet_NaN();
-  KktResiduals kkt;
-  Eigen::Matrix<double, kVars, 1> x = Eigen::Matrix<double, kVars, 1>::Zero();  // last iterate
-  Eigen::Matrix<double, kCons, 1> y = Eigen::Matrix<double, kCons, 1>::Zero();  // constraint multipliers
-  Eigen::Matrix<double, kVars, 1> y_bound = Eigen::Matrix<double, kVars, 1>::Zero();  // bound multipliers
+  Scalar objective = std::numeric_limits<Scalar>::quiet_NaN();
+  BasicKktResiduals<Scalar> kkt;
+  Eigen::Matrix<Scalar, kVars, 1> x = Eigen::Matrix<Scalar, kVars, 1>::Zero();  // last iterate
+  Eigen::Matrix<Scalar, kCons, 1> y = Eigen::Matrix<Scalar, kCons, 1>::Zero();  // constraint multipliers
+  Eigen::Matrix<Scalar, kVars, 1> y_bound = Eigen::Matrix<Scalar, kVars, 1>::Zero();  // bound multipliers
   bool solved() const { return status == SqpStatus::kSolved; }
 };
 
@@ -191,16 +194,18 @@ class Sqp {
  public:
   static constexpr int kVars = Nlp::kVars, kEq = Nlp::kEq, kIneq = Nlp::kIneq;
   static constexpr int kCons = kEq + kIneq;
-  using Vector = Eigen::Matrix<double, kVars, 1>;
-  using ConVector = Eigen::Matrix<double, kCons, 1>;
-  using Result = SqpResult<kVars, kCons, typename Nlp::EvalStatus>;
+  using Scalar = NlpScalar<Nlp>;
+  using Settings = BasicSqpSettings<Scalar>;
+  using Vector = Eigen::Matrix<Scalar, kVars, 1>;
+  using ConVector = Eigen::Matrix<Scalar, kCons, 1>;
+  using Result = SqpResult<kVars, kCons, typename Nlp::EvalStatus, Scalar>;
   static constexpr int kQpEq = decltype(Subproblem::QpData::A)::RowsAtCompileTime;
   static constexpr int kQpIneq = Subproblem::kQpIneq;
 
-  explicit Sqp(const SqpSettings& settings = {}) : settings_(settings) {}
-  const SqpSettings& settings() const { return settings_; }
+  explicit Sqp(const Settings& settings = {}) : settings_(settings) {}
+  const Settings& settings() const { return settings_; }
   // New settings for the next solve (checked there, like those of the constructor).
-  void set_settings(const SqpSettings& settings) { settings_ = settings; }
+  void set_settings(const Settings& settings) { settings_ = settings; }
 
   // The QP working set the last QP ended with, and a way to start the next
   // solve's first QP from a given one instead of an empty one (a
@@ -232,10 +237,10 @@ class Sqp {
 
  private:
   // The two halves of an iteration after its QP (defined after the class).
-  bool line_search(Nlp& nlp, const Vector& x, const Vector& d, double merit, double slope, double& t,
-                   Vector& x_trial, double& f_trial, ConVector& c_trial);
-  bool take_step(Nlp& nlp, const Vector& x_trial, double f_trial, const ConVector& c_trial, const ConVector& y,
-                 Vector& x, double& f, ConVector& c);
+  bool line_search(Nlp& nlp, const Vector& x, const Vector& d, Scalar merit, Scalar slope, Scalar& t,
+                   Vector& x_trial, Scalar& f_trial, ConVector& c_trial);
+  bool take_step(Nlp& nlp, const Vector& x_trial, Scalar f_trial, const ConVector& c_trial, const ConVector& y,
+                 Vector& x, Scalar& f, ConVector& c);
   // The settings, the problem's own data check, the start and the bounds
   // (NaN bounds count as crossed).
   InputError check_input(Nlp& nlp, const Vector& x0, const ConVector& y0, const Vector& y_bound0) {
@@ -260,7 +265,7 @@ class Sqp {
     const WorkingSet kept = working_set_;
     Vector d, y_bound;
     ConVector y;
-    double xi = 0.0;
+    Scalar xi = 0.0;
     const bool far = solve_qp(nlp, x, c, 0.0, d, y, y_bound, xi) != QpStatus::kOptimal || first_step(d) < 1.0;
     working_set_ = kept;
     return far;
@@ -270,22 +275,22 @@ class Sqp {
   void push_into_bounds(Vector& x) const {
     if (settings_.bound_push <= 0.0) return;
     for (int j = 0; j < kVars; ++j) {
-      const double width = xu_[j] - xl_[j];
-      if (!(width > 0.0 && width < std::numeric_limits<double>::infinity())) continue;
-      const double push = settings_.bound_push * width;
+      const Scalar width = xu_[j] - xl_[j];
+      if (!(width > 0.0 && width < std::numeric_limits<Scalar>::infinity())) continue;
+      const Scalar push = settings_.bound_push * width;
       x[j] = std::clamp(x[j], xl_[j] + push, xu_[j] - push);
     }
   }
   // The line search's first step length: the largest t <= 1 with
   // |t d_j| <= step_limit_ times the width of each two-sided bound (header
   // comment, "Starts in the interior").
-  double first_step(const Vector& d) const {
+  Scalar first_step(const Vector& d) const {
     if (step_limit_ >= 1.0) return 1.0;  // no limit: exactly the full step
-    double t = 1.0;
+    Scalar t = 1.0;
     for (int j = 0; j < kVars; ++j) {
-      const double width = xu_[j] - xl_[j];
-      if (!(width > 0.0 && width < std::numeric_limits<double>::infinity())) continue;
-      const double cap = step_limit_ * width;
+      const Scalar width = xu_[j] - xl_[j];
+      if (!(width > 0.0 && width < std::numeric_limits<Scalar>::infinity())) continue;
+      const Scalar cap = step_limit_ * width;
       if (std::abs(d[j]) > cap) t = std::min(t, cap / std::abs(d[j]));
     }
     return t;
@@ -296,7 +301,7 @@ class Sqp {
     return result_;
   }
 
-  bool evaluate(Nlp& nlp, const Vector& x, double& f, ConVector& c) {
+  bool evaluate(Nlp& nlp, const Vector& x, Scalar& f, ConVector& c) {
     return nlp.evaluate(x, f, c) && std::isfinite(f) && c.allFinite();
   }
   // An evaluation failure, with the problem's own status of it.
@@ -312,8 +317,8 @@ class Sqp {
   // times, so that a claim of local infeasibility is not the weight's (a
   // restart clears the merit weights, and with them most of this one).
   QpStatus solve_elastic(Nlp& nlp, const Vector& x, const ConVector& c, Vector& d, ConVector& y,
-                         Vector& y_bound, double& xi) {
-    double weight = settings_.elastic_weight * (weighted_violation(c) + unit_violation(c));
+                         Vector& y_bound, Scalar& xi) {
+    Scalar weight = settings_.elastic_weight * (weighted_violation(c) + unit_violation(c));
     for (int raise = 0;; ++raise, weight *= 100.0) {
       const QpStatus qs = solve_qp(nlp, x, c, weight, d, y, y_bound, xi);
       if (qs != QpStatus::kOptimal || xi < settings_.infeasible_xi || raise >= settings_.elastic_raises) {
@@ -346,33 +351,33 @@ class Sqp {
   }
 
   // Violation of each constraint: |c_E|, and the inequality rows' distance to [cl, cu].
-  double violation_of(const ConVector& c, int i) const {
+  Scalar violation_of(const ConVector& c, int i) const {
     return i < kEq ? std::abs(c[i]) : std::abs(violation_shift(c[i], cl_[i - kEq], cu_[i - kEq]));
   }
-  double weighted_violation(const ConVector& c) const {
-    double v = 0.0;
+  Scalar weighted_violation(const ConVector& c) const {
+    Scalar v = 0.0;
     for (int i = 0; i < kCons; ++i) v += weights_[i] * violation_of(c, i);
     return v;
   }
-  double unit_violation(const ConVector& c) const {
-    double v = 0.0;
+  Scalar unit_violation(const ConVector& c) const {
+    Scalar v = 0.0;
     for (int i = 0; i < kCons; ++i) v += violation_of(c, i);
     return v;
   }
 
-  KktResiduals residuals(const Vector& x, const ConVector& c, const ConVector& y,
+  BasicKktResiduals<Scalar> residuals(const Vector& x, const ConVector& c, const ConVector& y,
                          const Vector& y_bound) const {
-    KktResiduals k;
+    BasicKktResiduals<Scalar> k;
     Vector grad;
     sub_.lagrangian_gradient(y, grad);
     k.stationarity = (grad + y_bound).template lpNorm<Eigen::Infinity>();
     k.feasibility = c.template head<kEq>().template lpNorm<Eigen::Infinity>();
     k.complementarity = 0.0;
-    const auto side = [&k](double value, double lower, double upper, double multiplier) {
+    const auto side = [&k](Scalar value, Scalar lower, Scalar upper, Scalar multiplier) {
       k.feasibility = std::max(k.feasibility, std::abs(violation_shift(value, lower, upper)));
       if (multiplier == 0.0) return;
-      const double slack = multiplier < 0 ? value - lower : upper - value;
-      k.complementarity = std::max(k.complementarity, std::abs(multiplier) * std::max(slack, 0.0));
+      const Scalar slack = multiplier < 0 ? value - lower : upper - value;
+      k.complementarity = std::max(k.complementarity, std::abs(multiplier) * std::max(slack, Scalar(0)));
     };
     for (int i = 0; i < kIneq; ++i) side(c[kEq + i], cl_[i], cu_[i], y[kEq + i]);
     for (int i = 0; i < kVars; ++i) side(x[i], xl_[i], xu_[i], y_bound[i]);
@@ -384,8 +389,8 @@ class Sqp {
   // sequence (grow) with which the QP finds its Hessian positive definite,
   // at most max_convexify_attempts tests. Leaves qp_.H and qp_.g augmented
   // by it.
-  QpStatus solve_qp(Nlp& nlp, const Vector& x, const ConVector& c, double elastic_weight, Vector& d,
-                    ConVector& y, Vector& y_bound, double& xi) {
+  QpStatus solve_qp(Nlp& nlp, const Vector& x, const ConVector& c, Scalar elastic_weight, Vector& d,
+                    ConVector& y, Vector& y_bound, Scalar& xi) {
     sub_.assemble(nlp, x, c, xl_, xu_, elastic_weight, qp_);
     return solve_convexified(c, d, y, y_bound, xi);
   }
@@ -394,11 +399,11 @@ class Sqp {
   // other call chains (the AD's, the condensing's) do not stack on it.
   // noinline keeps it out of solve_qp's frame, which is live during assemble.
   [[gnu::noinline]] QpStatus solve_convexified(const ConVector& c, Vector& d, ConVector& y, Vector& y_bound,
-                                               double& xi) {
+                                               Scalar& xi) {
     typename Subproblem::Qp qp_solver;
     Convexification cv = convexification_scales();
     store_equality_products();
-    QpSettings qp_settings = settings_.qp;
+    BasicQpSettings<Scalar> qp_settings = settings_.qp;
     qp_settings.definite_only = true;  // singular H is convexified here
     // The QP's test is the convexity test (the stricter of the two pivot tolerances).
     qp_settings.hessian_pivot_tol = std::max(qp_settings.hessian_pivot_tol, settings_.convexity_pivot_tol);
@@ -431,12 +436,12 @@ class Sqp {
   // largest values for this QP's scales (SqpSettings), starting at a tenth
   // of the last QP's (none below the smallest).
   struct Convexification {
-    double rho = 0.0, delta = 0.0;
-    double rho_start, rho_max, delta_start, delta_max;
+    Scalar rho = 0.0, delta = 0.0;
+    Scalar rho_start, rho_max, delta_start, delta_max;
   };
   Convexification convexification_scales() const {
-    const double h_scale = 1.0 + qp_.H.cwiseAbs().maxCoeff();
-    double a_scale = 1.0;
+    const Scalar h_scale = 1.0 + qp_.H.cwiseAbs().maxCoeff();
+    Scalar a_scale = 1.0;
     if constexpr (kQpEq > 0) a_scale += qp_.A.cwiseAbs2().rowwise().sum().maxCoeff();
     if constexpr (kQpIneq > 0) a_scale += qp_.C.cwiseAbs2().rowwise().sum().maxCoeff();
     Convexification cv;
@@ -463,7 +468,7 @@ class Sqp {
   // Adds rho/2 |a'd - b|^2 over the equality rows and the working set, and
   // delta/2 |d|^2, to the QP's objective (negative values undo it). H gains
   // rho A'A and rho c c' on its lower triangle only, the one the QP reads.
-  void augment(double rho, double delta) {
+  void augment(Scalar rho, Scalar delta) {
     if (delta != 0.0) qp_.H.diagonal().array() += delta;
     if (rho == 0.0) return;
     if constexpr (kQpEq > 0) {
@@ -476,7 +481,7 @@ class Sqp {
     if constexpr (kQpIneq > 0) {
       for (int i = 0; i < kQpIneq; ++i) {
         if (working_set_.rows[i] == 0) continue;
-        const double target = working_set_.rows[i] < 0 ? qp_.cl[i] : qp_.cu[i];
+        const Scalar target = working_set_.rows[i] < 0 ? qp_.cl[i] : qp_.cu[i];
         if (!std::isfinite(target)) continue;
         add_row_curvature(qp_.C.row(i), rho);
         qp_.g.noalias() -= (rho * target) * qp_.C.row(i).transpose();
@@ -484,7 +489,7 @@ class Sqp {
     }
     for (int j = 0; j < Subproblem::kQpVars; ++j) {
       if (working_set_.bounds[j] == 0) continue;
-      const double target = working_set_.bounds[j] < 0 ? qp_.xl[j] : qp_.xu[j];
+      const Scalar target = working_set_.bounds[j] < 0 ? qp_.xl[j] : qp_.xu[j];
       if (!std::isfinite(target)) continue;
       qp_.H(j, j) += rho;
       qp_.g[j] -= rho * target;
@@ -506,7 +511,7 @@ class Sqp {
   // condensed state row of node k is zero beyond the controls before it;
   // the entries skipped would gain rho (c_i c_j) = 0).
   template <class Row>
-  void add_row_curvature(const Row& c, double rho) {
+  void add_row_curvature(const Row& c, Scalar rho) {
     for (int j = 0; j < Subproblem::kQpVars; ++j) {
       if (c[j] == 0.0) continue;
       for (int i = j; i < Subproblem::kQpVars; ++i) {
@@ -520,14 +525,14 @@ class Sqp {
   // constraints' curvature (Nocedal & Wright, section 18.3). c_trial holds
   // c(x + d) on entry; once the correction's QP is solved, x_trial, f_trial
   // and c_trial are the corrected point's, accepted or not.
-  bool second_order_correction(Nlp& nlp, const Vector& x, const Vector& d, double merit, double slope,
-                               Vector& x_trial, double& f_trial, ConVector& c_trial) {
+  bool second_order_correction(Nlp& nlp, const Vector& x, const Vector& d, Scalar merit, Scalar slope,
+                               Vector& x_trial, Scalar& f_trial, ConVector& c_trial) {
     ConVector shifted;
     sub_.jacobian_times(d, shifted);
     shifted = c_trial - shifted;
     Vector d2, yb2;
     ConVector y2;
-    double xi2 = 0.0;
+    Scalar xi2 = 0.0;
     const WorkingSet kept = working_set_;
     if (solve_qp(nlp, x, shifted, 0.0, d2, y2, yb2, xi2) != QpStatus::kOptimal) {
       working_set_ = kept;
@@ -539,17 +544,17 @@ class Sqp {
            f_trial + weighted_violation(c_trial) <= merit + settings_.armijo * slope;
   }
 
-  SqpSettings settings_;
+  Settings settings_;
   Subproblem sub_;
   typename Subproblem::QpData qp_;
   QpWorkingSet<Subproblem::kQpVars, kQpIneq> working_set_;
   bool keep_working_set_ = false;
-  double step_limit_ = 1.0;  // this solve's step limit (first_step), widened by step_limit_growth
+  Scalar step_limit_ = 1.0;  // this solve's step limit (first_step), widened by step_limit_growth
   int restarts_ = 0, short_steps_ = 0;  // restarts of this solve; consecutive short steps
-  double last_rho_ = 0.0, last_delta_ = 0.0;  // the last QP's regularisation: the next one starts at a tenth
+  Scalar last_rho_ = 0.0, last_delta_ = 0.0;  // the last QP's regularisation: the next one starts at a tenth
   ConVector weights_;  // merit function weights, one per constraint
   Vector xl_, xu_;
-  Eigen::Matrix<double, kIneq, 1> cl_, cu_;
+  Eigen::Matrix<Scalar, kIneq, 1> cl_, cu_;
   Result result_;
 };
 
@@ -563,8 +568,8 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
   r.qp_status = QpStatus::kOptimal;
   r.eval_status = Nlp::EvalStatus::kOk;
   r.iterations = r.qp_iterations = r.qp_solves = r.factorisations = 0;
-  r.objective = std::numeric_limits<double>::quiet_NaN();
-  r.kkt = KktResiduals{};
+  r.objective = std::numeric_limits<Scalar>::quiet_NaN();
+  r.kkt = BasicKktResiduals<Scalar>{};
   r.x = x0;
   r.y = y0;
   r.y_bound = y_bound0;
@@ -572,7 +577,7 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
   if (r.invalid_input != InputError::kNone) return r;
   Vector& x = r.x;
   x = x.cwiseMax(xl_).cwiseMin(xu_);
-  double f;
+  Scalar f;
   ConVector c;
   sub_.reset_quasi_newton();
   step_limit_ = settings_.step_limit;
@@ -601,7 +606,7 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
     // The QP step, elastic if the linearisation is infeasible.
     Vector d, y_bound;
     ConVector y;
-    double xi = 0.0;
+    Scalar xi = 0.0;
     QpStatus qs = solve_qp(nlp, x, c, 0.0, d, y, y_bound, xi);
     const bool elastic = qs == QpStatus::kInfeasible;
     if (elastic) {
@@ -621,21 +626,21 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
     // d is a descent direction, but free to fall again after a spike. (The
     // elastic QP's multipliers scale with its weight: they are not used.)
     if (!elastic) weights_ = y.cwiseAbs().cwiseMax(0.5 * (weights_ + y.cwiseAbs()));
-    const double merit = f + weighted_violation(c);
+    const Scalar merit = f + weighted_violation(c);
     // Directional derivative of the merit along d: the QP reduces the
     // linearised violation by the factor xi.
-    const double slope = sub_.objective_slope(d) - (1.0 - xi) * weighted_violation(c);
+    const Scalar slope = sub_.objective_slope(d) - (1.0 - xi) * weighted_violation(c);
 
-    const double t_limit = first_step(d);
-    double t = t_limit;
+    const Scalar t_limit = first_step(d);
+    Scalar t = t_limit;
     Vector x_trial;
-    double f_trial = f;
+    Scalar f_trial = f;
     ConVector c_trial;
     if (!line_search(nlp, x, d, merit, slope, t, x_trial, f_trial, c_trial)) {
       if (restart(nlp, x)) continue;
       return fail(SqpStatus::kLineSearchFailure);
     }
-    if (t_limit < 1.0) step_limit_ = std::min(1.0, step_limit_ * settings_.step_limit_growth);
+    if (t_limit < 1.0) step_limit_ = std::min(Scalar(1), step_limit_ * settings_.step_limit_growth);
     short_steps_ = t < settings_.stall_step ? short_steps_ + 1 : 0;
     // New multipliers are the QP's (full step in the dual variables),
     // except the elastic QP's, which scale with its weight.
@@ -651,15 +656,15 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
 // correction after a rejected full step; the accepted point in x_trial,
 // f_trial, c_trial and its t. False when no trial is accepted.
 template <DenseNlp Nlp, QpSubproblemFor<Nlp> Subproblem>
-bool Sqp<Nlp, Subproblem>::line_search(Nlp& nlp, const Vector& x, const Vector& d, double merit, double slope,
-                                       double& t, Vector& x_trial, double& f_trial, ConVector& c_trial) {
+bool Sqp<Nlp, Subproblem>::line_search(Nlp& nlp, const Vector& x, const Vector& d, Scalar merit, Scalar slope,
+                                       Scalar& t, Vector& x_trial, Scalar& f_trial, ConVector& c_trial) {
   bool tried_correction = !settings_.second_order_correction;
   for (int trial = 0; trial < settings_.max_step_trials && t >= settings_.min_step; ++trial) {
     x_trial = (x + t * d).cwiseMax(xl_).cwiseMin(xu_);
     if (evaluate(nlp, x_trial, f_trial, c_trial)) {
-      const double merit_trial = f_trial + weighted_violation(c_trial);
+      const Scalar merit_trial = f_trial + weighted_violation(c_trial);
       if (merit_trial <= merit + settings_.armijo * t * slope ||
-          slope > -64 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(merit))) {
+          slope > -64 * std::numeric_limits<Scalar>::epsilon() * (1.0 + std::abs(merit))) {
         return true;
       }
       if (!tried_correction && t == 1.0) {
@@ -678,8 +683,8 @@ bool Sqp<Nlp, Subproblem>::line_search(Nlp& nlp, const Vector& x, const Vector& 
 // updated with the step and the change of the Lagrangian's gradient at the
 // QP's multipliers y. False when the linearisation fails.
 template <DenseNlp Nlp, QpSubproblemFor<Nlp> Subproblem>
-bool Sqp<Nlp, Subproblem>::take_step(Nlp& nlp, const Vector& x_trial, double f_trial, const ConVector& c_trial,
-                                     const ConVector& y, Vector& x, double& f, ConVector& c) {
+bool Sqp<Nlp, Subproblem>::take_step(Nlp& nlp, const Vector& x_trial, Scalar f_trial, const ConVector& c_trial,
+                                     const ConVector& y, Vector& x, Scalar& f, ConVector& c) {
   const bool bfgs = settings_.hessian == HessianMode::kBfgs;
   Vector grad_old, s;
   if (bfgs) {
