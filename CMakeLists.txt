@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 cmake_minimum_required(VERSION 3.25)
 project(sailopt VERSION 0.1.0 LANGUAGES CXX C ASM)
 
@@ -21,8 +22,12 @@ endif()
 add_subdirectory(lib)
 if(CMAKE_CROSSCOMPILING)
   add_subdirectory(firmware)
+  if(SAILOPT_FIRMWARE_IMAGES)  # a user's image built outside firmware/
+    add_subdirectory(examples/cortex_m_image)
+  endif()
 else()
   add_subdirectory(host)
+  add_subdirectory(examples)
   if(SAILOPT_BUILD_TESTS)
     add_subdirectory(tests)
   endif()

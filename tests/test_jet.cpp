@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // Jets as a user writes them: every operator mixed with arithmetic types,
 // the math functions in the spellings of ordinary C++ (unqualified after a
 // using-declaration, and sailopt::), in double and in float. The values and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The C API's controller family (sailopt.h): the channel beat's controller
 // (ocp/controller.hpp, models/sailboat/channel_beat.hpp) in either mode, in
 // the caller's storage. The handle holds the one mode's controller, the
@@ -10,8 +11,8 @@
 
 namespace sailopt::capi {
 
-using SqpController = Controller<ChannelBeatNlp, ControllerMode::kSqp>;
-using RtiController = Controller<ChannelBeatNlp, ControllerMode::kRti>;
+using SqpController = Controller<ChannelBeat, ControllerMode::kSqp>;
+using RtiController = Controller<ChannelBeat, ControllerMode::kRti>;
 
 static_assert(SAILOPT_CONTROLLER_N == ChannelBeat::kN && SAILOPT_CONTROLLER_NX == ChannelBeat::kNx &&
               SAILOPT_CONTROLLER_NU == ChannelBeat::kNu);

@@ -1,4 +1,5 @@
-// Steady sailing (issue 16): the boat's polar diagram on the OCP layer.
+// SPDX-License-Identifier: BSD-2-Clause
+// Steady sailing: the boat's polar diagram on the OCP layer.
 //
 // A steady state is the paper's close-hauled formulation (section IV):
 // N = 1, x_0 free, the coupling rows (29)-(31) make the RK4 step map
@@ -80,7 +81,7 @@ struct SteadyStateProblem : PaperProblem<1, Manoeuvre::kCloseHauled> {
 
   // -v_{x,N} (32): the speed on the course, or the VMG upwind; +v_{x,N} for downwind.
   template <class T>
-  T terminal_cost(const State<T>& x, const Values<double, kNp>&) const {
+  T terminal_cost(const Stage<kNp>&, const State<T>& x) const {
     if constexpr (kGoal == SteadyGoal::kDownwindVmg) return x[kVx];
     return -x[kVx];
   }
