@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The QP tests' problems with a known optimum (DAQP-style, from chosen KKT
 // data) and an independent check of a returned point, shared by the double
 // and the float tests (test_qp.cpp, test_qp_float.cpp).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The QP in float: known-optimum problems (qp_generator.hpp) rounded to
 // float and solved by QpSolver<..., float> with the float defaults of
 // settings.hpp, checked in double by the independent check against the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The SQP in float with the float defaults of settings.hpp: Hock-Schittkowski
 // problem 71 (equality, inequality and bounds; derivatives by float jets),
 // against its published optimum, with the KKT residuals recomputed in
