@@ -15,7 +15,9 @@
 //                 nonzero multipliers, so x* is the unique optimum.
 // "warm" solves a perturbed copy (g, b, row bounds moved by ~1e-3, as
 // between SQP iterations) from the working set of the unperturbed optimum;
-// "cold" solves the same perturbed copy from scratch.
+// "cold" solves the same perturbed copy from scratch. Each size and kind
+// runs in double and in float (the same problems rounded to float, the
+// float defaults of settings.hpp): the scalar column.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -126,21 +128,38 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-template <int kVars, int kEq, int kIneq>
+// The double problem in Scalar.
+template <class Scalar, int kVars, int kEq, int kIneq>
+void round_to(const sailopt::QpProblem<kVars, kEq, kIneq>& d, sailopt::QpProblem<kVars, kEq, kIneq, Scalar>& qp) {
+  qp.H = d.H.template cast<Scalar>();
+  qp.g = d.g.template cast<Scalar>();
+  qp.A = d.A.template cast<Scalar>();
+  qp.b = d.b.template cast<Scalar>();
+  qp.C = d.C.template cast<Scalar>();
+  qp.cl = d.cl.template cast<Scalar>();
+  qp.cu = d.cu.template cast<Scalar>();
+  qp.xl = d.xl.template cast<Scalar>();
+  qp.xu = d.xu.template cast<Scalar>();
+}
+
+template <int kVars, int kEq, int kIneq, class Scalar>
 void bench(Curvature curvature, int problems, int repeats) {
-  using Solver = sailopt::QpSolver<kVars, kEq, kIneq>;
+  using Solver = sailopt::QpSolver<kVars, kEq, kIneq, sailopt::NoProbe, sailopt::QpHessian::kSemidefinite, Scalar>;
   static Solver solver;
-  static sailopt::QpProblem<kVars, kEq, kIneq> base, qp;
+  static sailopt::QpProblem<kVars, kEq, kIneq> made, perturbed;
+  static sailopt::QpProblem<kVars, kEq, kIneq, Scalar> base, qp;
   std::mt19937 rng(12345u + unsigned(kVars));
   std::vector<double> t_cold, t_warm, it_cold, it_warm;
   int failures = 0;
   for (int p = 0; p < problems; ++p) {
-    make_problem(rng, curvature, base);
+    make_problem(rng, curvature, made);
+    round_to(made, base);
     const auto& r0 = solver.solve(base);
     if (r0.status != sailopt::QpStatus::kOptimal) ++failures;
     const sailopt::QpWorkingSet<kVars, kIneq> ws = r0.working_set;
-    qp = base;
-    perturb(rng, qp);
+    perturbed = made;
+    perturb(rng, perturbed);
+    round_to(perturbed, qp);
     std::vector<double> tc, tw;
     for (int r = 0; r < repeats; ++r) {
       auto t0 = std::chrono::steady_clock::now();
@@ -164,8 +183,9 @@ void bench(Curvature curvature, int problems, int repeats) {
     t_warm.push_back(median(tw));
   }
   auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); };
-  std::printf("| <%2d,%d,%2d> | %-12s | %8.2f | %6.1f | %8.2f | %6.1f | %7zu | %d |\n", kVars, kEq, kIneq,
-              name(curvature), median(t_cold), mean(it_cold), median(t_warm), mean(it_warm), sizeof(Solver), failures);
+  std::printf("| <%2d,%d,%2d> | %-12s | %-6s | %8.2f | %6.1f | %8.2f | %6.1f | %7zu | %d |\n", kVars, kEq, kIneq,
+              name(curvature), sizeof(Scalar) == sizeof(float) ? "float" : "double", median(t_cold), mean(it_cold),
+              median(t_warm), mean(it_warm), sizeof(Solver), failures);
 }
 
 }  // namespace
@@ -174,12 +194,15 @@ int main() {
   const int problems = 50, repeats = 200;
   std::printf("QP benchmark: %d random problems per size and kind of H, median over %d repeats each, then over problems\n",
               problems, repeats);
-  std::printf("| size       | H            | cold us  | iters  | warm us  | iters  | sizeof  | non-optimal |\n");
-  std::printf("|------------|--------------|----------|--------|----------|--------|---------|-------------|\n");
+  std::printf("| size       | H            | scalar | cold us  | iters  | warm us  | iters  | sizeof  | non-optimal |\n");
+  std::printf("|------------|--------------|--------|----------|--------|----------|--------|---------|-------------|\n");
   for (const Curvature c : {Curvature::kDefinite, Curvature::kSemidefinite, Curvature::kLinear}) {
-    bench<8, 3, 0>(c, problems, repeats);
-    bench<20, 4, 7>(c, problems, repeats);
-    bench<26, 4, 10>(c, problems, repeats);
+    bench<8, 3, 0, double>(c, problems, repeats);
+    bench<8, 3, 0, float>(c, problems, repeats);
+    bench<20, 4, 7, double>(c, problems, repeats);
+    bench<20, 4, 7, float>(c, problems, repeats);
+    bench<26, 4, 10, double>(c, problems, repeats);
+    bench<26, 4, 10, float>(c, problems, repeats);
   }
   return 0;
 }
