@@ -39,6 +39,13 @@ target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2 sail
 target_link_libraries(sailopt_tests PRIVATE sailopt::host)
 catch_discover_tests(sailopt_tests)
 
+# The model writer's API: derivative check, the grid's home, the cold start.
+add_executable(sailopt_api_tests test_problem_api.cpp)
+target_link_libraries(sailopt_api_tests PRIVATE sailopt_test_main sailopt::sailopt Catch2::Catch2)
+target_include_directories(sailopt_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sailopt_api_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+catch_discover_tests(sailopt_api_tests)
+
 # The host's peers and their adapters: the sparsity the NLPs declare, Ipopt
 # and the SQP-Ipopt cross-check (if the build has Ipopt), NLopt SLSQP (if
 # it has NLopt). A build without them still builds and runs the rest.
@@ -208,11 +215,22 @@ add_test(NAME readme_shows_the_storage_sizes
 # find_package(sailopt) and pkg-config (tests/consumer).
 add_test(NAME consumer_uses_the_installed_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
-          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+          -DGENERATOR=${CMAKE_GENERATOR} -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 # COST: ctest -j starts the most costly tests first; without the measured
 # costs of an earlier run (a fresh clone), it has only these, so the longest
 # tests (seconds, measured) do not start last and run alone at the end.
 set_tests_properties(consumer_uses_the_installed_package PROPERTIES TIMEOUT 600 COST 30)
+# With Ipopt, the consumer also builds the cart-pole's cross-check against
+# the installed component ipopt; these run it.
+if(TARGET sailopt_ipopt)
+  set_tests_properties(consumer_uses_the_installed_package PROPERTIES FIXTURES_SETUP installed_package)
+  foreach(n IN ITEMS 20 40 80)
+    set(test "example cart-pole: SQP against Ipopt through the installed ipopt component, N = ${n}")
+    add_test(NAME ${test} COMMAND ${CMAKE_CURRENT_BINARY_DIR}/consumer/cart_pole/cart_pole_crosscheck ${n})
+    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED installed_package)
+  endforeach()
+endif()
 # The README shows the consumer's files as they are.
 foreach(snippet CMakeLists.txt main.c pkgconfig.sh)
   string(MAKE_C_IDENTIFIER ${snippet} name)
@@ -235,4 +253,19 @@ if(TARGET sailopt_ipopt)
     sailopt_test_instances)
   target_compile_options(sailopt_robustness_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
   catch_discover_tests(sailopt_robustness_tests)
+endif()
+
+# The main job's steps (.ci/main-job.sh) at small size, so that a main job
+# that cannot finish fails here: every program and script it runs, the
+# scripts with the configured interpreter (sailopt-python), each output file
+# checked to exist and not be empty. Needs the benchmark program (built by
+# the fixture) and both peers.
+if(TARGET sailopt_bench AND TARGET sailopt_polar)
+  add_test(NAME main_job_small_builds_the_benchmark
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target sailopt_bench)
+  set_tests_properties(main_job_small_builds_the_benchmark PROPERTIES FIXTURES_SETUP main_job TIMEOUT 900 COST 40)
+  add_test(NAME main_job_small
+    COMMAND ${PROJECT_SOURCE_DIR}/.ci/main-job.sh --small ${CMAKE_BINARY_DIR} none
+            ${CMAKE_CURRENT_BINARY_DIR}/main_job/report ${CMAKE_CURRENT_BINARY_DIR}/main_job/figures)
+  set_tests_properties(main_job_small PROPERTIES FIXTURES_REQUIRED main_job TIMEOUT 900 COST 40)
 endif()
