@@ -69,7 +69,14 @@ void crosscheck_paths(Nlp& nlp, typename Nlp::Vector& x_condensed) {
   check_kkt(nlp, rd);
   const IpoptOutcome<Nlp> ip = solve_with_ipopt(nlp, x0, IpoptOptions::crosscheck());  // tol 1e-10: a 1e-8 comparison
   REQUIRE(ip.success);
-  INFO("ipopt: " << ip.iterations << " iterations at " << ip.objective);
+  INFO("ipopt: " << ip.iterations << " iterations at " << ip.objective << "; independent check "
+                 << ip.kkt.stationarity << ", " << ip.kkt.feasibility << ", " << ip.kkt.complementarity);
+  // Ipopt's own point passes the independent check, a fixed x_0 included
+  // (Ipopt 3.11 gives fixed variables no multipliers: the adapter's are the
+  // KKT ones); its tol 1e-10 keeps the unscaled residuals below 1e-8.
+  CHECK(ip.kkt.stationarity <= 1e-8);
+  CHECK(ip.kkt.feasibility <= 1e-8);
+  CHECK(ip.kkt.complementarity <= 1e-8);
   const auto same_objective = [](double a, double b) { return std::abs(a - b) <= 1e-8 * std::abs(b); };
   CHECK((same_objective(ip.objective, rc.objective) || same_objective(ip.objective, rd.objective)));
   for (const auto* r : {&rc, &rd}) {

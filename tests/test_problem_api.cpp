@@ -43,17 +43,18 @@ struct StraightGuess : unicycle::Problem {
   }
 };
 
-// The same with a guess of every state: a path over the obstacle (its top
-// at py = 1.05, 0.1 m above the obstacle's 0.95), the heading along it, the
-// speed rising and falling; the controls are the differences along it.
+// The same with a guess of every state: a path under the obstacle (its
+// lowest point py = -0.75, 0.1 m below the obstacle's -0.65), the heading
+// along it, the speed rising and falling; the controls are the differences
+// along it.
 struct AroundGuess : unicycle::Problem {
   template <class States, class Controls>
   void initial_trajectory(States& x, Controls& u) const {
     constexpr double kPi = 3.141592653589793;
     for (int i = 0; i <= kN; ++i) {
       const double s = static_cast<double>(i) / kN;
-      const double px = kTargetX * s, slope = 1.05 * kPi / kTargetX * std::cos(kPi * s);
-      x[i] << px, 1.05 * std::sin(kPi * s), std::atan(slope), 1.4 * std::sin(kPi * s);
+      const double px = kTargetX * s, slope = -0.75 * kPi / kTargetX * std::cos(kPi * s);
+      x[i] << px, -0.75 * std::sin(kPi * s), std::atan(slope), 1.4 * std::sin(kPi * s);
     }
     for (int i = 0; i < kN; ++i) {
       const auto d = (x[i + 1] - x[i]) / kDt;
@@ -62,8 +63,13 @@ struct AroundGuess : unicycle::Problem {
   }
 };
 
+struct Solve {
+  int iterations;
+  double objective;
+};
+
 template <class P>
-int verified_iterations(const char* name) {
+Solve verified_solve(const char* name) {
   using Nlp = ShootingNlp<P>;
   auto nlp = std::make_unique<Nlp>();
   typename Nlp::Vector guess;
@@ -78,16 +84,19 @@ int verified_iterations(const char* name) {
   CHECK(k.stationarity <= 1e-8);
   CHECK(k.feasibility <= 1e-9);
   CHECK(k.complementarity <= 1e-9);
-  return r.iterations;
+  return {r.iterations, r.objective};
 }
 
 }  // namespace
 
 TEST_CASE("a guess with states around the obstacle solves in fewer iterations than one through it", "[ocp]") {
-  const int through = verified_iterations<StraightGuess>("through");
-  const int around = verified_iterations<AroundGuess>("around");
-  INFO("through " << through << ", around " << around);
-  CHECK(around < through);
+  const Solve through = verified_solve<StraightGuess>("through");
+  const Solve around = verified_solve<AroundGuess>("around");
+  INFO("through " << through.iterations << ", around " << around.iterations);
+  CHECK(around.iterations < through.iterations);
+  // Both under the obstacle, its shorter side (centre 0.15 m above the
+  // line): the same local optimum to the SQP's tolerances.
+  CHECK(around.objective == Approx(through.objective).epsilon(1e-8));
 }
 
 TEST_CASE("check_derivatives names the input a wrong mask hides", "[derivative_check]") {
