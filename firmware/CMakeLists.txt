@@ -116,6 +116,13 @@ endforeach()
 set_target_properties(sailopt_mpc_fw PROPERTIES SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES})
 target_compile_definitions(sailopt_mpc_rti_fw PRIVATE SAILOPT_MPC_RTI)
 
+# The cart-pole's receding-horizon controller (examples/cart_pole's model and
+# loop); its controller (25 KB) in .bss, its peak stack 23 KB.
+sailopt_firmware_image(sailopt_cart_pole_fw cart_pole_main.cpp)
+target_include_directories(sailopt_cart_pole_fw PRIVATE ${PROJECT_SOURCE_DIR}/examples/cart_pole)
+target_link_libraries(sailopt_cart_pole_fw PRIVATE sailopt::sailopt)
+set_target_properties(sailopt_cart_pole_fw PROPERTIES SAILOPT_STACK_BYTES 32768 SAILOPT_RAM_BUDGET_BYTES 65536)
+
 sailopt_firmware_image(firmware_selftest selftest.cpp)
 
 # The C API from C (c_example/main.c, compiled as C), same board and heap ban.
@@ -183,9 +190,14 @@ if(SAILOPT_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "\"summary\":\"mpc\".*${footprint_ok}.*DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900
     ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900
     COST 5)  # the longest of these tests (seconds): ctest -j starts it first
+  add_test(NAME firmware_cart_pole_runs COMMAND sailopt_cart_pole_fw)
+  set_tests_properties(firmware_cart_pole_runs PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"summary\":\"mpc\".*${footprint_ok}.*DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL"
+    TIMEOUT 600 ENVIRONMENT SAILOPT_QEMU_TIMEOUT=600)
   # On a single-precision FPU (the M4F) double runs in software, about 16
-  # times the M7's instructions: the closed loop takes minutes in QEMU, so it
-  # is a benchmark there (ctest -L benchmark), outside the test command.
+  # times the M7's instructions: the channel beat's 400 steps take minutes in
+  # QEMU, so they are a benchmark there (ctest -L benchmark), outside the test
+  # command (the cart-pole's 60 steps take seconds).
   if(SAILOPT_CPU_FLAGS MATCHES "-mfpu=fpv[45]-sp")
     set_tests_properties(mpc_firmware_runs PROPERTIES LABELS benchmark)
   endif()

@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: BSD-2-Clause */
-/* Memory map of the STM32F405RG (RM0090, section 2.3; datasheet DS8626,
- * figure 18): 1 MiB of flash at 0x08000000 (aliased at 0 when BOOT0 is low,
- * so the core fetches the vector table from flash), 128 KiB of SRAM at
- * 0x20000000 (SRAM1 112 KiB + SRAM2 16 KiB, one contiguous range) and 64 KiB
+/* Memory map of the STM32F405RG (RM0090, section 2.3, "Memory map"; the
+ * datasheet DS8626's memory map): 1 MiB of flash at 0x08000000 (aliased at 0
+ * when BOOT0 is low, so the core fetches the vector table from flash),
+ * 128 KiB of SRAM at 0x20000000 (SRAM1 112 KiB + SRAM2 16 KiB, one contiguous range) and 64 KiB
  * of core-coupled memory (CCM) at 0x10000000.
  *
  * What goes where, and why:

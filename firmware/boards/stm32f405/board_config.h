@@ -5,8 +5,9 @@
 
 /* The QEMU machine that runs the image (cross/qemu-run.sh reads it). */
 #define BOARD_QEMU_MACHINE "netduinoplus2"
-/* The part's 82 external interrupts (RM0090, table 61: WWDG .. FPU); none is
- * enabled, each points at the handler that reports an unexpected exception. */
+/* The part's 82 external interrupts (RM0090's vector table of the
+ * STM32F405xx: WWDG .. FPU); none is enabled, each points at the handler
+ * that reports an unexpected exception. */
 #define BOARD_EXTERNAL_INTERRUPTS 82
 /* SysTick on the processor clock. QEMU clocks the netduinoplus2's core at
  * 168 MHz whatever RCC says, from its virtual clock, which -icount shift=3

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: BSD-2-Clause */
 /* STM32F405: JSON lines on USART1 (TX on PA9), polled; semihosting only to
- * end a QEMU run. Register addresses and bits: RM0090 (reference manual),
- * sections 6.3 (RCC), 8.4 (GPIO), 30.6 (USART).
+ * end a QEMU run. Register addresses and bits: RM0090 (the reference
+ * manual), its chapters on RCC (STM32F405xx), GPIO and USART.
  *
  * The core runs on the reset clock, the 16 MHz internal RC oscillator (HSI):
  * QEMU models no RCC (it clocks the core at 168 MHz whatever is written), so a
