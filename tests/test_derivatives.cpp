@@ -122,8 +122,10 @@ TEST_CASE("derivatives: sailboat stage with every input seeded agrees with the m
     const Eigen::Matrix<double, 5, 1> w = Eigen::Matrix<double, 5, 1>::Random();
     StageDerivatives<Tack10::Problem> a;
     StageDerivatives<UnmaskedTack> b;
-    REQUIRE(stage_derivatives<true>(masked, 0, v, {-5.0, 0.0}, 0.3, 1.0, w, {}, a) == ModelStatus::kOk);
-    REQUIRE(stage_derivatives<true>(full, 0, v, {-5.0, 0.0}, 0.3, 1.0, w, {}, b) == ModelStatus::kOk);
+    const Values<double, 2> wind{-5.0, 0.0};
+    const Stage<2> stage{0, 0.3, wind};
+    REQUIRE(stage_derivatives<true>(masked, stage, v, 1.0, w, {}, a) == ModelStatus::kOk);
+    REQUIRE(stage_derivatives<true>(full, stage, v, 1.0, w, {}, b) == ModelStatus::kOk);
     // Same chain rule on the same operations, in another order of the seeds:
     // equal to rounding (1e-12 relative); the masked Hessian rows of the
     // positions are zero, and so are the full ones (4).
@@ -150,6 +152,7 @@ TEST_CASE("derivatives: singular points are reported") {
   Input<Tack10::Problem> v;
   v << 0, 0, 0, 0, 0, 0, 0.1;  // |v| = 0
   StageDerivatives<Tack10::Problem> d;
-  CHECK(stage_derivatives<true>(Tack10::Problem{}, 0, v, {-5.0, 0.0}, 0.1, 1.0,
+  const Values<double, 2> wind{-5.0, 0.0};
+  CHECK(stage_derivatives<true>(Tack10::Problem{}, Stage<2>{0, 0.1, wind}, v, 1.0,
                                 Eigen::Matrix<double, 5, 1>::Ones(), {}, d) == ModelStatus::kZeroBoatSpeed);
 }
