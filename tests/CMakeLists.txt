@@ -41,7 +41,7 @@ catch_discover_tests(sailopt_tests)
 
 # The model writer's API: derivative check, the grid's home, the cold start.
 add_executable(sailopt_api_tests test_problem_api.cpp)
-target_link_libraries(sailopt_api_tests PRIVATE sailopt_test_main sailopt::sailopt Catch2::Catch2)
+target_link_libraries(sailopt_api_tests PRIVATE sailopt_test_main sailopt::sailopt sailopt::host Catch2::Catch2)
 target_include_directories(sailopt_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sailopt_api_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
 catch_discover_tests(sailopt_api_tests)
@@ -114,6 +114,13 @@ target_compile_definitions(sailopt_qp_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(sailopt_qp_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_qp_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_qp_tests)
+
+# The QP and the SQP in float (the float defaults of settings.hpp): a small executable.
+add_executable(sailopt_float_tests test_qp_float.cpp test_sqp_float.cpp)
+target_include_directories(sailopt_float_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sailopt_float_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_float_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_float_tests)
 
 # QP sanitizer build (ASan + UBSan, -O1, any finding aborts). Off by default; .ci/test.sh turns it on.
 option(SAILOPT_QP_SANITIZE "Build and register the QP tests under ASan + UBSan" OFF)
