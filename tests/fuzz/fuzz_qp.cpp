@@ -9,12 +9,17 @@
 //  - kInfeasible on <2,1,3> only if the problem is infeasible in exact
 //    rational arithmetic (no vertex of the boxed feasible set exists);
 //  - every non-optimal status returns NaN for x (the documented contract).
+// Each input runs in double, then again in float: the problem rounded to
+// float (whose values are then exact in double, for the checks), solved with
+// the float defaults, checked at 100x the float certify_tol (the exact
+// infeasibility oracle in double only, see run).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <type_traits>
 
 #include <gmpxx.h>
 
@@ -71,10 +76,10 @@ void decode(Bytes& in, QpProblem<N, ME, MI>& qp, bool box) {
   }
 }
 
-// Independent KKT check (the solver's certify_tol is 1e-9; this is 1e-7).
+// Independent KKT check at tol (100x the solver's certify_tol: 1e-7 in
+// double), on the data the solver saw and its point, in double.
 template <int N, int ME, int MI, class R>
-bool kkt_ok(const QpProblem<N, ME, MI>& qp, const R& r) {
-  const double tol = 1e-7;
+bool kkt_ok(const QpProblem<N, ME, MI>& qp, const R& r, double tol) {
   double res = 0.0, scale = 0.0;  // norm-wise, as qp.hpp documents its certificate
   for (int i = 0; i < N; ++i) {
     long double s = qp.g[i] + r.y_bound[i];
@@ -175,36 +180,73 @@ bool feasible_2d(const QpProblem<2, 1, 3>& qp) {
   std::abort();
 }
 
+// The problem in Scalar, and back: a double problem with Scalar's values.
+template <class To, class From, int N, int ME, int MI>
+void convert(const QpProblem<N, ME, MI, From>& from, QpProblem<N, ME, MI, To>& to) {
+  to.H = from.H.template cast<To>();
+  to.g = from.g.template cast<To>();
+  to.A = from.A.template cast<To>();
+  to.b = from.b.template cast<To>();
+  to.C = from.C.template cast<To>();
+  to.cl = from.cl.template cast<To>();
+  to.cu = from.cu.template cast<To>();
+  to.xl = from.xl.template cast<To>();
+  to.xu = from.xu.template cast<To>();
+}
 template <int N, int ME, int MI>
+struct PointInDouble {
+  Eigen::Matrix<double, N, 1> x, y_bound;
+  Eigen::Matrix<double, ME, 1> y_eq;
+  Eigen::Matrix<double, MI, 1> y_ineq;
+};
+
+template <int N, int ME, int MI, class Scalar>
 void run(Bytes& in, bool check_feasibility) {
   static QpProblem<N, ME, MI> qp;
-  static QpSolver<N, ME, MI> solver;
+  static QpProblem<N, ME, MI, Scalar> qs;
+  static QpSolver<N, ME, MI, NoProbe, QpHessian::kSemidefinite, Scalar> solver;
   decode(in, qp, check_feasibility);
-  QpSettings set;
+  convert(qp, qs);
+  convert(qs, qp);
+  BasicQpSettings<Scalar> set;
   if (in.byte() % 8 == 0) set.max_iterations = 1 + in.byte() % 8;
   QpWorkingSet<N, MI> ws;
   for (auto& w : ws.rows) w = static_cast<signed char>(int(in.byte() % 3) - 1);
   for (auto& w : ws.bounds) w = static_cast<signed char>(int(in.byte() % 3) - 1);
   const bool warm = in.byte() % 2;
-  const auto& r = solver.solve(qp, set, warm ? &ws : nullptr);
+  const auto& r = solver.solve(qs, set, warm ? &ws : nullptr);
   if (r.status == QpStatus::kOptimal) {
-    if (!kkt_ok(qp, r)) finding("optimal at a point failing the independent KKT check", r.status);
+    const PointInDouble<N, ME, MI> p{r.x.template cast<double>(), r.y_bound.template cast<double>(),
+                                     r.y_eq.template cast<double>(), r.y_ineq.template cast<double>()};
+    if (!kkt_ok(qp, p, 100 * double(set.certify_tol)))
+      finding("optimal at a point failing the independent KKT check", r.status);
   } else if (!std::isnan(r.x[0])) {
     finding("a non-optimal status returned a point", r.status);
   }
-  if constexpr (N == 2 && ME == 1 && MI == 3) {
+  // The exact oracle in double only: float's Farkas check, at its
+  // certify_tol (2.3e-5 relative), also accepts a feasible set thinner than
+  // that relative to its terms (found: a sliver of relative width ~1e-6
+  // between an equality and a bound), which is infeasible to float's
+  // rounding but not exactly.
+  if constexpr (N == 2 && ME == 1 && MI == 3 && std::is_same_v<Scalar, double>) {
     if (check_feasibility && r.status == QpStatus::kInfeasible && feasible_2d(qp))
       finding("infeasible, but a vertex of the feasible set exists", r.status);
   }
 }
 
+template <class Scalar>
+void run_input(const std::uint8_t* data, std::size_t size) {
+  Bytes in{data, size};
+  if (in.byte() % 2)
+    run<2, 1, 3, Scalar>(in, true);
+  else
+    run<5, 2, 4, Scalar>(in, false);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  Bytes in{data, size};
-  if (in.byte() % 2)
-    run<2, 1, 3>(in, true);
-  else
-    run<5, 2, 4>(in, false);
+  run_input<double>(data, size);
+  run_input<float>(data, size);
   return 0;
 }
