@@ -22,8 +22,7 @@ include(${board_dir}/board.cmake)  # board_specs, board_flash_bytes, board_has_f
 # reserved + .data + .bss against the RAM budget, its flash against the flash
 # budget: sections.ld), by the image itself after its solves (static RAM +
 # the measured peak stack against the RAM budget: main.cpp), and by the test
-# firmware_size. They stand where this tree's image fits, not yet at issue 12's
-# 24 KiB of RAM and 96 KiB of flash (README, Firmware).
+# firmware_size. They stand where this tree's image fits, with a margin.
 set(SAILOPT_FW_STACK_BYTES 43008 CACHE STRING "Stack reserved for sailopt_fw, bytes")
 set(SAILOPT_FW_RAM_BUDGET_BYTES 45056 CACHE STRING "RAM sailopt_fw may use: stack + .data + .bss, bytes")
 set(SAILOPT_FW_FLASH_BUDGET_BYTES 163840 CACHE STRING "Flash sailopt_fw may use: .isr_vector .. .data, bytes")
@@ -95,10 +94,10 @@ if(SAILOPT_PHASE_PROFILE)
   set_target_properties(sailopt_profile_fw PROPERTIES EXCLUDE_FROM_ALL TRUE)
 endif()
 
-# The controller's closed loop (issue 11), full SQP and real-time iteration.
+# The controller's closed loop, full SQP and real-time iteration.
 # Its controller lives in .bss (56 KB), so it reserves less stack than the
-# paper image, and its own RAM budget. The full-SQP image has issue 12's
-# flash budget, 96 KiB (checked at link time and by mpc_firmware_size); the
+# paper image, and its own RAM budget. The full-SQP image has a
+# flash budget of 96 KiB (checked at link time and by mpc_firmware_size); the
 # RTI image, which also carries the RTI's phases and the blocks'
 # eigen-decompositions, may fill the flash region.
 set(SAILOPT_MPC_FW_STACK_BYTES 57344)  # bytes
@@ -115,6 +114,13 @@ foreach(variant sailopt_mpc_fw sailopt_mpc_rti_fw)
 endforeach()
 set_target_properties(sailopt_mpc_fw PROPERTIES SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES})
 target_compile_definitions(sailopt_mpc_rti_fw PRIVATE SAILOPT_MPC_RTI)
+
+# The cart-pole's receding-horizon controller (examples/cart_pole's model and
+# loop); its controller (25 KB) in .bss, its peak stack 23 KB.
+sailopt_firmware_image(sailopt_cart_pole_fw cart_pole_main.cpp)
+target_include_directories(sailopt_cart_pole_fw PRIVATE ${PROJECT_SOURCE_DIR}/examples/cart_pole)
+target_link_libraries(sailopt_cart_pole_fw PRIVATE sailopt::sailopt)
+set_target_properties(sailopt_cart_pole_fw PROPERTIES SAILOPT_STACK_BYTES 32768 SAILOPT_RAM_BUDGET_BYTES 65536)
 
 sailopt_firmware_image(firmware_selftest selftest.cpp)
 
@@ -183,9 +189,14 @@ if(SAILOPT_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "\"summary\":\"mpc\".*${footprint_ok}.*DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900
     ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900
     COST 5)  # the longest of these tests (seconds): ctest -j starts it first
+  add_test(NAME firmware_cart_pole_runs COMMAND sailopt_cart_pole_fw)
+  set_tests_properties(firmware_cart_pole_runs PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"summary\":\"mpc\".*${footprint_ok}.*DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL"
+    TIMEOUT 600 ENVIRONMENT SAILOPT_QEMU_TIMEOUT=600)
   # On a single-precision FPU (the M4F) double runs in software, about 16
-  # times the M7's instructions: the closed loop takes minutes in QEMU, so it
-  # is a benchmark there (ctest -L benchmark), outside the test command.
+  # times the M7's instructions: the channel beat's 400 steps take minutes in
+  # QEMU, so they are a benchmark there (ctest -L benchmark), outside the test
+  # command (the cart-pole's 60 steps take seconds).
   if(SAILOPT_CPU_FLAGS MATCHES "-mfpu=fpv[45]-sp")
     set_tests_properties(mpc_firmware_runs PROPERTIES LABELS benchmark)
   endif()
