@@ -100,18 +100,6 @@ inline constexpr bool kIsJet = false;
 template <int kDim, bool kSo, int kC, class S>
 inline constexpr bool kIsJet<Jet<kDim, kSo, kC, S>> = true;
 
-// The scalar a plain scalar or a jet computes in.
-template <typename T>
-struct ScalarOf {
-  using type = T;
-};
-template <int kDim, bool kSo, int kC, class S>
-struct ScalarOf<Jet<kDim, kSo, kC, S>> {
-  using type = S;
-};
-template <typename T>
-using ScalarOfT = typename ScalarOf<T>::type;
-
 // The value of a plain scalar or of a jet, for tests on the value alone.
 template <std::floating_point T> T value_of(T x) { return x; }
 template <int kDim, bool kSo, int kC, class S>
