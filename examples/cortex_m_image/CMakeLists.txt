@@ -4,8 +4,8 @@
 # outside sailopt's firmware/. As its own project (sailopt a subdirectory,
 # which then builds the library and the board support only):
 #   cmake -S examples/cortex_m_image -B build/cortex_m_image \
-#         --toolchain cross/arm-none-eabi.cmake -DSAILOPT_BOARD=stm32f405
-#   cmake --build build/cortex_m_image
+#         --toolchain $PWD/cross/arm-none-eabi.cmake -DSAILOPT_BOARD=stm32f405
+#   cmake --build build/cortex_m_image --target cortex_m_image
 #   cross/qemu-run.sh build/cortex_m_image/cortex_m_image.elf
 # sailopt's own firmware build adds it too, and CTest runs it in QEMU.
 cmake_minimum_required(VERSION 3.25)
