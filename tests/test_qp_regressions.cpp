@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "sailopt/core/qp.hpp"
 
@@ -18,8 +19,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Independent check, relative to the size of the terms (the data reach
 // 1e99): stationarity <= 1e-7 * (|H||x| + |g|) and each violation <= 1e-7 *
-// (|row||x| + |bound| + |row|_1): 100 x looser than the solver's own
-// certificate (1e-9), so only a wrong point, not evaluation order, fails it.
+// (|bound| + |row|_1), the data's scale (not |row||x|, which a wrong x far out
+// would widen): 100 x looser than the solver's own certificate (1e-9), so only
+// a wrong point, not evaluation order, fails it.
 template <int N, int ME, int MI, class R>
 bool independent_kkt(const QpProblem<N, ME, MI>& qp, const R& r) {
   double stat = 0, scale = 0;
@@ -43,10 +45,10 @@ bool independent_kkt(const QpProblem<N, ME, MI>& qp, const R& r) {
     if (up < kInf) ok = ok && v - up <= 1e-7 * (av + std::fabs(up));
   };
   for (int k = 0; k < ME; ++k)
-    side(qp.A.row(k).dot(r.x), qp.A.row(k).cwiseAbs().dot(r.x.cwiseAbs()) + qp.A.row(k).template lpNorm<1>(), qp.b[k], qp.b[k]);
+    side(qp.A.row(k).dot(r.x), qp.A.row(k).template lpNorm<1>(), qp.b[k], qp.b[k]);
   for (int k = 0; k < MI; ++k)
-    side(qp.C.row(k).dot(r.x), qp.C.row(k).cwiseAbs().dot(r.x.cwiseAbs()) + qp.C.row(k).template lpNorm<1>(), qp.cl[k], qp.cu[k]);
-  for (int j = 0; j < N; ++j) side(r.x[j], std::fabs(r.x[j]) + 1.0, qp.xl[j], qp.xu[j]);
+    side(qp.C.row(k).dot(r.x), qp.C.row(k).template lpNorm<1>(), qp.cl[k], qp.cu[k]);
+  for (int j = 0; j < N; ++j) side(r.x[j], 1.0, qp.xl[j], qp.xu[j]);
   return ok;
 }
 
@@ -56,8 +58,8 @@ void check_honest(const QpProblem<N, ME, MI>& qp, const R& r) {
   CHECK(r.status != QpStatus::kInfeasible);
   if (r.status == QpStatus::kOptimal) {
     CHECK(independent_kkt(qp, r));
-  } else {
-    CHECK(std::isnan(r.x[0]));  // documented: a non-optimal result carries no point
+  } else {  // documented: the last iterate with its residuals, which say it is no solution
+    CHECK(!std::isnan(r.kkt.feasibility));
   }
 }
 
@@ -634,7 +636,7 @@ TEST_CASE("qp regression: fuzz, parallel equalities that contradict are infeasib
   qp.xu << 1625000, 1250000;
   const auto& r = solver.solve(qp);
   CHECK(r.status == QpStatus::kInfeasible);
-  CHECK(std::isnan(r.x[0]));
+  CHECK(r.kkt.feasibility > 0.0);  // the last iterate, infeasible as the status says
 }
 
 // Found as the same claim: row 1 has cl = cu = -inf (its upper side -inf
@@ -684,3 +686,227 @@ TEST_CASE("qp regression: fuzz, curvature that underflows is still optimal", "[q
 }
 
 }  // namespace
+
+// H = h I (positive definite, only scaled), g = -s 1, a (sum x) = a,
+// -c/2 <= c (x0 - x1) <= c/2: for every h, s, a, c > 0 the optimum is
+// x = 0.25 in every component (min |x|^2 on sum x = 1, the C row inactive),
+// objective h/8 - s. With h tiny against s the point is fixed only by |H||x|,
+// below the rounding of the other terms; a certificate scaled by |row||x|
+// once certified x ~ 1e22..1e268 with sum x = 1 violated by 1.
+template <class Solver>
+void check_scaled_sum(Solver& solver, double h, double s, double a, double c, bool must_solve) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  static QpProblem<4, 1, 1> q;
+  q.H.setIdentity();
+  q.H *= h;
+  q.g.setConstant(-s);
+  q.A.setConstant(a);
+  q.b.setConstant(a);
+  q.C << c, -c, 0, 0;
+  q.cl.setConstant(-0.5 * c);
+  q.cu.setConstant(0.5 * c);
+  q.xl.setConstant(-kInf);
+  q.xu.setConstant(kInf);
+  const auto& r = solver.solve(q);
+  INFO("h " << h << " s " << s << " a " << a << " c " << c << ": " << to_string(r.status) << ", x = " << r.x.transpose());
+  CHECK(r.iterations <= qp_auto_max_iterations(4, 1, 1));
+  if (must_solve) CHECK(r.status == QpStatus::kOptimal);
+  if (r.status != QpStatus::kOptimal) {  // honest: the problem is feasible and bounded
+    CHECK((r.status == QpStatus::kNumericalFailure || r.status == QpStatus::kIterationLimit));
+    return;
+  }
+  // The certified point is the optimum: the accurate refinement stops once
+  // its step is below 1e-9 (1 + |x|), so 1e-8 leaves room for its rounding.
+  for (int i = 0; i < 4; ++i) CHECK(std::fabs(r.x[i] - 0.25) <= 1e-8);
+  CHECK(std::fabs(r.objective - (h / 8 - s)) <= 1e-9 * (h / 8 + s));
+  CHECK(independent_kkt(q, r));
+}
+
+TEST_CASE("qp regression: tiny H, the equality sum x = 1 and the optimum x = 0.25 kept", "[qp]") {
+  static QpSolver<4, 1, 1> solver;
+  // The reproducer's cases. Down to h = 1e-20 x is pinned to 1e-9 by what
+  // the residual can show in double (its rounding through |H^-1| = 1/h);
+  // below that no point is certified.
+  for (double h : {1e-300, 1e-100, 1e-60, 1e-40, 1e-30, 1e-20, 1.0})
+    check_scaled_sum(solver, h, 1.0, 1.0, 1.0, h >= 1e-20);
+  // The family: h from 1e-300 to 1, the data scaled likewise (seeded).
+  std::mt19937 rng(2028);
+  std::uniform_real_distribution<double> exponent(-300.0, 0.0), data(-150.0, 150.0);
+  int solved = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double h = std::pow(10.0, exponent(rng)), s = std::pow(10.0, data(rng));
+    const double a = std::pow(10.0, data(rng)), c = std::pow(10.0, data(rng));
+    check_scaled_sum(solver, h, s, a, c, false);
+    solved += solver.result().status == QpStatus::kOptimal;
+  }
+  INFO(solved << " of 300 solved");
+  CHECK(solved >= 50);  // not a test that passes by refusing everything (measured: 62)
+}
+
+// QPCBOEI2's structure (Maros & Meszaros): a large multiplier against a
+// bound. x0 + e x1 = 1 + e (e = 2^-27) and x0 <= 1 meet at x = (1, 1), where
+// 1/2 |x|^2 is least (x1 >= 1 on the feasible set); the equality's multiplier
+// is -1/e = -2^27 and the bound's +2^27 - 1, which cancel to the size of the
+// data (|s| = |H||x| + |g| ~ 2). Eighteen more variables (x_i = 1 at their
+// bound, multiplier 1) and twelve inactive rows give the sums the size of
+// the problem. A rounding allowance of (n + rows + 1) eps times the largest
+// term is 33 eps 2^28 ~ 2e-6, beyond the tolerance of 1e-9 |s| it tests.
+TEST_CASE("qp regression: a large multiplier against a bound is certified (QPCBOEI2's structure)", "[qp]") {
+  constexpr double e = 1.0 / (1 << 27);
+  static QpProblem<20, 1, 12> q;
+  static QpSolver<20, 1, 12> solver;
+  q.clear();
+  q.H.setIdentity();
+  q.A(0, 0) = 1.0;
+  q.A(0, 1) = e;
+  q.b[0] = 1.0 + e;
+  q.xu[0] = 1.0;
+  for (int i = 2; i < 20; ++i) {
+    q.g[i] = -2.0;
+    q.xu[i] = 1.0;
+  }
+  std::mt19937 rng(32);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int k = 0; k < 12; ++k) {
+    for (int j = 0; j < 20; ++j) q.C(k, j) = unit(rng);
+    q.cu[k] = 100.0;  // |row'x| <= 20 near the optimum
+  }
+  const auto& r = solver.solve(q);
+  INFO(to_string(r.status) << ", y_eq " << r.y_eq[0] << ", y_bound0 " << r.y_bound[0]);
+  REQUIRE(r.status == QpStatus::kOptimal);
+  CHECK(independent_kkt(q, r));
+  for (int i = 0; i < 20; ++i) CHECK(std::fabs(r.x[i] - 1.0) <= 1e-9);  // the optimum by construction
+  CHECK(r.y_eq[0] == Approx(-1.0 / e).epsilon(1e-9));
+  CHECK(r.y_bound[0] == Approx(1.0 / e - 1.0).epsilon(1e-9));
+  const double largest = std::fabs(r.y_eq[0]) + std::fabs(r.y_bound[0]);
+  CHECK((20 + 13 + 1) * std::numeric_limits<double>::epsilon() * largest > 1e-9 * 2.0);  // the structure's point
+}
+
+// min 1/2 |x|^2 - 10 sum x with x_k + x_{k+1}/2 <= 1 (cyclic): the
+// unconstrained minimum x = 10 violates every row, so a cold solve adds
+// them one at a time.
+constexpr int kChainN = 12;
+QpProblem<kChainN, 0, kChainN>& chain_qp() {
+  static QpProblem<kChainN, 0, kChainN> q;
+  q.clear();
+  q.H.setIdentity();
+  q.g.setConstant(-10.0);
+  for (int k = 0; k < kChainN; ++k) {
+    q.C(k, k) = 1.0;
+    q.C(k, (k + 1) % kChainN) = 0.5;
+    q.cu[k] = 1.0;
+  }
+  return q;
+}
+
+// A run ends at max_iterations loop passes; the retries (warm, then cold)
+// are reported as attempts, never added to the count.
+TEST_CASE("qp regression: reported iterations never exceed the cap, attempts apart", "[qp]") {
+  constexpr int kN = kChainN, kI = kChainN;
+  auto& q = chain_qp();
+  static QpSolver<kN, 0, kI> solver;
+  const auto& full = solver.solve(q);
+  REQUIRE(full.status == QpStatus::kOptimal);
+  const int needed = full.iterations;
+  REQUIRE(needed >= 6);
+  QpWorkingSet<kN, kI> wrong{};
+  wrong.clear();
+  for (int j = 0; j < kN; ++j) wrong.bounds[j] = 0;
+  for (int k = 0; k < kI; k += 2) wrong.rows[k] = -1;  // lower sides: all inactive at the optimum
+  for (int k = 0; k < kI; ++k) q.cl[k] = -50.0;
+  for (int cap = 1; cap < needed; ++cap) {
+    QpSettings s;
+    s.max_iterations = cap;
+    const auto& r = solver.solve(q, s, &wrong);
+    INFO("cap " << cap << ": " << to_string(r.status) << ", iterations " << r.iterations << ", attempts " << r.attempts);
+    CHECK(r.iterations <= cap);
+    CHECK(r.status == QpStatus::kIterationLimit);
+    CHECK(r.attempts == 2);  // warm, then cold: both at the cap
+  }
+}
+
+// A non-optimal result keeps its last iterate and working set: a caller can
+// inspect it (its residuals are those of that point) and warm-start from it.
+TEST_CASE("qp regression: an iteration-limit result keeps its iterate for a warm start", "[qp]") {
+  constexpr int kN = kChainN, kI = kChainN;
+  const auto& q = chain_qp();
+  static QpSolver<kN, 0, kI> solver;
+  const auto& cold = solver.solve(q);
+  REQUIRE(cold.status == QpStatus::kOptimal);
+  const int cold_iterations = cold.iterations;
+  const Eigen::Matrix<double, kN, 1> x_opt = cold.x;
+  QpSettings capped;
+  capped.max_iterations = cold_iterations / 2;
+  const auto& part = solver.solve(q, capped);
+  REQUIRE(part.status == QpStatus::kIterationLimit);
+  REQUIRE(part.x.allFinite());
+  double viol = 0.0;  // recomputed at the returned point
+  for (int k = 0; k < kI; ++k) viol = std::max(viol, q.C.row(k).dot(part.x) - q.cu[k]);
+  CHECK(part.kkt.feasibility == Approx(viol).margin(1e-12));
+  CHECK(viol > 1e-6);  // an unfinished point: not feasible yet
+  int in_set = 0;
+  for (int k = 0; k < kI; ++k) in_set += part.working_set.rows[k] != 0;
+  CHECK(in_set > 0);
+  const QpWorkingSet<kN, kI> ws = part.working_set;
+  const auto& warm = solver.solve(q, {}, &ws);
+  REQUIRE(warm.status == QpStatus::kOptimal);
+  CHECK(warm.iterations < cold_iterations);
+  CHECK((warm.x - x_opt).lpNorm<Eigen::Infinity>() <= 1e-12);  // one optimum (H = I: unique)
+}
+
+// A problem in static storage starts zero-filled (every bound 0 fixes its
+// variable); clear() is the reset state, no bounds and no rows, from which
+// a caller sets only what the problem has. The same problem built on the
+// stack with every field written gives the same solve, to the bit.
+TEST_CASE("qp: a QP in static storage posed from the reset state solves as a stack one does", "[qp]") {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr int kN = 8, kE = 1, kI = 3;
+  static QpProblem<kN, kE, kI> stat;  // zero-filled
+  stat.clear();
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::Matrix<double, kN, kN> m;
+  for (int i = 0; i < kN; ++i)
+    for (int j = 0; j < kN; ++j) m(i, j) = unit(rng);
+  stat.H = m * m.transpose() + Eigen::Matrix<double, kN, kN>::Identity();
+  for (int j = 0; j < kN; ++j) stat.g[j] = 3.0 * unit(rng);
+  stat.A.row(0).setConstant(1.0);
+  stat.b[0] = 1.0;
+  stat.C(0, 0) = 1.0;  // one row with one side; two rows left absent
+  stat.C(0, 1) = -1.0;
+  stat.cu[0] = 0.1;
+  stat.xl[2] = 0.0;  // two bounds; six variables left free
+  stat.xu[5] = 0.2;
+
+  QpProblem<kN, kE, kI> stack;
+  stack.H = stat.H;
+  stack.g = stat.g;
+  stack.A = stat.A;
+  stack.b = stat.b;
+  stack.C.setZero();
+  stack.C(0, 0) = 1.0;
+  stack.C(0, 1) = -1.0;
+  stack.cl << -kInf, -kInf, -kInf;
+  stack.cu << 0.1, kInf, kInf;
+  stack.xl << -kInf, -kInf, 0.0, -kInf, -kInf, -kInf, -kInf, -kInf;
+  stack.xu << kInf, kInf, kInf, kInf, kInf, 0.2, kInf, kInf;
+
+  static QpSolver<kN, kE, kI> solver;
+  const auto& a = solver.solve(stat);
+  REQUIRE(a.status == QpStatus::kOptimal);
+  const auto x = a.x;
+  const int it = a.iterations;
+  const auto& b = solver.solve(stack);
+  REQUIRE(b.status == QpStatus::kOptimal);
+  CHECK(b.iterations == it);
+  CHECK((b.x - x).lpNorm<Eigen::Infinity>() == 0.0);
+  CHECK(independent_kkt(stack, b));
+  // Without clear() the zero-filled bounds pin every variable at 0, which
+  // the equality sum x = 1 cannot meet: that is the trap clear() removes.
+  static QpProblem<kN, kE, kI> raw;
+  raw.H = stat.H;
+  raw.g = stat.g;
+  raw.A = stat.A;
+  raw.b = stat.b;
+  CHECK(solver.solve(raw).status == QpStatus::kInfeasible);
+}

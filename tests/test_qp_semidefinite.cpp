@@ -24,19 +24,6 @@ using sailopt::to_string;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-template <int kN, int kE, int kI>
-void clear(QpProblem<kN, kE, kI>& qp) {
-  qp.H.setZero();
-  qp.g.setZero();
-  qp.A.setZero();
-  qp.b.setZero();
-  qp.C.setZero();
-  qp.cl.setConstant(-kInf);
-  qp.cu.setConstant(kInf);
-  qp.xl.setConstant(-kInf);
-  qp.xu.setConstant(kInf);
-}
-
 // Relative objective error against a published optimum, the tolerance the
 // issue asks for: 1e-6 (the published values have 7-10 digits).
 void check_objective(double f, double f_ref) { CHECK(std::fabs(f - f_ref) <= 1e-6 * std::max(1.0, std::fabs(f_ref))); }
@@ -48,7 +35,7 @@ void check_objective(double f, double f_ref) { CHECK(std::fabs(f - f_ref) <= 1e-
 TEST_CASE("qp: Hock-Schittkowski HS21 (definite, inequality and bounds)", "[qp]") {
   static QpProblem<2, 0, 1> qp;
   static QpSolver<2, 0, 1> s;
-  clear(qp);
+  qp.clear();
   qp.H.diagonal() << 0.02, 2.0;  // f = 0.01 x1^2 + x2^2 - 100
   qp.C << 10, -1;
   qp.cl << 10;
@@ -62,7 +49,7 @@ TEST_CASE("qp: Hock-Schittkowski HS21 (definite, inequality and bounds)", "[qp]"
 TEST_CASE("qp: Hock-Schittkowski HS35 (definite, one row)", "[qp]") {
   static QpProblem<3, 0, 1> qp;
   static QpSolver<3, 0, 1> s;
-  clear(qp);
+  qp.clear();
   qp.H << 4, 2, 2, 2, 4, 0, 2, 0, 2;  // f = 9 - 8x1 - 6x2 - 4x3 + 2x1^2 + 2x2^2 + x3^2 + 2x1x2 + 2x1x3
   qp.g << -8, -6, -4;
   qp.C << 1, 1, 2;
@@ -92,7 +79,7 @@ void hs5x_objective(QpProblem<kN, kE, kI>& qp, double a) {  // (a x1 - x2)^2 + .
 TEST_CASE("qp: Hock-Schittkowski HS51, HS52, HS53 (HS51, HS53 singular H)", "[qp]") {
   static QpProblem<5, 3, 0> qp;
   static QpSolver<5, 3, 0> s;
-  clear(qp);
+  qp.clear();
   SECTION("HS51") {
     hs5x_objective(qp, 1.0);
     qp.A << 1, 3, 0, 0, 0, 0, 0, 1, 1, -2, 0, 1, 0, 0, -1;
@@ -125,7 +112,7 @@ TEST_CASE("qp: Hock-Schittkowski HS51, HS52, HS53 (HS51, HS53 singular H)", "[qp
 TEST_CASE("qp: Hock-Schittkowski HS76 (definite, three rows)", "[qp]") {
   static QpProblem<4, 0, 3> qp;
   static QpSolver<4, 0, 3> s;
-  clear(qp);
+  qp.clear();
   // f = x1^2 + 0.5x2^2 + x3^2 + 0.5x4^2 - x1x3 + x3x4 - x1 - 3x2 + x3 - x4
   qp.H << 2, 0, -1, 0, 0, 1, 0, 0, -1, 0, 2, 1, 0, 0, 1, 1;
   qp.g << -1, -3, 1, -1;
@@ -141,7 +128,7 @@ TEST_CASE("qp: Hock-Schittkowski HS76 (definite, three rows)", "[qp]") {
 TEST_CASE("qp: Hock-Schittkowski HS118 (15 variables, 17 rows)", "[qp]") {
   static QpProblem<15, 0, 17> qp;
   static QpSolver<15, 0, 17> s;
-  clear(qp);
+  qp.clear();
   for (int k = 0; k < 5; ++k) {  // sum 2.3x + 1e-4 x^2 + 1.7y + 1e-4 y^2 + 2.2z + 1.5e-4 z^2
     qp.H(3 * k, 3 * k) = 2e-4;
     qp.H(3 * k + 1, 3 * k + 1) = 2e-4;
@@ -174,7 +161,7 @@ TEST_CASE("qp: Hock-Schittkowski HS118 (15 variables, 17 rows)", "[qp]") {
 TEST_CASE("qp: Maros-Meszaros TAME (singular H, equality and bounds)", "[qp]") {
   static QpProblem<2, 1, 0> qp;
   static QpSolver<2, 1, 0> s;
-  clear(qp);
+  qp.clear();
   qp.H << 2, -2, -2, 2;  // (x - y)^2: rank 1
   qp.A << 1, 1;
   qp.b << 1;
@@ -188,7 +175,7 @@ TEST_CASE("qp: Maros-Meszaros TAME (singular H, equality and bounds)", "[qp]") {
 TEST_CASE("qp: Maros-Meszaros GENHS28 (singular H, 8 equalities)", "[qp]") {
   static QpProblem<10, 8, 0> qp;
   static QpSolver<10, 8, 0> s;
-  clear(qp);
+  qp.clear();
   for (int i = 0; i < 9; ++i) {  // sum (x_i + x_{i+1})^2: rank 9 of 10
     qp.H(i, i) += 2;
     qp.H(i + 1, i + 1) += 2;
@@ -218,7 +205,7 @@ TEST_CASE("qp: LPs with a unique vertex optimum (H = 0)", "[qp]") {
   std::uniform_real_distribution<double> unit(0.1, 1.0);
   double worst_x = 0, worst_kkt = 0;
   for (int trial = 0; trial < 50; ++trial) {
-    clear(qp);
+    qp.clear();
     Eigen::Matrix<double, 6, 1> x;
     for (int i = 0; i < 6; ++i) x[i] = normal(rng);
     for (int j = 0; j < 6; ++j) qp.A(0, j) = normal(rng);
@@ -262,7 +249,7 @@ TEST_CASE("qp: LPs with a unique vertex optimum (H = 0)", "[qp]") {
 TEST_CASE("qp: degenerate LP vertex (three rows through a 2-D vertex)", "[qp]") {
   static QpProblem<2, 0, 3> qp;
   static QpSolver<2, 0, 3> s;
-  clear(qp);
+  qp.clear();
   qp.g << -1, -1;  // max x + y
   qp.C << 1, 0, 0, 1, 1, 1;  // x <= 1, y <= 1, x + y <= 2: all active at (1, 1)
   qp.cu << 1, 1, 2;
@@ -281,7 +268,7 @@ TEST_CASE("qp: singular PSD QPs made unique by the equalities", "[qp]") {
   std::normal_distribution<double> normal;
   double worst_x = 0, worst_kkt = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    clear(qp);
+    qp.clear();
     Eigen::Matrix<double, 3, 6> B;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 6; ++j) B(i, j) = normal(rng);
@@ -314,20 +301,46 @@ TEST_CASE("qp: singular PSD QPs made unique by the equalities", "[qp]") {
   CHECK(worst_kkt <= 1e-9);
 }
 
+// The caller's own check of an unbounded result: x is feasible, and along
+// d = ray() (|d|_inf = 1) H d = 0 and g'd < 0, so the objective falls without
+// bound, while every row and bound with a finite side in d's direction keeps
+// row'd = 0 (exact here: the data are small integers and d = (1, 1) / 1).
+template <int kN, int kI, class R, class V>
+void check_ray(const QpProblem<kN, 0, kI>& qp, const R& r, const V& d) {
+  INFO("d = " << d.transpose() << ", x = " << r.x.transpose());
+  CHECK(d.template lpNorm<Eigen::Infinity>() == Approx(1.0));
+  CHECK((qp.H.template selfadjointView<Eigen::Lower>() * d).template lpNorm<Eigen::Infinity>() <= 1e-12);
+  CHECK(qp.g.dot(d) < -0.5);
+  for (int k = 0; k < kI; ++k) {
+    const double v = qp.C.row(k).dot(r.x), dv = qp.C.row(k).dot(d);
+    CHECK(v >= qp.cl[k] - 1e-12 * (1.0 + std::fabs(qp.cl[k])));
+    CHECK(v <= qp.cu[k] + 1e-12 * (1.0 + std::fabs(qp.cu[k])));
+    if (qp.cl[k] > -kInf) CHECK(dv >= -1e-12);
+    if (qp.cu[k] < kInf) CHECK(dv <= 1e-12);
+  }
+  for (int j = 0; j < kN; ++j) {
+    CHECK(r.x[j] >= qp.xl[j] - 1e-12);
+    CHECK(r.x[j] <= qp.xu[j] + 1e-12);
+    if (qp.xl[j] > -kInf) CHECK(d[j] >= -1e-12);
+    if (qp.xu[j] < kInf) CHECK(d[j] <= 1e-12);
+  }
+}
+
 TEST_CASE("qp: unbounded LP and singular QP give unbounded", "[qp]") {
   static QpProblem<2, 0, 1> qp;
   static QpSolver<2, 0, 1> s;
-  clear(qp);
+  qp.clear();
   qp.g << -1, -1;
   qp.C << 1, -1;  // x - y >= -1, x, y >= 0: the ray (1, 1) descends forever
   qp.cl << -1;
   qp.xl.setZero();
   const auto& lp = s.solve(qp);
   CHECK(lp.status == QpStatus::kUnbounded);
-  CHECK(std::isnan(lp.x[0]));  // documented: no point is returned
-  CHECK(lp.kkt.stationarity == kInf);
+  check_ray(qp, lp, s.ray());
   qp.H << 1, -1, -1, 1;  // (x - y)^2 / 2: flat along (1, 1)
-  CHECK(s.solve(qp).status == QpStatus::kUnbounded);
+  const auto& flat = s.solve(qp);
+  CHECK(flat.status == QpStatus::kUnbounded);
+  check_ray(qp, flat, s.ray());
   qp.xu << 5, kInf;  // now bounded: x = 5, y = 6 (the row), objective -11 + 0.5
   const auto& b = s.solve(qp);
   REQUIRE(b.status == QpStatus::kOptimal);
@@ -337,7 +350,7 @@ TEST_CASE("qp: unbounded LP and singular QP give unbounded", "[qp]") {
 TEST_CASE("qp: indefinite H is non_convex, semidefinite is not", "[qp]") {
   static QpProblem<3, 0, 0> qp;
   static QpSolver<3, 0, 0> s;
-  clear(qp);
+  qp.clear();
   qp.xl.setConstant(-1);
   qp.xu.setConstant(1);
   qp.H << 1, 0, 0, 0, -1e-6, 0, 0, 0, 1;  // lambda_min -1e-6 |H|: beyond semidefinite_tol
@@ -355,7 +368,7 @@ TEST_CASE("qp: indefinite H is non_convex, semidefinite is not", "[qp]") {
 TEST_CASE("qp: a warm start from the optimal working set of an LP needs at most one iteration", "[qp]") {
   static QpProblem<3, 0, 2> qp;
   static QpSolver<3, 0, 2> s;
-  clear(qp);
+  qp.clear();
   qp.g << -1, -2, -3;
   qp.C << 1, 1, 1, 1, -1, 0;
   qp.cu << 4, 1;
@@ -379,7 +392,7 @@ QpSolver<150, 0, 200> g_big_solver;
 TEST_CASE("qp: a 150-variable 200-row QP in static storage compiles and solves", "[qp]") {
   std::mt19937 rng(150);
   std::normal_distribution<double> normal;
-  clear(g_big_qp);
+  g_big_qp.clear();
   // H = I + 0.1 * (M + M') / 2 shifted definite; x* = 0.5 * ones with rows
   // 0..49 active at their upper side (multiplier 1): g = -(H x* + C_act' y).
   g_big_qp.H.setIdentity();
@@ -407,7 +420,7 @@ TEST_CASE("qp: a 150-variable 200-row QP in static storage compiles and solves",
 TEST_CASE("qp: invalid settings are refused, exactly those check_settings names", "[qp]") {
   static QpProblem<2, 0, 0> qp;
   static QpSolver<2, 0, 0> s;
-  clear(qp);
+  qp.clear();
   qp.H.setIdentity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   QpSettings bad[7];
@@ -454,7 +467,7 @@ TEST_CASE("qp: invalid settings are refused, exactly those check_settings names"
 TEST_CASE("qp: NaN in the unread upper triangle of H is ignored", "[qp]") {
   static QpProblem<2, 0, 0> qp;
   static QpSolver<2, 0, 0> s;
-  clear(qp);
+  qp.clear();
   qp.H << 2, std::numeric_limits<double>::quiet_NaN(), 0, 2;
   qp.g << -2, -4;
   const auto& r = s.solve(qp);

@@ -4,10 +4,15 @@
 // its feasibility is decided exactly) or <5,2,4>, a settings choice and a
 // warm-start working set. Asserted, on every input:
 //  - the solve returns (libFuzzer's -timeout catches a hang);
-//  - kOptimal only at a point that passes an independent scaled KKT check;
+//  - kOptimal only at a point that passes an independent scaled KKT check,
+//    its feasibility relative to the data (|side| + |row|_1), never to |x|;
 //  - kInfeasible on <2,1,3> only if the problem is infeasible in exact
 //    rational arithmetic (no vertex of the boxed feasible set exists);
-//  - every non-optimal status returns NaN for x (the documented contract).
+//  - kUnbounded only with a ray (QpSolver::ray) that passes an independent
+//    check, from a point feasible to the data's scale;
+//  - the reported iterations never exceed the cap, the attempts 1..3;
+//  - a non-optimal status keeps the last iterate or NaN, and its reported
+//    feasibility is that of the point returned (the documented contract).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -70,6 +75,36 @@ void decode(Bytes& in, QpProblem<N, ME, MI>& qp, bool box) {
   }
 }
 
+// Each side lo <= v <= up within tol (|side| + unit), the data's scale
+// (unit = |row|_1, 1 for a bound); for a nonzero multiplier y also the side
+// it belongs to (y < 0: lower, y > 0: upper).
+bool side_ok(double v, double unit, double lo, double up, double y, double tol) {
+  const bool low = lo > -kInf && !(lo - v <= tol * (unit + std::fabs(lo)));
+  const bool high = up < kInf && !(v - up <= tol * (unit + std::fabs(up)));
+  const bool comp = (y < 0 && !(v - lo <= tol * (unit + std::fabs(lo)))) || (y > 0 && !(up - v <= tol * (unit + std::fabs(up))));
+  if (low || high || comp) std::fprintf(stderr, "side: v %g lo %g up %g y %g (%d%d%d)\n", v, lo, up, y, low, high, comp);
+  return !(low || high || comp);
+}
+
+// Every row and bound at x (long double sums), with multipliers y or none.
+template <int N, int ME, int MI, class R>
+bool feasible(const QpProblem<N, ME, MI>& qp, const R& r, bool with_multipliers, double tol) {
+  auto dot = [&](const auto& row) {
+    long double v = 0;
+    for (int j = 0; j < N; ++j) v += static_cast<long double>(row[j]) * r.x[j];
+    return double(v);
+  };
+  for (int k = 0; k < ME; ++k)
+    if (!side_ok(dot(qp.A.row(k)), qp.A.row(k).template lpNorm<1>(), qp.b[k], qp.b[k], 0.0, tol)) return false;
+  for (int k = 0; k < MI; ++k)
+    if (!side_ok(dot(qp.C.row(k)), qp.C.row(k).template lpNorm<1>(), qp.cl[k], qp.cu[k],
+                 with_multipliers ? r.y_ineq[k] : 0.0, tol))
+      return false;
+  for (int j = 0; j < N; ++j)
+    if (!side_ok(r.x[j], 1.0, qp.xl[j], qp.xu[j], with_multipliers ? r.y_bound[j] : 0.0, tol)) return false;
+  return true;
+}
+
 // Independent KKT check (the solver's certify_tol is 1e-9; this is 1e-7).
 template <int N, int ME, int MI, class R>
 bool kkt_ok(const QpProblem<N, ME, MI>& qp, const R& r) {
@@ -94,24 +129,30 @@ bool kkt_ok(const QpProblem<N, ME, MI>& qp, const R& r) {
     std::fprintf(stderr, "stationarity %g vs terms %g\n", res, scale);
     return false;
   }
-  auto side = [&](double v, double av, double lo, double up, double y) {
-    const bool low = lo > -kInf && !(lo - v <= tol * (av + std::fabs(lo)));
-    const bool high = up < kInf && !(v - up <= tol * (av + std::fabs(up)));
-    const bool comp = (y < 0 && !(v - lo <= tol * (av + std::fabs(lo)))) || (y > 0 && !(up - v <= tol * (av + std::fabs(up))));
-    if (low || high || comp) std::fprintf(stderr, "side: v %g lo %g up %g y %g (%d%d%d)\n", v, lo, up, y, low, high, comp);
-    return !(low || high || comp);
+  return feasible(qp, r, true, tol);
+}
+
+// The ray of kUnbounded, checked from the data: |d|_inf = 1, H d ~ 0 and
+// g'd < 0 (relative to |H|, |g|), each row and bound with a finite side in
+// d's direction flat along d (1e-7 of |row|_1), and x feasible.
+template <int N, int ME, int MI, class R, class V>
+bool ray_ok(const QpProblem<N, ME, MI>& qp, const R& r, const V& d) {
+  const double tol = 1e-7;
+  if (!d.allFinite() || std::fabs(d.template lpNorm<Eigen::Infinity>() - 1.0) > 1e-12) return false;
+  const double hmax = qp.H.template triangularView<Eigen::Lower>().toDenseMatrix().cwiseAbs().maxCoeff();
+  const Eigen::Matrix<double, N, 1> hd = qp.H.template selfadjointView<Eigen::Lower>() * d;
+  if (!(hd.template lpNorm<Eigen::Infinity>() <= tol * hmax * N)) return false;
+  if (!(qp.g.dot(d) < 0.0)) return false;
+  auto flat = [&](double v, double unit, double lo, double up) {
+    return !((v > tol * unit && up < kInf) || (v < -tol * unit && lo > -kInf));
   };
   for (int k = 0; k < ME; ++k)
-    if (!side(qp.A.row(k).dot(r.x), qp.A.row(k).cwiseAbs().dot(r.x.cwiseAbs()) + qp.A.row(k).template lpNorm<1>(), qp.b[k],
-              qp.b[k], 0.0))
-      return false;
+    if (!flat(qp.A.row(k).dot(d), qp.A.row(k).template lpNorm<1>(), qp.b[k], qp.b[k])) return false;
   for (int k = 0; k < MI; ++k)
-    if (!side(qp.C.row(k).dot(r.x), qp.C.row(k).cwiseAbs().dot(r.x.cwiseAbs()) + qp.C.row(k).template lpNorm<1>(), qp.cl[k],
-              qp.cu[k], r.y_ineq[k]))
-      return false;
+    if (!flat(qp.C.row(k).dot(d), qp.C.row(k).template lpNorm<1>(), qp.cl[k], qp.cu[k])) return false;
   for (int j = 0; j < N; ++j)
-    if (!side(r.x[j], std::fabs(r.x[j]) + 1.0, qp.xl[j], qp.xu[j], r.y_bound[j])) return false;
-  return true;
+    if (!flat(d[j], 1.0, qp.xl[j], qp.xu[j])) return false;
+  return feasible(qp, r, false, tol);
 }
 
 // Exact feasibility of <2,1,3> with a finite box, in rational arithmetic
@@ -181,15 +222,20 @@ void run(Bytes& in, bool check_feasibility) {
   decode(in, qp, check_feasibility);
   QpSettings set;
   if (in.byte() % 8 == 0) set.max_iterations = 1 + in.byte() % 8;
+  const int cap = set.max_iterations > 0 ? set.max_iterations : qp_auto_max_iterations(N, ME, MI);
   QpWorkingSet<N, MI> ws;
   for (auto& w : ws.rows) w = static_cast<signed char>(int(in.byte() % 3) - 1);
   for (auto& w : ws.bounds) w = static_cast<signed char>(int(in.byte() % 3) - 1);
   const bool warm = in.byte() % 2;
   const auto& r = solver.solve(qp, set, warm ? &ws : nullptr);
+  if (r.iterations > cap) finding("more iterations than the cap", r.status);
+  if (r.attempts > 3) finding("more than three attempts", r.status);
   if (r.status == QpStatus::kOptimal) {
     if (!kkt_ok(qp, r)) finding("optimal at a point failing the independent KKT check", r.status);
-  } else if (!std::isnan(r.x[0])) {
-    finding("a non-optimal status returned a point", r.status);
+  } else if (r.status == QpStatus::kUnbounded) {
+    if (!ray_ok(qp, r, solver.ray())) finding("unbounded without a ray that passes the independent check", r.status);
+  } else if (r.x.allFinite() && !std::isfinite(r.kkt.feasibility)) {
+    finding("a non-optimal iterate without its residuals", r.status);
   }
   if constexpr (N == 2 && ME == 1 && MI == 3) {
     if (check_feasibility && r.status == QpStatus::kInfeasible && feasible_2d(qp))

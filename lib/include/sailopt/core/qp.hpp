@@ -30,11 +30,14 @@
 // kUnbounded only with a verified ray. A run that ends without a verified
 // outcome is repeated: warm -> cold -> cold with the proximal term (robust
 // where H is ill-conditioned); otherwise the status says what is known
-// (kIterationLimit, kNumericalFailure). Every non-optimal status returns NaN
-// for x, the multipliers and the objective, +inf residuals and an empty
-// working set. Every loop pass (working-set change, re-solve, proximal step)
-// counts toward max_iterations per run (at most three runs), so a solve
-// always returns. Invalid settings -> kInvalidSettings.
+// (kIterationLimit, kNumericalFailure). A non-optimal status keeps the last
+// run's iterate (x, multipliers, working set, its residuals) for inspection
+// and as a warm start; only a solve that formed no iterate (invalid settings
+// or data, an H that failed its factorisation) returns NaN, +inf residuals and
+// an empty working set. Every loop pass (working-set change, re-solve,
+// proximal step) counts toward max_iterations per run (at most three runs,
+// reported as attempts), so a solve always returns. Invalid settings ->
+// kInvalidSettings.
 //
 // Internally every two-sided row or bound becomes up to two one-sided
 // constraints n'x >= b with n = sigma*row (sigma = +1 lower side, -1 upper
@@ -80,9 +83,9 @@
 
 namespace sailopt {
 
-// Only kOptimal returns a solution. Every other status returns x, the
-// multipliers and the objective as NaN, the KKT residuals as +inf and an empty
-// working set, so that no caller can mistake the point for a solution.
+// Only kOptimal returns a solution. Every other status returns the last
+// iterate, which is no solution (kUnbounded: a feasible point, the ray from
+// QpSolver::ray()), or NaN where the solve formed none.
 enum class QpStatus : unsigned char {
   kOptimal,           // x passed the scaled KKT check (certify_tol) on the original problem
   kInfeasible,        // a Farkas combination of the constraints was verified (certify_tol)
@@ -169,6 +172,22 @@ struct QpProblem {
   QpMatrix<kIneq, kVars> C;   // mi x n
   QpMatrix<kIneq, 1> cl, cu;  // mi, cl <= cu
   QpMatrix<kVars, 1> xl, xu;  // n, xl <= xu
+
+  // The reset state: H = 0, g = 0, no bounds and no rows (each C row zero with
+  // infinite sides, each A row 0 = 0). A problem in static storage starts
+  // zero-filled, where an untouched bound of 0 fixes its variable at 0: after
+  // clear() a caller sets only the data its problem has.
+  void clear() {
+    H.setZero();
+    g.setZero();
+    A.setZero();
+    b.setZero();
+    C.setZero();
+    cl.setConstant(-std::numeric_limits<double>::infinity());
+    cu.setConstant(std::numeric_limits<double>::infinity());
+    xl.setConstant(-std::numeric_limits<double>::infinity());
+    xu.setConstant(std::numeric_limits<double>::infinity());
+  }
 };
 
 // -1 active at the lower bound, +1 at the upper bound, 0 inactive. Fixed rows
@@ -194,7 +213,8 @@ struct QpKkt {
 template <int kVars, int kEq, int kIneq>
 struct QpResult {
   QpStatus status;
-  int iterations;  // loop passes (working-set changes, re-solves, proximal steps)
+  int iterations;  // loop passes of the run that gave the status (<= max_iterations)
+  int attempts;    // runs made: warm, cold, cold with the proximal term (0 without a run)
   QpMatrix<kVars, 1> x;
   QpMatrix<kEq, 1> y_eq;
   QpMatrix<kIneq, 1> y_ineq;
@@ -224,6 +244,7 @@ class QpSolver {
   using Problem = QpProblem<kVars, kEq, kIneq>;
   using Result = QpResult<kVars, kEq, kIneq>;
   using WorkingSet = QpWorkingSet<kVars, kIneq>;
+  using Vec = Eigen::Matrix<double, kVars, 1>;
 
   // Solves qp; the result lives in the solver until the next solve.
   // warm_start: a working set (e.g. a previous result's) to start from.
@@ -232,6 +253,9 @@ class QpSolver {
     qp_ = &qp;
     set_ = settings;
     iterations_ = 0;
+    attempts_ = 0;
+    have_iterate_ = false;
+    undetermined_ = false;
     if (!qp_settings_valid(settings)) return finish(QpStatus::kInvalidSettings);
     max_iterations_ = settings.max_iterations > 0 ? settings.max_iterations
                                                   : qp_auto_max_iterations(kVars, kEq, kIneq);
@@ -250,28 +274,40 @@ class QpSolver {
     // Runs until one ends with a verified outcome: warm (if given), cold,
     // then, after a numerical failure of the cold run, cold with the proximal
     // term (robust where H is ill-conditioned).
-    // Each run has a budget of max_iterations; `iterations` reports the sum.
-    int used = 0;
+    // Each run has a budget of max_iterations; `iterations` reports the last
+    // run's, `attempts` the runs.
     for (int attempt = warm_start != nullptr ? 0 : 1; attempt < 3; ++attempt) {
       iterations_ = 0;
+      ++attempts_;
       status = run(attempt == 0 ? warm_start : nullptr, attempt == 2);
-      used += iterations_;
       if (status != QpStatus::kIterationLimit && status != QpStatus::kNumericalFailure) break;
-      // After the cold run only a numerical failure of the plain method is retried.
+      // After the cold run only a numerical failure of the plain method is
+      // retried, and not one whose x the double residual cannot pin down
+      // (the proximal term would not pin it either).
       if (attempt == 1 && (status == QpStatus::kIterationLimit || prox_eps_ > 0.0 || definite_only())) break;
+      if (undetermined_) break;
     }
-    iterations_ = used;
     return finish(status);
   }
 
   const Result& result() const { return result_; }
+
+  // After a kUnbounded result: the verified ray d (|d|_inf = 1) along which
+  // result().x + t d stays feasible for every t >= 0 and the objective falls
+  // without bound (H d = 0, g'd < 0, to ray_tol): the last proximal step,
+  // as descent_ray checked it; until the next solve.
+  Vec ray() const
+    requires(kProximal)
+  {
+    const Vec d = x_ - xc_;
+    return d / d.template lpNorm<Eigen::Infinity>();
+  }
 
  private:
   static constexpr int kRows = kEq + kIneq;    // general rows: A then C
   static constexpr int kCons = kRows + kVars;  // then the bounds
   static constexpr int kPacked = kVars * (kVars + 1) / 2;
   static constexpr double kInf = std::numeric_limits<double>::infinity();
-  using Vec = Eigen::Matrix<double, kVars, 1>;
   using Scope = typename Probe::Scope;
 
   bool definite_only() const { return !kProximal || set_.definite_only; }
@@ -418,6 +454,7 @@ class QpSolver {
   // point iterations on H + eps I (proximal_loop). Ends with the certificate.
   QpStatus run(const WorkingSet* warm_start, bool proximal) {
     q_ = 0;
+    have_iterate_ = false;
     x_.setZero();
     u_.setZero();
     if constexpr (kProximal) {
@@ -443,6 +480,7 @@ class QpSolver {
       tmp_ = x_;
       x_.noalias() = -J_ * tmp_;
     }
+    have_iterate_ = true;
     QpStatus status = add_equalities();
     if (status == QpStatus::kOptimal && warm_start != nullptr) add_warm_start(*warm_start);
     if (status == QpStatus::kOptimal) status = solve_forced();
@@ -690,12 +728,15 @@ class QpSolver {
     stationarity_residual(tmp_);
     newton_step();
   }
-  // The same step with rs already in tmp_ (kkt_measure leaves it there).
-  void newton_step() {
+  // The same step with rs already in tmp_ (kkt_measure leaves it there);
+  // accurate: the slacks in twice the working precision (Dot2).
+  void newton_step(bool accurate = false) {
     d_.noalias() = J_.transpose() * tmp_;
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
-      r_[j] = -slack(active_id_[jj], active_sigma_[jj]);
+      const int id = active_id_[jj], sigma = active_sigma_[jj];
+      r_[j] = -(accurate && id < kRows ? sigma * row_dot2(id, x_, sigma > 0 ? lower_of(id) : upper_of(id))
+                                       : slack(id, sigma));
     }
     solve_rt(r_);
     z_.setZero();
@@ -1038,7 +1079,7 @@ class QpSolver {
       const double step = (x_ - xc_).template lpNorm<Eigen::Infinity>();
       const bool settled = !(step > tol_dist()) || !(step < last_step) || iterations_ >= max_iterations_;
       last_step = step;
-      if (settled && certified(result_)) return QpStatus::kOptimal;
+      if (settled && certified(result_) && determined(result_)) return QpStatus::kOptimal;
       if (descent_ray()) return QpStatus::kUnbounded;
       if (iterations_ >= max_iterations_) return QpStatus::kIterationLimit;
       ++iterations_;
@@ -1072,26 +1113,104 @@ class QpSolver {
   }
 
   // The end of a strictly convex run: the certificate decides.
+  // The certificate bounds the residuals, not x's distance to the solution,
+  // which is the residual's rounding times the inverse of the working set's
+  // KKT matrix: far beyond certify_tol where H is tiny against g and the rows
+  // (x is then fixed only by |H||x|, below the rounding of the other terms),
+  // and there a multiplier's sign can hide below the rounding too. A Newton
+  // step on W from the residual in twice the precision measures both. A point
+  // it would not move beyond certify_tol (1 + |x|) is kept as it is (unless a
+  // multiplier turns negative: that constraint leaves W and the dual loop
+  // goes on) and certified; otherwise, or if the certificate fails, the step
+  // is taken (iterative refinement with extra-precise residuals) and the
+  // point measured again. Each step cuts the distance by about eps times the
+  // KKT matrix's condition (H = 1e-60 I against unit rows: from 1e27 out to
+  // the solution in three steps); a point that has not settled within
+  // kAccurateSteps (and the drops among them) is no solution.
   QpStatus certify_point() {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpCertify);
+    constexpr int kAccurateSteps = 8;
     fill_result(result_);
-    return certified(result_) ? QpStatus::kOptimal : QpStatus::kNumericalFailure;
+    for (int it = 0; it <= kAccurateSteps; ++it) {
+      for (int i = 0; i < kVars; ++i) tmp_[i] = stationarity_dot2(result_, i);
+      x_save_ = x_;
+      u_save_ = u_;
+      newton_step(true);
+      const double scale = 1.0 + x_save_.template lpNorm<Eigen::Infinity>();
+      if (!(z_.template lpNorm<Eigen::Infinity>() > set_.certify_tol * scale)) {
+        int k = -1;  // the most negative refined multiplier
+        for (int j = 0; j < q_; ++j)
+          if (dropable(j) && u_[j] < 0.0 && (k < 0 || u_[j] < u_[k])) k = j;
+        if (k >= 0) {
+          const QpStatus status = drop_and_continue(k);
+          if (status != QpStatus::kOptimal) return status;
+          fill_result(result_);
+          continue;
+        }
+        if (certified(result_)) {
+          x_ = x_save_;  // the certified point, unchanged
+          u_ = u_save_;
+          undetermined_ = !determined(result_);
+          return undetermined_ ? QpStatus::kNumericalFailure : QpStatus::kOptimal;
+        }
+      }
+      clamp_multipliers();
+      fill_result(result_);
+      if (!result_.x.allFinite()) return QpStatus::kNumericalFailure;
+    }
+    undetermined_ = true;
+    return QpStatus::kNumericalFailure;
+  }
+  // After certified(res) passed: is x pinned down to certify_tol (1 + |x|)
+  // by what the residual can show? Its rounding (per component, Dot2's bound
+  // eps |r| + gamma^2 terms_i, the terms in z_ as certified() leaves them)
+  // reaches x through |H^-1|_2 = |J|_2^2 <= |J|_1 |J|_inf (the reduced
+  // Hessian's inverse on W is no larger; with the proximal term, that of
+  // H + eps I). Where H is tiny against g and the rows, x is undetermined in
+  // double: no solution.
+  bool determined(const Result& res) const {
+    constexpr double kEps = std::numeric_limits<double>::epsilon();
+    double sq = 0.0;
+    for (int i = 0; i < kVars; ++i) {
+      const double d = kEps * res.kkt.stationarity + kDot2Gamma2 * z_[i];
+      sq += d * d;
+    }
+    const double scale = 1.0 + res.x.template lpNorm<Eigen::Infinity>();
+    const double inverse_norm = J_.cwiseAbs().colwise().sum().maxCoeff() * J_.cwiseAbs().rowwise().sum().maxCoeff();
+    return inverse_norm * std::sqrt(sq) <= set_.certify_tol * scale;
+  }
+  // W without its entry k (a multiplier of the wrong sign), then the dual loop.
+  QpStatus drop_and_continue(int k) {
+    if (iterations_ >= max_iterations_) return QpStatus::kIterationLimit;
+    drop_active(k);
+    ++iterations_;
+    kkt_correct();
+    const QpStatus status = restore_dual_feasibility(set_.multiplier_tol);
+    return status == QpStatus::kOptimal ? dual_loop() : status;
   }
 
   // The scaled KKT check on the original problem (H, g, no proximal term),
-  // each residual relative to the magnitude of the terms it is made of:
+  // each residual relative to the magnitude of the data it is made of:
   //  stationarity |Hx + g + A'y + C'y + y_b|_inf <= tol * |s|_inf with
   //    s = |H||x| + |g| (componentwise). The constraint terms are left out of
   //    the scale on purpose: at a solution they sum to -(Hx + g), and terms
   //    much larger than that cancel (nearly dependent active rows with huge
   //    multipliers), which is exactly when the point cannot be trusted;
-  //  each side lo <= row'x (<= up): violation <= tol * sc, and for a nonzero
-  //    multiplier also |row'x - side| <= tol * sc, sc = |row||x| + |side| + |row|_1
-  //    (the last term is the floor of the unit x scale, like feasibility_tol's 1 + |x|).
+  //  each side lo <= row'x (<= up): violation <= tol * (|side| + |row|_1), and
+  //    for a nonzero multiplier also |row'x - side| within that. The scale is
+  //    the data's (x of unit size), never |row||x|: a wrong x far out would
+  //    otherwise widen its own allowance.
+  // Each residual is computed in double, so its rounding must fit in the
+  // tolerance as well: first the plain sums with a bound on their rounding;
+  // where that bound alone is what fails, the sums again in twice the working
+  // precision (Dot2), whose rounding is eps |sum| + (m eps)^2 sum |terms|.
   bool certified(const Result& res) {
-    const Problem& qp = *qp_;
     const double tol = set_.certify_tol;
     if (!res.x.allFinite() || !std::isfinite(res.objective)) return false;
+    return stationarity_certified(res, tol) && constraints_certified(res, tol);
+  }
+  bool stationarity_certified(const Result& res, double tol) {
+    const Problem& qp = *qp_;
     col_.setZero();  // s
     const auto& H = qp.H;
     for (int j = 0; j < kVars; ++j) {
@@ -1102,23 +1221,90 @@ class QpSolver {
       }
     }
     col_ += qp.g.cwiseAbs();
-    // The residual is itself computed in double: its rounding, up to
-    // n eps (|s| + |A'||y| + |C'||y| + |y_b|), must fit in the tolerance too.
+    const double limit = tol * col_.template lpNorm<Eigen::Infinity>();
+    if (!(res.kkt.stationarity <= limit)) return false;
+    // Every term of the residual: |s| + |A'||y| + |C'||y| + |y_b|.
     z_ = col_ + res.y_bound.cwiseAbs();
     if constexpr (kEq > 0) z_.noalias() += qp.A.cwiseAbs().transpose() * res.y_eq.cwiseAbs();
     if constexpr (kIneq > 0) z_.noalias() += qp.C.cwiseAbs().transpose() * res.y_ineq.cwiseAbs();
-    const double rounding = (kVars + kRows + 1) * std::numeric_limits<double>::epsilon() *
-                            z_.template lpNorm<Eigen::Infinity>();
-    if (!(res.kkt.stationarity + rounding <= tol * col_.template lpNorm<Eigen::Infinity>())) return false;
-    for (int id = 0; id < kCons; ++id) {
-      const double v = row_dot(id, res.x), av = row_abs_dot(id, res.x) + row_abs_sum(id);
-      const double lo = lower_of(id), up = upper_of(id), y = multiplier_of(res, id);
-      if (lo > -kInf && !(lo - v <= tol * (av + std::fabs(lo)))) return false;
-      if (up < kInf && !(v - up <= tol * (av + std::fabs(up)))) return false;
-      if (y < 0.0 && !(v - lo <= tol * (av + std::fabs(lo)))) return false;
-      if (y > 0.0 && !(up - v <= tol * (av + std::fabs(up)))) return false;
+    constexpr double kEps = std::numeric_limits<double>::epsilon();
+    if (res.kkt.stationarity + kSumTerms * kEps * z_.template lpNorm<Eigen::Infinity>() <= limit) return true;
+    for (int i = 0; i < kVars; ++i) {
+      const double r = stationarity_dot2(res, i);
+      if (!(std::fabs(r) * (1.0 + kEps) + kDot2Gamma2 * z_[i] <= limit)) return false;
     }
     return true;
+  }
+  bool constraints_certified(const Result& res, double tol) const {
+    for (int id = 0; id < kCons; ++id) {
+      const double lo = lower_of(id), up = upper_of(id), y = multiplier_of(res, id);
+      const bool lower = lo > -kInf, upper = up < kInf;
+      if (!lower && !upper) continue;
+      const double v = row_dot(id, res.x), unit = row_abs_sum(id);
+      const double lo_tol = tol * (std::fabs(lo) + unit), up_tol = tol * (std::fabs(up) + unit);
+      auto holds = [&](double value) {  // lo - value <= lo_tol, value - up <= up_tol, and the active side
+        if (lower && !(lo - value <= lo_tol)) return false;
+        if (upper && !(value - up <= up_tol)) return false;
+        if (y < 0.0 && !(value - lo <= lo_tol)) return false;
+        return !(y > 0.0 && !(up - value <= up_tol));
+      };
+      if (id >= kRows) {  // a bound: v = x_i exactly
+        if (!holds(v)) return false;
+        continue;
+      }
+      constexpr double kEps = std::numeric_limits<double>::epsilon();
+      const double terms = row_abs_dot(id, res.x), rounding = kVars * kEps * terms;
+      if (holds(v - rounding) && holds(v + rounding)) continue;
+      const double v2 = row_dot2(id, res.x, 0.0), rounding2 = kEps * std::fabs(v2) + kDot2Gamma2 * terms;
+      if (!holds(v2 - rounding2) || !holds(v2 + rounding2)) return false;
+    }
+    return true;
+  }
+  // A sum of products carried as s + c with error-free transformations
+  // (Ogita, Rump, Oishi, "Accurate sum and dot product", SIAM J. Sci. Comput.
+  // 26, 2005, Algorithm 5.3 Dot2), accurate to eps |sum| + gamma_m^2 sum
+  // |terms| (their Proposition 5.5, gamma_m = m u / (1 - m u), u = eps / 2).
+  // kSumTerms bounds m for every sum here: a stationarity component's n +
+  // rows + 2 terms, a row's n + 1.
+  static constexpr double kSumTerms = kVars + kRows + 2;
+  static constexpr double kDot2Gamma2 = [] {
+    constexpr double mu = kSumTerms * std::numeric_limits<double>::epsilon() / 2;
+    return (mu / (1.0 - mu)) * (mu / (1.0 - mu));
+  }();
+  struct Dot2 {
+    double s = 0.0, c = 0.0;
+    void add(double a, double b) {
+      const double p = a * b, ep = std::fma(a, b, -p);
+      const double t = s + p, bp = t - s;
+      c += (s - (t - bp)) + (p - bp) + ep;
+      s = t;
+    }
+    double value() const { return s + c; }
+  };
+  double stationarity_dot2(const Result& res, int i) const {  // (Hx + g + A'y + C'y + y_b)_i
+    const Problem& qp = *qp_;
+    Dot2 sum;
+    for (int j = 0; j < kVars; ++j) sum.add(j < i ? qp.H(i, j) : qp.H(j, i), res.x[j]);  // lower triangle
+    sum.add(qp.g[i], 1.0);
+    if constexpr (kEq > 0)
+      for (int k = 0; k < kEq; ++k) sum.add(qp.A(k, i), res.y_eq[k]);
+    if constexpr (kIneq > 0)
+      for (int k = 0; k < kIneq; ++k) sum.add(qp.C(k, i), res.y_ineq[k]);
+    sum.add(res.y_bound[i], 1.0);
+    return sum.value();
+  }
+  double row_dot2(int id, const Vec& v, double side) const {  // row(id)'v - side for a general row
+    Dot2 sum;
+    sum.add(-side, 1.0);
+    if constexpr (kEq > 0) {
+      if (id < kEq) {
+        for (int j = 0; j < kVars; ++j) sum.add(qp_->A(id, j), v[j]);
+        return sum.value();
+      }
+    }
+    if constexpr (kIneq > 0)
+      for (int j = 0; j < kVars; ++j) sum.add(qp_->C(id - kEq, j), v[j]);
+    return sum.value();
   }
   static double multiplier_of(const Result& res, int id) {
     if constexpr (kEq > 0) {
@@ -1151,14 +1337,18 @@ class QpSolver {
   }
 
   // ---- result
-  // Only kOptimal keeps the point (filled and certified by the run); every
-  // other status returns NaN for x, the multipliers and the objective, +inf
-  // residuals and an empty working set.
+  // kOptimal's point was filled and certified by the run; another status
+  // keeps the run's last iterate, or NaN where no run formed one.
   const Result& finish(QpStatus status) {
     Result& res = result_;
     res.status = status;
     res.iterations = iterations_;
+    res.attempts = attempts_;
     if (status == QpStatus::kOptimal) return res;
+    if (have_iterate_) {
+      fill_result(res);
+      return res;
+    }
     const double nan = std::numeric_limits<double>::quiet_NaN();
     res.x.setConstant(nan);
     res.y_eq.setConstant(nan);
@@ -1232,6 +1422,9 @@ class QpSolver {
   QpSettings set_{};
   int max_iterations_ = 0;
   int iterations_ = 0;
+  int attempts_ = 0;
+  bool have_iterate_ = false;  // a run has formed x (the result keeps it whatever the status)
+  bool undetermined_ = false;  // certify_point: x cannot be pinned down in double (not retried)
   int q_ = 0;  // working-set size
   int forced_ = 0;  // entries appended by add_equalities/add_warm_start, not yet solved for
   QpMatrix<kVars, kVars> J_;              // L^-T Q, n x n
