@@ -301,6 +301,124 @@ TEST_CASE("mpc: a NaN measurement, |v| = 0 and zero wind fall back and the loop 
   CHECK(r.summary.fallbacks == 3);
 }
 
+namespace {
+
+bool normal(const ControlResult<ChannelBeatNlp>& r) {
+  return !r.fallback && (r.status == ControlStatus::kConverged || r.status == ControlStatus::kIterationCap ||
+                         r.status == ControlStatus::kRtiStep);
+}
+
+// A bad FIRST measurement builds no plan (the guess cannot be simulated
+// from it); the first good measurement after it starts a fresh plan, the
+// problem's guess from that state solved within max_iterations, so every
+// good period is a normal step (stated bound: 0 periods of delay).
+template <ControllerMode kMode>
+void check_recovers_from_first(ChannelBeatNlp::StateVec first) {
+  auto c = std::make_unique<Controller<ChannelBeatNlp, kMode>>();
+  const Values<double, 2> wind = {-5.0, 0.0};
+  c->reset(first, wind);
+  const auto r0 = c->step(first, wind);
+  CHECK(r0.fallback);
+  CHECK(std::isfinite(r0.u[0]));
+  for (int k = 1; k <= 8; ++k) {
+    auto x = ChannelBeat::initial_state<ChannelBeatNlp::StateVec>();
+    x[kPx] = 4.6 * 0.3 * k;  // sailing up the centre line
+    const auto r = c->step(x, wind);
+    INFO("period " << k << ": " << to_string(r.status) << ", sqp " << to_string(r.sqp_status));
+    CHECK(normal(r));
+    CHECK(r.iterations <= c->settings().max_iterations + c->settings().alternative_max_iterations +
+                              c->settings().rti_preparation_iterations);
+    CHECK(r.safe);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("mpc: after a bad first measurement the next good one is a normal step (SQP, RTI)", "[mpc]") {
+  auto rest = ChannelBeat::initial_state<ChannelBeatNlp::StateVec>();
+  rest[kVx] = rest[kVy] = 0.0;  // at rest: the model is singular at |v| = 0
+  auto nan = ChannelBeat::initial_state<ChannelBeatNlp::StateVec>();
+  nan[kVx] = std::numeric_limits<double>::quiet_NaN();
+  SECTION("SQP, at rest") { check_recovers_from_first<ControllerMode::kSqp>(rest); }
+  SECTION("SQP, NaN") { check_recovers_from_first<ControllerMode::kSqp>(nan); }
+  SECTION("RTI, at rest") { check_recovers_from_first<ControllerMode::kRti>(rest); }
+  SECTION("RTI, NaN") { check_recovers_from_first<ControllerMode::kRti>(nan); }
+}
+
+// Seeded random measurement sequences: each period the controller sees the
+// plant's state (good), a NaN in a random component, the boat at rest, or a
+// jump (a sound state elsewhere in the channel: the position moved by up to
+// 40 m, the heading turned by up to 45 deg). The plant sails on with the
+// control applied (restarted if it stalls). Invariant: never more than
+// kRecovery consecutive sound measurements (good or jump) without a normal
+// step, every control finite and within its bounds, and every call returns.
+template <ControllerMode kMode>
+void random_measurements(std::uint64_t seed) {
+  constexpr int kPeriods = 100, kRecovery = 2;
+  auto c = std::make_unique<Controller<ChannelBeatNlp, kMode>>();
+  const WindField wind;
+  Plant plant;
+  plant.wind = &wind;
+  const auto start = ChannelBeat::initial_state<ChannelBeatNlp::StateVec>();
+  State<double> x;
+  for (int k = 0; k < kStateDim; ++k) x[k] = start[k];
+  double alpha_prev = start[kAlphaPrev];
+  SplitMix64 rng(seed);
+  c->reset(start, {-5.0, 0.0});
+  int sound_without_normal = 0, worst = 0, faults = 0;
+  for (int k = 0; k < kPeriods; ++k) {
+    const double t = k * 0.3;
+    const Wind w = wind.at(t);
+    ChannelBeatNlp::StateVec m;
+    for (int i = 0; i < kStateDim; ++i) m[i] = x[i];
+    m[kAlphaPrev] = alpha_prev;
+    const double kind = rng.uniform(0.0, 1.0);
+    bool sound = true;
+    if (kind < 0.12) {
+      m[static_cast<int>(rng.uniform(0.0, 6.0))] = std::numeric_limits<double>::quiet_NaN();
+      sound = false;
+    } else if (kind < 0.24) {
+      m[kVx] = m[kVy] = 0.0;
+      sound = false;
+    } else if (kind < 0.36) {
+      m[kPx] += rng.uniform(-40.0, 40.0);
+      m[kPy] = rng.uniform(-15.0, 15.0);
+      const double turn = rng.uniform(-0.785, 0.785), vx = m[kVx], vy = m[kVy];
+      m[kVx] = std::cos(turn) * vx - std::sin(turn) * vy;
+      m[kVy] = std::sin(turn) * vx + std::cos(turn) * vy;
+    }
+    faults += sound ? 0 : 1;
+    const auto r = c->step(m, {w.x, w.y});
+    INFO("seed " << seed << " period " << k << ": " << to_string(r.status));
+    REQUIRE(r.u.allFinite());
+    CHECK(std::abs(r.u[kOmega]) <= kPaperParams.turn_rate_limit);
+    CHECK(std::abs(r.u[kAlpha]) <= kPaperParams.angle_limit);
+    if (normal(r)) {
+      sound_without_normal = 0;
+    } else if (sound) {
+      worst = std::max(worst, ++sound_without_normal);
+    }
+    double max_abs_py = 0.0;
+    const Control<double> u = {r.u[kOmega], r.u[kAlpha]};
+    if (plant.advance(x, u, t, 0.3, max_abs_py) != ModelStatus::kOk || std::hypot(x[kVx], x[kVy]) < 0.5) {
+      for (int i = 0; i < kStateDim; ++i) x[i] = start[i];  // stalled: a new start, a jump to the controller
+      x[kPx] = 4.6 * t;
+    } else {
+      alpha_prev = u[kAlpha];
+    }
+  }
+  INFO("seed " << seed << ": " << faults << " faults, longest run of sound measurements without a normal step "
+                 << worst);
+  CHECK(faults > 10);  // the sequence exercised the fallbacks
+  CHECK(worst <= kRecovery);
+}
+
+TEST_CASE("mpc: random measurement sequences (NaN, at rest, jumps, good): a normal step within 2 sound periods",
+          "[mpc]") {
+  for (std::uint64_t seed : {1u, 2u, 3u}) random_measurements<ControllerMode::kSqp>(seed);
+  for (std::uint64_t seed : {1u, 2u}) random_measurements<ControllerMode::kRti>(seed);
+}
+
 // The fallback control is the shifted plan's: the previous plan's second control.
 TEST_CASE("mpc: the fallback applies the previous plan shifted by one interval", "[mpc]") {
   auto c = std::make_unique<SqpController>();

@@ -102,6 +102,10 @@ sailopt_status set_guess(Handle* h, const double* states, std::size_t n_states, 
   if (states == nullptr || controls == nullptr) return SAILOPT_ERROR_NULL;
   if (const sailopt_status s = check_count(n_states, Handle::kStateValues); s != SAILOPT_OK) return s;
   if (const sailopt_status s = check_count(n_controls, Handle::kControlValues); s != SAILOPT_OK) return s;
+  for (std::size_t i = 0; i < Handle::kStateValues; ++i)  // all checked before any is stored
+    if (!std::isfinite(states[i])) return SAILOPT_ERROR_BAD_VALUE;
+  for (std::size_t i = 0; i < Handle::kControlValues; ++i)
+    if (!std::isfinite(controls[i])) return SAILOPT_ERROR_BAD_VALUE;
   for (int i = 0; i <= Handle::kN; ++i) {
     for (int k = 0; k < Handle::kNx; ++k) h->guess[Nlp::state_index(i, k)] = states[i * Handle::kNx + k];
     if (i == Handle::kN) break;

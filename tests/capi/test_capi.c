@@ -222,9 +222,15 @@ static void test_close_hauled_solves(void) {
         "the cause is kept: (12), (19) undefined at |v| = 0");
 
   zero_speed[0] = NAN;
-  CHECK(sailopt_close_hauled_set_guess(h, zero_speed, kStates, us, kControls) == SAILOPT_OK,
-        "values are the solver's to check");
-  CHECK(sailopt_close_hauled_solve(h) == SAILOPT_INVALID_INPUT, "the SQP refuses a non-finite guess");
+  CHECK(sailopt_close_hauled_set_guess(h, zero_speed, kStates, us, kControls) == SAILOPT_ERROR_BAD_VALUE,
+        "a NaN state in the guess is refused");
+  zero_speed[0] = 0.0;
+  us[kControls - 1] = INFINITY;
+  CHECK(sailopt_close_hauled_set_guess(h, zero_speed, kStates, us, kControls) == SAILOPT_ERROR_BAD_VALUE,
+        "an infinite control in the guess is refused");
+  CHECK(sailopt_close_hauled_solve(h) == SAILOPT_EVALUATION_FAILURE && sailopt_close_hauled_result(h, &r) == SAILOPT_OK &&
+            r.model_status == SAILOPT_MODEL_ZERO_BOAT_SPEED,
+        "a refused guess changes nothing: the zero-speed guess set before is still the one solved from");
 
   /* The paper's guess starts at v = (2, 2) m/s (55): that wind is no apparent wind. */
   CHECK(sailopt_close_hauled_clear_guess(h) == SAILOPT_OK && sailopt_close_hauled_set_wind(h, 2.0, 2.0) == SAILOPT_OK,

@@ -137,13 +137,16 @@ using Result = OcpSqp<Nlp>::Result;
 // The independent check of a solved point: host/kkt.hpp's residuals from the
 // NLP's own functions, within the settings' tolerances; the slack is the
 // rounding of a residual summed in another order than the SQP's (~1e3 eps
-// of the largest term, the multipliers' size).
+// of the largest term, the multipliers' size). Feasibility involves no
+// multiplier: its slack is the data's (1e3 eps of unit-scale values), so a
+// point far out cannot widen its own allowance.
 void check_solved(Nlp& nlp, const SqpSettings& s, const Result& r) {
   const NlpKkt k = kkt_residuals(nlp, r.x, r.y, r.y_bound);
+  const double eps = std::numeric_limits<double>::epsilon();
   const double terms = 1.0 + r.y.lpNorm<Eigen::Infinity>() + r.y_bound.lpNorm<Eigen::Infinity>() +
                        r.x.lpNorm<Eigen::Infinity>();
-  const double slack = 1e3 * std::numeric_limits<double>::epsilon() * terms;
-  if (!(k.stationarity <= s.stationarity_tol + slack && k.feasibility <= s.feasibility_tol + slack &&
+  const double slack = 1e3 * eps * terms;
+  if (!(k.stationarity <= s.stationarity_tol + slack && k.feasibility <= s.feasibility_tol + 1e3 * eps &&
         k.complementarity <= s.complementarity_tol + slack)) {
     std::fprintf(stderr, "independent KKT: %g %g %g, tolerances %g %g %g, slack %g\n", k.stationarity,
                  k.feasibility, k.complementarity, s.stationarity_tol, s.feasibility_tol, s.complementarity_tol,

@@ -30,6 +30,12 @@
 // any failure the control is the shifted previous plan's first control,
 // which is finite and within its bounds by construction, and the result
 // says so (ControlStatus, fallback = true) with the cause.
+// Recovery: a plan whose guess could not be simulated (reset at a bad
+// state) or that a solve or the model failed from is no start for the next
+// period. The next measurement that passes the checks then starts a fresh
+// plan: the problem's initial guess from that x0, solved by the SQP within
+// max_iterations (then the alternative start, as in kSqp), in either mode.
+// A refused measurement alone keeps the plan, which still holds for the next.
 //
 // Sizes are the problem's, at compile time; no heap. The object is large
 // (the SQP's or the QP's workspace): the caller places it (static storage
@@ -361,16 +367,7 @@ class Controller {
   // A cold plan: the problem's initial guess from x0 (controls at their
   // bounds' projection of zero if even that cannot be simulated).
   void reset(const StateVec& x0, const Params& p) {
-    nlp_.data().x0 = x0;
-    nlp_.data().parameters = p;
-    plan_ = Plan<Nlp>{};
-    alternative_continues_ = false;
-    if (!nlp_.initial_guess(plan_.x)) {
-      for (int i = 0; i <= Nlp::kN; ++i) Nlp::state(plan_.x, i) = x0;
-      for (int i = 0; i < Nlp::kN; ++i)
-        Nlp::control(plan_.x, i) = ControlVec::Zero().cwiseMax(nlp_.data().u_lower[i]).cwiseMin(nlp_.data().u_upper[i]);
-      return;
-    }
+    if (!guess_plan(x0, p)) return;
     if constexpr (kMode == ControllerMode::kRti) cold_start();
   }
 
@@ -380,7 +377,7 @@ class Controller {
       prepare(p);
       return feedback(x0, p);
     } else {
-      return step_sqp(x0, p);
+      return solve_step(x0, p);
     }
   }
 
@@ -389,6 +386,7 @@ class Controller {
   void prepare(const Params& p)
     requires(kMode == ControllerMode::kRti)
   {
+    if (!plan_usable_) return;  // no start to prepare: the feedback makes a fresh plan from its x0
     nlp_.data().parameters = p;
     nlp_.data().x0 = Nlp::state(plan_.x, 0);
     prepared_iterations_ = 0;
@@ -403,12 +401,13 @@ class Controller {
     // The full steps led where the model fails: make the plan consistent
     // again, its controls simulated from the predicted state, and retry.
     plan_.has_working_set = false;
-    if (nlp_.simulate(plan_.x)) (void)engine_.prepare(nlp_, plan_);
+    plan_usable_ = nlp_.simulate(plan_.x) && engine_.prepare(nlp_, plan_);
   }
   // RTI, after it: embed x0, solve the QP, step.
   Result feedback(const StateVec& x0, const Params& p)
     requires(kMode == ControllerMode::kRti)
   {
+    if (!plan_usable_) return solve_step(x0, p);
     Result r;
     if (!engine_.prepared()) {
       r.eval_status = nlp_.last_eval_status();
@@ -421,6 +420,7 @@ class Controller {
     if (r.qp_status != QpStatus::kOptimal) {
       r.sqp_status = SqpStatus::kQpFailure;
       r.status = ControlStatus::kSolverFailure;
+      plan_usable_ = false;
       return fall_back(r);
     }
     r.warm_iterations = 1;
@@ -433,13 +433,19 @@ class Controller {
  private:
   using Engine = std::conditional_t<kMode == ControllerMode::kSqp, Sqp_, detail::RtiIteration<Nlp>>;
 
-  // kSqp: the warm solve from the plan, and the problem's alternative start
-  // if it proposes one; the lower objective is the new plan.
-  Result step_sqp(const StateVec& x0, const Params& p) {
+  // kSqp's step, and either mode's recovery: the SQP from the plan (a fresh
+  // one if the last is no start) within max_iterations, and the
+  // problem's alternative start if it proposes one; the lower objective is
+  // the new plan.
+  Result solve_step(const StateVec& x0, const Params& p) {
     Result r;
+    if (!plan_usable_ && plausible(x0, p, r)) (void)guess_plan(x0, p);
     if (!accept_measurement(x0, p, r)) return fall_back(r);
-    engine_.warm_start_working_set(plan_.working_set);
-    const auto& s = engine_.solve(nlp_, plan_.x, plan_.y, plan_.y_bound);
+    sqp().warm_start_working_set(plan_.working_set);
+    const auto& s = [&]() -> const typename Sqp_::Result& {
+      if constexpr (kMode == ControllerMode::kSqp) return engine_.solve(nlp_, plan_.x, plan_.y, plan_.y_bound);
+      else return capped_solve(plan_.x, settings_.max_iterations, plan_);  // the SQP's own cap is the cold start's
+    }();
     r.iterations = r.warm_iterations = s.iterations;
     r.sqp_status = s.status;
     r.qp_status = s.qp_status;
@@ -447,6 +453,7 @@ class Controller {
     if (s.status != SqpStatus::kSolved && s.status != SqpStatus::kIterationLimit) {
       r.status = s.status == SqpStatus::kEvaluationFailure ? ControlStatus::kModelFailure
                                                            : ControlStatus::kSolverFailure;
+      plan_usable_ = false;
       return fall_back(r);
     }
     take(s, r);
@@ -553,6 +560,22 @@ class Controller {
     plan_.y_bound = s.y_bound;
     plan_.working_set = sqp().working_set();
     plan_.has_working_set = true;
+    plan_usable_ = true;
+  }
+
+  // A cold plan: the problem's initial guess from x0 (controls at their
+  // bounds' projection of zero if even that cannot be simulated: false).
+  bool guess_plan(const StateVec& x0, const Params& p) {
+    nlp_.data().x0 = x0;
+    nlp_.data().parameters = p;
+    plan_ = Plan<Nlp>{};
+    alternative_continues_ = false;
+    plan_usable_ = nlp_.initial_guess(plan_.x);
+    if (plan_usable_) return true;
+    for (int i = 0; i <= Nlp::kN; ++i) Nlp::state(plan_.x, i) = x0;
+    for (int i = 0; i < Nlp::kN; ++i)
+      Nlp::control(plan_.x, i) = ControlVec::Zero().cwiseMax(nlp_.data().u_lower[i]).cwiseMin(nlp_.data().u_upper[i]);
+    return false;
   }
 
   static Engine make_engine(const ControllerSettings& s) {
@@ -569,28 +592,14 @@ class Controller {
   // RTI starts from a converged plan (as acados' RTI is initialised), the
   // SQP solved to its tolerances at the first state; kept unless it fails.
   void cold_start() {
-    auto& sqp = engine_.sqp();
-    const auto& r = sqp.solve(nlp_, plan_.x);
-    if (r.status != SqpStatus::kSolved && r.status != SqpStatus::kIterationLimit) return;
-    plan_.x = r.x;
-    plan_.y = r.y;
-    plan_.y_bound = r.y_bound;
-    plan_.working_set = sqp.working_set();
-    plan_.has_working_set = true;
+    const auto& r = engine_.sqp().solve(nlp_, plan_.x);
+    if (r.status == SqpStatus::kSolved || r.status == SqpStatus::kIterationLimit) take_plan(r);
   }
 
   // Finite, accepted by the problem, and the model evaluates at (x0, u_0 of
   // the plan); then x0 and p go to the NLP's data. False: r says why.
   bool accept_measurement(const StateVec& x0, const Params& p, Result& r) {
-    r.status = ControlStatus::kBadMeasurement;
-    r.eval_status = P::Status::kNonFinite;
-    if (!x0.allFinite()) return false;
-    for (double v : p)
-      if (!std::isfinite(v)) return false;
-    if constexpr (detail::ChecksMeasurement<P, StateVec>) {
-      r.eval_status = nlp_.problem().check_measurement(x0, p);
-      if (r.eval_status != P::Status::kOk) return false;
-    }
+    if (!plausible(x0, p, r)) return false;
     Values<double, P::kNx> xs;
     Values<double, P::kNu> us;
     for (int k = 0; k < P::kNx; ++k) xs[k] = x0[k];
@@ -603,6 +612,19 @@ class Controller {
     }
     nlp_.data().x0 = x0;
     nlp_.data().parameters = p;
+    return true;
+  }
+  // Finite and accepted by the problem (r: kBadMeasurement and why if not).
+  bool plausible(const StateVec& x0, const Params& p, Result& r) const {
+    r.status = ControlStatus::kBadMeasurement;
+    r.eval_status = P::Status::kNonFinite;
+    if (!x0.allFinite()) return false;
+    for (double v : p)
+      if (!std::isfinite(v)) return false;
+    if constexpr (detail::ChecksMeasurement<P, StateVec>) {
+      r.eval_status = nlp_.problem().check_measurement(x0, p);
+      if (r.eval_status != P::Status::kOk) return false;
+    }
     return true;
   }
 
@@ -644,6 +666,7 @@ class Controller {
   Plan<Nlp> plan_;
   Plan<Nlp> alternative_;             // the alternative's last iterate (try_alternative)
   bool alternative_continues_ = false;  // the next offer continues from it
+  bool plan_usable_ = false;  // the plan is a solve's or reset's guess, no failure since: the next start
   typename Nlp::ConVector scratch_c_ = Nlp::ConVector::Zero();  // RTI: advance_plan's constraint values
   int prepared_iterations_ = 0;      // RTI: the preparation's SQP iterations (the alternative's)
   bool prepared_alternative_ = false;  // RTI: the preparation took the alternative
