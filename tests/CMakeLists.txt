@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
@@ -30,13 +31,20 @@ add_executable(sailopt_tests
   test_params.cpp
 )
 target_compile_definitions(sailopt_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_include_directories(sailopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sailopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples/unicycle)
 # -O1: the tests are dominated by compile time (Eigen fixed-size templates);
 # the timed figures come from the host programs, built -O3.
 target_compile_options(sailopt_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main sailopt_test_instances)
 target_link_libraries(sailopt_tests PRIVATE sailopt::host)
 catch_discover_tests(sailopt_tests)
+
+# The model writer's API: derivative check, the grid's home, the cold start.
+add_executable(sailopt_api_tests test_problem_api.cpp)
+target_link_libraries(sailopt_api_tests PRIVATE sailopt_test_main sailopt::sailopt sailopt::host Catch2::Catch2)
+target_include_directories(sailopt_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sailopt_api_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+catch_discover_tests(sailopt_api_tests)
 
 # The host's peers and their adapters: the sparsity the NLPs declare, Ipopt
 # and the SQP-Ipopt cross-check (if the build has Ipopt), NLopt SLSQP (if
@@ -49,12 +57,12 @@ endif()
 if(TARGET sailopt_nlopt)
   target_sources(sailopt_host_tests PRIVATE test_nlopt.cpp)
 endif()
-target_include_directories(sailopt_host_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sailopt_host_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples/unicycle)
 target_compile_options(sailopt_host_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_host_tests PRIVATE sailopt::host Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_host_tests)
 
-# The CLI's error paths (SPEC.md: non-zero exit, one line on stderr).
+# The CLI's error paths (non-zero exit, one line on stderr).
 set(cli_expect sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 set(cli $<TARGET_FILE:sailopt_cli>)
 add_test(NAME cli.bare_call_prints_usage COMMAND ${cli_expect} 2 "^usage: sailopt solve" --lines 8 -- ${cli})
@@ -82,7 +90,7 @@ else()
     COMMAND ${cli_expect} 2 "^sailopt: crosscheck needs Ipopt" -- ${cli} crosscheck)
 endif()
 
-# The controller and its closed loop (issue 11): a small executable of its own.
+# The controller and its closed loop: a small executable of its own.
 add_executable(sailopt_mpc_tests test_mpc.cpp)
 target_compile_definitions(sailopt_mpc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(sailopt_mpc_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
@@ -107,6 +115,13 @@ target_compile_options(sailopt_qp_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UN
 target_link_libraries(sailopt_qp_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_qp_tests)
 
+# The QP and the SQP in float (the float defaults of settings.hpp): a small executable.
+add_executable(sailopt_float_tests test_qp_float.cpp test_sqp_float.cpp)
+target_include_directories(sailopt_float_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sailopt_float_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_float_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_float_tests)
+
 # QP sanitizer build (ASan + UBSan, -O1, any finding aborts). Off by default; .ci/test.sh turns it on.
 option(SAILOPT_QP_SANITIZE "Build and register the QP tests under ASan + UBSan" OFF)
 if(SAILOPT_QP_SANITIZE)
@@ -121,7 +136,7 @@ if(SAILOPT_QP_SANITIZE)
   add_test(NAME qp_sanitized COMMAND sailopt_qp_tests_sanitized)
 endif()
 if(TARGET sailopt_polar)
-  # The polar diagram (issue 16): a small executable of its own, linked with
+  # The polar diagram: a small executable of its own, linked with
   # the sweep library of `sailopt polar`, so the main test binary is not rebuilt.
   add_executable(sailopt_polar_tests test_polar.cpp)
   target_include_directories(sailopt_polar_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -139,25 +154,35 @@ if(SAILOPT_FIRMWARE_ELF)
     SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
 endif()
 
-# The README's example of a user model: it builds and solves.
-add_executable(example_double_integrator examples/double_integrator.cpp)
-target_link_libraries(example_double_integrator PRIVATE sailopt::sailopt)
-target_compile_options(example_double_integrator PRIVATE -Wall -Wextra -Wpedantic -Werror)
-add_test(NAME example_double_integrator_solves COMMAND example_double_integrator)
-set_tests_properties(example_double_integrator_solves PROPERTIES PASS_REGULAR_EXPRESSION "^solved after")
-# ... and it is the text the README shows.
-add_test(NAME readme_shows_the_example
-  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
-          -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/examples/double_integrator.cpp
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
+# The documents show these files as they are (readme_contains.cmake).
+function(sailopt_doc_shows name doc snippet)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/${doc}
+    -DSNIPPET=${PROJECT_SOURCE_DIR}/${snippet} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
+endfunction()
+sailopt_doc_shows(readme_shows_the_example README.md examples/double_integrator/main.cpp)
 
-# A wrong user type gives a readable error naming the concept it misses.
-add_library(problem_without_status OBJECT EXCLUDE_FROM_ALL compile_fail/problem_without_status.cpp)
-target_link_libraries(problem_without_status PRIVATE sailopt::sailopt)
-add_test(NAME ocp_concept_rejects_a_bad_problem
-  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target problem_without_status)
-set_tests_properties(ocp_concept_rejects_a_bad_problem PROPERTIES
-  ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "constraints not satisfied.*OcpProblem|OcpProblem.*not satisfied")
+# Jets as a user writes them (mixed arithmetic, math spellings, float): a
+# small executable, so that it compiles in seconds.
+add_executable(sailopt_jet_tests test_jet.cpp)
+target_compile_options(sailopt_jet_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_jet_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_jet_tests)
+# Code that must not compile: test NAME builds compile_fail/SOURCE.cpp and
+# passes when the compiler's message matches REGEX.
+function(sailopt_compile_fail_test name source regex)
+  add_library(${source} OBJECT EXCLUDE_FROM_ALL compile_fail/${source}.cpp)
+  target_link_libraries(${source} PRIVATE sailopt::sailopt)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${source})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+# A wrong user type gives an error whose message names what it misses.
+sailopt_compile_fail_test(ocp_concept_rejects_a_bad_problem problem_without_status
+  "OcpProblem: needs an enum Status")
+sailopt_compile_fail_test(ocp_concept_names_a_missing_guess problem_without_guess
+  "OcpProblem: needs void defaults.*initial_guess")
+# std::sin(jet) is a compile error that names sin and the jet.
+sailopt_compile_fail_test(jet_std_sin_is_a_compile_error std_sin_of_a_jet
+  "no matching function for call to 'sin\\(const sailopt::Jet")
 
 # The C API from C99 (tests/capi/test_capi.c): every function and error code.
 add_executable(test_capi capi/test_capi.c)
@@ -176,36 +201,51 @@ target_link_libraries(capi_controller_example PRIVATE sailopt::sailopt_c)
 add_test(NAME capi_controller_example_runs COMMAND capi_controller_example)
 set_tests_properties(capi_controller_example_runs PROPERTIES
   PASS_REGULAR_EXPRESSION "period 4: converged" FAIL_REGULAR_EXPRESSION "fallback")
-add_test(NAME readme_shows_the_controller_example
-  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
-          -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/capi/controller_example.c
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
+sailopt_doc_shows(readme_shows_the_controller_example docs/c-api.md tests/capi/controller_example.c)
 
-# The storage each handle needs, as the README's table shows it.
+# The storage each handle needs, as docs/c-api.md's table shows it.
 add_executable(capi_storage_sizes capi/storage_sizes.c)
 target_link_libraries(capi_storage_sizes PRIVATE sailopt::sailopt_c)
 add_test(NAME readme_shows_the_storage_sizes
-  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DPROGRAM=$<TARGET_FILE:capi_storage_sizes>
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/docs/c-api.md -DPROGRAM=$<TARGET_FILE:capi_storage_sizes>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains_output.cmake)
 
 # The installed package, used by a project outside this build both ways:
 # find_package(sailopt) and pkg-config (tests/consumer).
 add_test(NAME consumer_uses_the_installed_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
-          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+          -DGENERATOR=${CMAKE_GENERATOR} -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+# The source tree added to a user's project (add_subdirectory), which gets
+# the library only (tests/subdirectory).
+add_test(NAME consumer_add_subdirectory_gets_the_library_only
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/subdirectory
+          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/subdirectory/run_subdirectory.cmake)
+set_tests_properties(consumer_add_subdirectory_gets_the_library_only PROPERTIES TIMEOUT 600 COST 30)
 # COST: ctest -j starts the most costly tests first; without the measured
 # costs of an earlier run (a fresh clone), it has only these, so the longest
 # tests (seconds, measured) do not start last and run alone at the end.
 set_tests_properties(consumer_uses_the_installed_package PROPERTIES TIMEOUT 600 COST 30)
-# The README shows the consumer's files as they are.
-foreach(snippet CMakeLists.txt main.c pkgconfig.sh)
-  string(MAKE_C_IDENTIFIER ${snippet} name)
-  add_test(NAME readme_shows_consumer_${name}
-    COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
-            -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/consumer/${snippet} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_contains.cmake)
-endforeach()
+# With Ipopt, the consumer also builds the cart-pole's cross-check against
+# the installed component ipopt; these run it.
+if(TARGET sailopt_ipopt)
+  set_tests_properties(consumer_uses_the_installed_package PROPERTIES FIXTURES_SETUP installed_package)
+  foreach(n IN ITEMS 20 40 80)
+    set(test "example cart-pole: SQP against Ipopt through the installed ipopt component, N = ${n}")
+    add_test(NAME ${test} COMMAND ${CMAKE_CURRENT_BINARY_DIR}/consumer/cart_pole/cart_pole_crosscheck ${n})
+    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED installed_package)
+  endforeach()
+endif()
+# The documents show the consumer's files as they are.
+sailopt_doc_shows(readme_shows_consumer_CMakeLists_txt README.md tests/consumer/CMakeLists.txt)
+sailopt_doc_shows(readme_shows_consumer_main_c docs/c-api.md tests/consumer/main.c)
+sailopt_doc_shows(readme_shows_consumer_pkgconfig_sh docs/getting-started.md tests/consumer/pkgconfig.sh)
 
-# The SQP's robustness sets (issue 13), tests/robustness/: a measuring program
+# Every relative link and file path named in README.md and docs/ exists.
+add_test(NAME docs_name_only_existing_files
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_paths_exist.cmake)
+
+# The SQP's robustness sets, tests/robustness/: a measuring program
 # sqp_robustness 200 --ipopt measures the full sets, SQP beside Ipopt.
 if(TARGET sailopt_ipopt)
   add_executable(sqp_robustness EXCLUDE_FROM_ALL robustness/sqp_robustness.cpp)
@@ -219,4 +259,19 @@ if(TARGET sailopt_ipopt)
     sailopt_test_instances)
   target_compile_options(sailopt_robustness_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
   catch_discover_tests(sailopt_robustness_tests)
+endif()
+
+# The main job's steps (.ci/main-job.sh) at small size, so that a main job
+# that cannot finish fails here: every program and script it runs, the
+# scripts with the configured interpreter (sailopt-python), each output file
+# checked to exist and not be empty. Needs the benchmark program (built by
+# the fixture) and both peers.
+if(TARGET sailopt_bench AND TARGET sailopt_polar)
+  add_test(NAME main_job_small_builds_the_benchmark
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target sailopt_bench)
+  set_tests_properties(main_job_small_builds_the_benchmark PROPERTIES FIXTURES_SETUP main_job TIMEOUT 900 COST 40)
+  add_test(NAME main_job_small
+    COMMAND ${PROJECT_SOURCE_DIR}/.ci/main-job.sh --small ${CMAKE_BINARY_DIR} none
+            ${CMAKE_CURRENT_BINARY_DIR}/main_job/report ${CMAKE_CURRENT_BINARY_DIR}/main_job/figures)
+  set_tests_properties(main_job_small PROPERTIES FIXTURES_REQUIRED main_job TIMEOUT 900 COST 40)
 endif()

@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The OCP layer's AD derivatives of a stage (step map, cost, path
 // constraints) against central finite differences, for the sailboat with
 // its seed mask, the sailboat with every input seeded, and the unicycle.
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "models/unicycle.hpp"
+#include "unicycle.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 #include "sailopt/ocp/stage.hpp"
 
@@ -30,7 +31,7 @@ double weighted(const P& p, const Input<P>& v, const Values<double, P::kNp>& par
   for (int k = 0; k < P::kNx; ++k) x[k] = v[k];
   for (int k = 0; k < P::kNu; ++k) u[k] = v[P::kNx + k];
   StageValues<P, double> s;
-  REQUIRE(evaluate_stage(p, 3, x, u, par, dt, s) == P::Status::kOk);
+  REQUIRE(evaluate_stage(p, Stage<P::kNp>{3, dt, par}, x, u, s) == P::Status::kOk);
   double sum = s.cost;
   for (int k = 0; k < P::kNx; ++k) {
     values[k] = s.next[k];
@@ -59,7 +60,7 @@ void check_against_differences(const P& p, const Input<P>& v, const Values<doubl
   for (int k = 0; k < P::kNx; ++k) w[k] = normal(rng);
   for (int j = 0; j < P::kNg; ++j) mu[j] = normal(rng);
   StageDerivatives<P> d;
-  REQUIRE(stage_derivatives<true>(p, 3, v, par, dt, 1.0, w, mu, d) == P::Status::kOk);
+  REQUIRE(stage_derivatives<true>(p, Stage<P::kNp>{3, dt, par}, v, 1.0, w, mu, d) == P::Status::kOk);
   Eigen::Matrix<double, m, n> ad_jac;
   ad_jac.template topRows<P::kNx>() = d.jacobian;
   ad_jac.template middleRows<P::kNg>(P::kNx) = d.g_jacobian;
@@ -73,7 +74,7 @@ void check_against_differences(const P& p, const Input<P>& v, const Values<doubl
   const double h = 1e-6;
   const auto ad_gradient = [&](const Input<P>& q) {
     StageDerivatives<P> dq;
-    REQUIRE(stage_derivatives<false>(p, 3, q, par, dt, 1.0, w, mu, dq) == P::Status::kOk);
+    REQUIRE(stage_derivatives<false>(p, Stage<P::kNp>{3, dt, par}, q, 1.0, w, mu, dq) == P::Status::kOk);
     return Input<P>(dq.cost_gradient + dq.jacobian.transpose() * w + dq.g_jacobian.transpose() * mu);
   };
   for (int a = 0; a < n; ++a) {
@@ -121,8 +122,10 @@ TEST_CASE("derivatives: sailboat stage with every input seeded agrees with the m
     const Eigen::Matrix<double, 5, 1> w = Eigen::Matrix<double, 5, 1>::Random();
     StageDerivatives<Tack10::Problem> a;
     StageDerivatives<UnmaskedTack> b;
-    REQUIRE(stage_derivatives<true>(masked, 0, v, {-5.0, 0.0}, 0.3, 1.0, w, {}, a) == ModelStatus::kOk);
-    REQUIRE(stage_derivatives<true>(full, 0, v, {-5.0, 0.0}, 0.3, 1.0, w, {}, b) == ModelStatus::kOk);
+    const Values<double, 2> wind{-5.0, 0.0};
+    const Stage<2> stage{0, 0.3, wind};
+    REQUIRE(stage_derivatives<true>(masked, stage, v, 1.0, w, {}, a) == ModelStatus::kOk);
+    REQUIRE(stage_derivatives<true>(full, stage, v, 1.0, w, {}, b) == ModelStatus::kOk);
     // Same chain rule on the same operations, in another order of the seeds:
     // equal to rounding (1e-12 relative); the masked Hessian rows of the
     // positions are zero, and so are the full ones (4).
@@ -149,6 +152,7 @@ TEST_CASE("derivatives: singular points are reported") {
   Input<Tack10::Problem> v;
   v << 0, 0, 0, 0, 0, 0, 0.1;  // |v| = 0
   StageDerivatives<Tack10::Problem> d;
-  CHECK(stage_derivatives<true>(Tack10::Problem{}, 0, v, {-5.0, 0.0}, 0.1, 1.0,
+  const Values<double, 2> wind{-5.0, 0.0};
+  CHECK(stage_derivatives<true>(Tack10::Problem{}, Stage<2>{0, 0.1, wind}, v, 1.0,
                                 Eigen::Matrix<double, 5, 1>::Ones(), {}, d) == ModelStatus::kZeroBoatSpeed);
 }
