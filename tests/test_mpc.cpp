@@ -306,7 +306,7 @@ bool normal(const ControlResult<ChannelBeatNlp>& r) {
 // good period is a normal step (stated bound: 0 periods of delay).
 template <ControllerMode kMode>
 void check_recovers_from_first(ChannelBeatNlp::StateVec first) {
-  auto c = std::make_unique<Controller<ChannelBeatNlp, kMode>>();
+  auto c = std::make_unique<Controller<ChannelBeat, kMode>>();
   const Values<double, 2> wind = {-5.0, 0.0};
   c->reset(first, wind);
   const auto r0 = c->step(first, wind);
@@ -347,7 +347,7 @@ TEST_CASE("mpc: after a bad first measurement the next good one is a normal step
 template <ControllerMode kMode>
 void random_measurements(std::uint64_t seed) {
   constexpr int kPeriods = 100, kRecovery = 2;
-  auto c = std::make_unique<Controller<ChannelBeatNlp, kMode>>();
+  auto c = std::make_unique<Controller<ChannelBeat, kMode>>();
   const WindField wind;
   Plant plant;
   plant.wind = &wind;
