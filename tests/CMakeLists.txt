@@ -42,7 +42,7 @@ catch_discover_tests(sailopt_tests)
 # The model writer's API: derivative check, the grid's home, the cold start.
 add_executable(sailopt_api_tests test_problem_api.cpp)
 target_link_libraries(sailopt_api_tests PRIVATE sailopt_test_main sailopt::sailopt sailopt::host Catch2::Catch2)
-target_include_directories(sailopt_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sailopt_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples/unicycle)
 target_compile_options(sailopt_api_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
 catch_discover_tests(sailopt_api_tests)
 

@@ -8,7 +8,7 @@
 
 #include "../examples/cart_pole/cart_pole.hpp"
 #include "kkt.hpp"
-#include "models/unicycle.hpp"
+#include "unicycle.hpp"
 #include "sailopt/models/sailboat/channel_beat.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 #include "sailopt/ocp/controller.hpp"
