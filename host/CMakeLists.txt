@@ -67,3 +67,10 @@ endif()
 add_executable(bench_qp EXCLUDE_FROM_ALL bench_qp.cpp)
 target_link_libraries(bench_qp PRIVATE sailopt::sailopt)
 target_compile_options(bench_qp PRIVATE -O3 ${host_warnings})
+
+# The structured (Riccati) QP path against the condensed one on the
+# cart-pole, N = 20 .. 320 (docs/structured-qp.md).
+add_executable(bench_structured EXCLUDE_FROM_ALL bench_structured.cpp)
+target_link_libraries(bench_structured PRIVATE sailopt::sailopt)
+target_include_directories(bench_structured PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(bench_structured PRIVATE -O3 ${host_warnings})

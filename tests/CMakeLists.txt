@@ -220,3 +220,12 @@ if(TARGET sailopt_ipopt)
   target_compile_options(sailopt_robustness_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
   catch_discover_tests(sailopt_robustness_tests)
 endif()
+
+# The stage-wise (Riccati) QP subproblem: its own executable, the heap
+# check compiled in.
+add_executable(sailopt_structured_tests test_structured.cpp)
+target_compile_definitions(sailopt_structured_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_include_directories(sailopt_structured_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sailopt_structured_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_structured_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main sailopt::host)
+catch_discover_tests(sailopt_structured_tests)

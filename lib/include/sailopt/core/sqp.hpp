@@ -194,7 +194,12 @@ class Sqp {
   using Vector = Eigen::Matrix<double, kVars, 1>;
   using ConVector = Eigen::Matrix<double, kCons, 1>;
   using Result = SqpResult<kVars, kCons, typename Nlp::EvalStatus>;
-  static constexpr int kQpEq = decltype(Subproblem::QpData::A)::RowsAtCompileTime;
+  // A structured QP's data (ocp/structured_subproblem.hpp) convexifies itself.
+  static constexpr bool kStructuredQp = requires(const typename Subproblem::QpData& q) { q.hessian_scale(); };
+  static constexpr int kQpEq = [] {
+    if constexpr (kStructuredQp) return Subproblem::QpData::kEq;
+    else return decltype(Subproblem::QpData::A)::RowsAtCompileTime;
+  }();
   static constexpr int kQpIneq = Subproblem::kQpIneq;
 
   explicit Sqp(const SqpSettings& settings = {}) : settings_(settings) {}
@@ -435,10 +440,15 @@ class Sqp {
     double rho_start, rho_max, delta_start, delta_max;
   };
   Convexification convexification_scales() const {
-    const double h_scale = 1.0 + qp_.H.cwiseAbs().maxCoeff();
-    double a_scale = 1.0;
-    if constexpr (kQpEq > 0) a_scale += qp_.A.cwiseAbs2().rowwise().sum().maxCoeff();
-    if constexpr (kQpIneq > 0) a_scale += qp_.C.cwiseAbs2().rowwise().sum().maxCoeff();
+    double h_scale = 1.0, a_scale = 1.0;
+    if constexpr (kStructuredQp) {
+      h_scale += qp_.hessian_scale();
+      a_scale += qp_.row_scale();
+    } else {
+      h_scale += qp_.H.cwiseAbs().maxCoeff();
+      if constexpr (kQpEq > 0) a_scale += qp_.A.cwiseAbs2().rowwise().sum().maxCoeff();
+      if constexpr (kQpIneq > 0) a_scale += qp_.C.cwiseAbs2().rowwise().sum().maxCoeff();
+    }
     Convexification cv;
     cv.rho_start = settings_.regularisation_start * h_scale / a_scale;
     cv.rho_max = settings_.regularisation_max * h_scale / a_scale;
@@ -464,6 +474,10 @@ class Sqp {
   // delta/2 |d|^2, to the QP's objective (negative values undo it). H gains
   // rho A'A and rho c c' on its lower triangle only, the one the QP reads.
   void augment(double rho, double delta) {
+    if constexpr (kStructuredQp) qp_.augment(rho, delta, working_set_);
+    else augment_dense(rho, delta);
+  }
+  void augment_dense(double rho, double delta) {
     if (delta != 0.0) qp_.H.diagonal().array() += delta;
     if (rho == 0.0) return;
     if constexpr (kQpEq > 0) {

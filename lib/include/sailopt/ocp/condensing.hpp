@@ -261,7 +261,7 @@ class CondensedSubproblem {
     recover_continuity_multipliers(d, y, y_bound);
   }
 
- private:
+ protected:  // StructuredSubproblem shares the stage blocks and the multiplier recovery
   // The lower triangle of qp.H += W' H W, and qp.g += W' H E, where W is
   // zero outside its first `active` columns and the xi column.
   template <int kRows>

@@ -263,11 +263,10 @@ concept ChecksMeasurement = requires(const P& p, const StateVec& x0, const Value
 
 // The RTI's iteration, on the SQP's own subproblem and QP data (one copy
 // of each in memory): the SQP itself gives the cold start.
-template <class Nlp>
+template <class Nlp, class Sub = CondensedSubproblem<Nlp>>
 class RtiIteration {
  public:
-  using Sqp_ = Sqp<Nlp, CondensedSubproblem<Nlp>>;
-  using Sub = CondensedSubproblem<Nlp>;
+  using Sqp_ = Sqp<Nlp, Sub>;
   using Vector = typename Nlp::Vector;
   using ConVector = typename Nlp::ConVector;
 
@@ -286,8 +285,12 @@ class RtiIteration {
     nlp.bounds(xl_, xu_);
     auto& qp = sqp_.qp_data();
     sub.assemble(nlp, plan.x, c_, xl_, xu_, 0.0, qp);
-    const double delta = settings_.rti_regularisation * (1.0 + qp.H.cwiseAbs().maxCoeff());
-    qp.H.diagonal().template head<Sub::kXi>().array() += delta;
+    if constexpr (requires { qp.regularise_controls(1.0); }) {  // a structured QP (structured_subproblem.hpp)
+      qp.regularise_controls(settings_.rti_regularisation * (1.0 + qp.hessian_scale()));
+    } else {
+      const double delta = settings_.rti_regularisation * (1.0 + qp.H.cwiseAbs().maxCoeff());
+      qp.H.diagonal().template head<Sub::kXi>().array() += delta;
+    }
     x0_predicted_ = Nlp::state(plan.x, 0);
     prepared_ = true;
     return true;
@@ -337,7 +340,9 @@ class RtiIteration {
 };
 }  // namespace detail
 
-template <class Nlp, ControllerMode kMode = ControllerMode::kSqp>
+// Sub: the SQP's QP subproblem, CondensedSubproblem or StructuredSubproblem
+// (ocp/structured_subproblem.hpp, for long horizons).
+template <class Nlp, ControllerMode kMode = ControllerMode::kSqp, class Sub = CondensedSubproblem<Nlp>>
 class Controller {
   using P = typename Nlp::Problem;
   static_assert(P::kInitialState == InitialState::kFixed, "a controller needs a problem with a fixed x0");
@@ -348,7 +353,7 @@ class Controller {
   using ControlVec = Eigen::Matrix<double, Nlp::kNu, 1>;
   using Params = Values<double, P::kNp>;
   using Controls = std::array<ControlVec, Nlp::kN>;
-  using Sqp_ = Sqp<Nlp, CondensedSubproblem<Nlp>>;
+  using Sqp_ = Sqp<Nlp, Sub>;
   static constexpr ControllerMode kModeValue = kMode;
 
   explicit Controller(const P& problem = P{}, const ControllerSettings& s = {})
@@ -431,7 +436,7 @@ class Controller {
   }
 
  private:
-  using Engine = std::conditional_t<kMode == ControllerMode::kSqp, Sqp_, detail::RtiIteration<Nlp>>;
+  using Engine = std::conditional_t<kMode == ControllerMode::kSqp, Sqp_, detail::RtiIteration<Nlp, Sub>>;
 
   // kSqp: the warm solve from the plan, and the problem's alternative start
   // if it proposes one; the lower objective is the new plan.

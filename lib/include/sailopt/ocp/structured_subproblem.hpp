@@ -1,0 +1,800 @@
+// The SQP's QP subproblem of a ShootingNlp with its stage structure kept:
+// a primal-dual interior point whose Newton systems are solved by a
+// Riccati recursion (as HPIPM's ocp_qp_ipm), O(N (nx + nu)^3) time and
+// O(N (nx + nu)^2) memory per QP, against the condensed path's (condensing.hpp)
+// O(N^2) memory and about O(N^3) time.
+//
+// The QP, in the stage variables v_i = (dx_i, du_i), dx_N and Powell's
+// elastic variable xi (condensing.hpp: every linearised row scaled by 1 - xi):
+//   min  sum_i 1/2 v_i'Q_i v_i + q_i'v_i + 1/2 dx_N'Q_N dx_N + q_N'dx_N + 1/2 h xi^2 + g xi
+//        (+ xi times the cross vectors the convexification adds)
+//   s.t. dx_{i+1} = A_i v_i + b_i + f_i xi,  dx_0 fixed,
+//        bounds on du_i and the masked dx_i (nodes 1..N), path rows
+//        gl <= D_i v_i + d_i xi <= gu, 0 <= xi <= xi_upper.
+// On the manifold of the dynamics this is the condensed QP exactly: the
+// same objective, rows and bounds, so the SQP's convexification (rho over
+// the working set's rows, delta over du and xi) means the same here, and
+// Hessian positive definiteness of the condensed QP is the Riccati
+// recursion's pivots being positive (its test, before any iteration).
+//
+// Why an interior point, not a Riccati-based active set or dual Newton:
+//  - cost per iteration: one Riccati factorisation of the stage blocks
+//    plus their barrier terms, O(N (nx + nu)^3), and three solves; an
+//    active-set change of a state bound turns the stage-wise recursion into
+//    a constrained one (rank changes, propagated state constraints), which
+//    has no O(N) update.
+//  - worst-case iterations: Mehrotra's predictor-corrector needs 10 to 30
+//    whatever the number of active constraints; a primal active set needs
+//    one iteration per change of the working set, up to the number of
+//    constraints (it grows with N), and a dual Newton method may need many
+//    more line-search steps on degenerate problems.
+//  - warm start in the controller: an interior point gains little from a
+//    previous working set (the controller's shifted set is accepted and
+//    ignored), so a warm RTI step costs a whole IPM; the condensed active
+//    set's warm start is the better choice at short horizons (docs/structured-qp.md).
+//  - certification: the result is checked as the dense QP's (qp.hpp): an
+//    independent KKT check of the returned point on the given QP, each
+//    residual relative to the magnitude of its terms at most certify_tol;
+//    a point that fails it is kNumericalFailure, never kOptimal. A
+//    non-elastic QP whose interior point makes no progress on its primal
+//    residual is reported kInfeasible without a Farkas certificate (the
+//    SQP's answer to it is the elastic QP, which is always feasible).
+//
+// What it refuses at compile time: a free x_0 and coupling rows between
+// x_0 and x_N (the paper's sailboat problems): those stay on the condensed path.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "sailopt/core/probe.hpp"
+#include "sailopt/core/qp.hpp"
+#include "sailopt/core/settings.hpp"
+#include "sailopt/ocp/condensing.hpp"
+
+namespace sailopt {
+
+// The structured QP's data (header comment), with the condensed QP's row
+// and bound numbering for the working set: state rows kB (i - 1) + m of
+// node i, path rows kStateRows + kNg i + j, bounds kNu i + k of du_i and
+// kXi of xi.
+template <class P>
+struct StructuredQpData {
+  using Scalar = double;
+  static constexpr int kN = P::kN, kNx = P::kNx, kNu = P::kNu, kNg = P::kNg, kStride = kNx + kNu;
+  static constexpr int kB = [] {
+    int n = 0;
+    for (bool b : P::kBoundedStates) n += b ? 1 : 0;
+    return n;
+  }();
+  static constexpr int kEq = 0;  // no rows outside the stages (the SQP's equality rows)
+  static constexpr int kXi = kNu * kN, kQpVars = kXi + 1, kStateRows = kB * kN, kQpIneq = kStateRows + kNg * kN;
+  using StageMat = Eigen::Matrix<Scalar, kStride, kStride>;
+  using StageVec = Eigen::Matrix<Scalar, kStride, 1>;
+  using StateMat = Eigen::Matrix<Scalar, kNx, kNx>;
+  using StateVec = Eigen::Matrix<Scalar, kNx, 1>;
+  using ControlVec = Eigen::Matrix<Scalar, kNu, 1>;
+  using PathVec = Eigen::Matrix<Scalar, kNg, 1>;
+  using WorkingSet = QpWorkingSet<kQpVars, kQpIneq>;
+
+  std::array<StageMat, kN> Q;
+  std::array<StageVec, kN> q, q_xi;  // q_xi: the Hessian's cross terms of xi and v_i
+  std::array<Eigen::Matrix<Scalar, kNx, kStride>, kN> A;
+  std::array<StateVec, kN> b, f;
+  StateMat QN;
+  StateVec qN, qN_xi;
+  Scalar h_xi = 1.0, g_xi = 0.0, xi_upper = 0.0;
+  StateVec x0 = StateVec::Zero();  // the fixed dx_0
+  std::array<ControlVec, kN> ul, uu;
+  std::array<StateVec, kN + 1> xl, xu;  // read at the masked components of nodes 1..N
+  std::array<Eigen::Matrix<Scalar, kNg, kStride>, kN> D;
+  std::array<PathVec, kN> d_xi, gl, gu;
+
+  // The SQP's convexification (sqp.hpp, augment) in these variables: delta
+  // on du and xi (the condensed QP's variables), rho (r'z - target)^2 / 2
+  // over the working set's rows and bounds; negative values undo it.
+  void augment(Scalar rho, Scalar delta, const WorkingSet& ws) {
+    h_xi += delta;
+    for (int i = 0; i < kN; ++i) Q[i].diagonal().template tail<kNu>().array() += delta;
+    if (rho == 0.0) return;
+    const auto target = [&](signed char side, Scalar lo, Scalar hi) { return side < 0 ? lo : hi; };
+    for (int i = 0; i < kN; ++i) {
+      for (int k = 0; k < kNu; ++k) {
+        const signed char side = ws.bounds[kNu * i + k];
+        const Scalar t = target(side, ul[i][k], uu[i][k]);
+        if (side == 0 || !std::isfinite(t)) continue;
+        Q[i](kNx + k, kNx + k) += rho;
+        q[i][kNx + k] -= rho * t;
+      }
+      if constexpr (kNg > 0) augment_path_rows(i, rho, ws);
+    }
+    for (int node = 1; node <= kN; ++node) {
+      int m = 0;
+      for (int k = 0; k < kNx; ++k) {
+        if (!P::kBoundedStates[k]) continue;
+        const signed char side = ws.rows[kB * (node - 1) + m++];
+        const Scalar t = target(side, xl[node][k], xu[node][k]);
+        if (side == 0 || !std::isfinite(t)) continue;
+        if (node == kN) {
+          QN(k, k) += rho;
+          qN[k] -= rho * t;
+        } else {
+          Q[node](k, k) += rho;
+          q[node][k] -= rho * t;
+        }
+      }
+    }
+    const signed char side = ws.bounds[kXi];
+    if (side != 0) {
+      h_xi += rho;
+      g_xi -= rho * (side < 0 ? 0.0 : xi_upper);
+    }
+  }
+  // augment's path rows of stage i (each with its xi column).
+  void augment_path_rows(int i, Scalar rho, const WorkingSet& ws) {
+    for (int j = 0; j < kNg; ++j) {
+      const signed char side = ws.rows[kStateRows + kNg * i + j];
+      const Scalar t = side < 0 ? gl[i][j] : gu[i][j];
+      if (side == 0 || !std::isfinite(t)) continue;
+      const StageVec row = D[i].row(j).transpose();
+      Q[i].noalias() += rho * row * row.transpose();
+      q_xi[i] += (rho * d_xi[i][j]) * row;
+      h_xi += rho * d_xi[i][j] * d_xi[i][j];
+      q[i] -= (rho * t) * row;
+      g_xi -= rho * t * d_xi[i][j];
+    }
+  }
+  // The convexification's scales (sqp.hpp, convexification_scales): the
+  // largest Hessian entry and the largest squared row norm.
+  Scalar hessian_scale() const {
+    Scalar s = std::abs(h_xi);
+    for (const StageMat& m : Q) s = std::max(s, m.cwiseAbs().maxCoeff());
+    return std::max(s, QN.cwiseAbs().maxCoeff());
+  }
+  Scalar row_scale() const {
+    Scalar s = kB > 0 ? 1.0 : 0.0;
+    if constexpr (kNg > 0) {
+      for (int i = 0; i < kN; ++i) {
+        s = std::max(s, (D[i].rowwise().squaredNorm() + d_xi[i].cwiseAbs2()).maxCoeff());
+      }
+    }
+    return s;
+  }
+  // The real-time iteration's regularisation: delta on du only.
+  void regularise_controls(Scalar delta) {
+    for (StageMat& m : Q) m.diagonal().template tail<kNu>().array() += delta;
+  }
+};
+
+// The interior point on StructuredQpData (header comment). The workspace
+// (the Riccati factors, two solutions, the slacks and multipliers) is this
+// object: O(N (nx + nu)^2).
+template <class P>
+class RiccatiQp {
+ public:
+  using Data = StructuredQpData<P>;
+  using Scalar = typename Data::Scalar;
+  static constexpr int kN = Data::kN, kNx = Data::kNx, kNu = Data::kNu, kNg = Data::kNg;
+  static constexpr int kStride = Data::kStride, kB = Data::kB, kR = kNu + kB + kNg;
+  using StageVec = typename Data::StageVec;
+  using StateVec = typename Data::StateVec;
+  using StateMat = typename Data::StateMat;
+  using ControlVec = typename Data::ControlVec;
+  using RowVec = Eigen::Matrix<Scalar, kR, 1>;
+  using TerminalRowVec = Eigen::Matrix<Scalar, kB, 1>;
+  using WorkingSet = typename Data::WorkingSet;
+
+  struct Result {
+    QpStatus status = QpStatus::kNumericalFailure;
+    int iterations = 0;
+    std::array<StageVec, kN> v;       // (dx_i, du_i)
+    StateVec xN;
+    Scalar xi = 0.0;
+    std::array<StateVec, kN> lambda;  // of dx_{i+1} = A_i v_i + ...
+    std::array<RowVec, kN> y;         // rows of stage i: du_i, masked dx_i, path; < 0 at the lower side
+    TerminalRowVec yN;
+    Scalar y_xi = 0.0;
+    WorkingSet working_set;
+    QpKkt kkt{};
+    Scalar objective = 0.0;
+  };
+
+  // The warm start is accepted for the dense QP's interface and not used.
+  [[nodiscard]] const Result& solve(const Data& qp, const QpSettings& settings = {},
+                                    const WorkingSet* /*warm_start*/ = nullptr);
+
+ private:
+  // Both sides of a block of rows lo <= r <= hi: slacks s and multipliers
+  // l of the finite sides (an infinite side keeps s = 1, l = 0), the
+  // Newton direction and the complementarity target of each.
+  template <int kRows>
+  struct Sides {
+    using Vec = Eigen::Matrix<Scalar, kRows, 1>;
+    Vec lo, hi, sl, su, ll, lu, dsl, dsu, dll, dlu, rcl, rcu, rpl, rpu;
+    void init(const Vec& r) {
+      for (int j = 0; j < kRows; ++j) {
+        const bool fl = std::isfinite(lo[j]), fu = std::isfinite(hi[j]);
+        sl[j] = fl ? std::max(r[j] - lo[j], Scalar(1)) : 1.0;
+        su[j] = fu ? std::max(hi[j] - r[j], Scalar(1)) : 1.0;
+        ll[j] = fl ? 1.0 : 0.0;
+        lu[j] = fu ? 1.0 : 0.0;
+      }
+    }
+    Vec y() const { return lu - ll; }
+    // The primal residuals at r (0 on infinite sides); their largest.
+    Scalar residual(const Vec& r) {
+      for (int j = 0; j < kRows; ++j) {
+        rpl[j] = std::isfinite(lo[j]) ? r[j] - lo[j] - sl[j] : 0.0;
+        rpu[j] = std::isfinite(hi[j]) ? hi[j] - r[j] - su[j] : 0.0;
+      }
+      return kRows > 0 ? std::max(rpl.cwiseAbs().maxCoeff(), rpu.cwiseAbs().maxCoeff()) : 0.0;
+    }
+    Vec sigma() const { return ll.cwiseQuotient(sl) + lu.cwiseQuotient(su); }
+    // rc = target - s l - (ds dl of the predictor when corrected).
+    void targets(Scalar mu, bool corrector) {
+      for (int j = 0; j < kRows; ++j) {
+        rcl[j] = ll[j] > 0 ? mu - sl[j] * ll[j] - (corrector ? dsl[j] * dll[j] : 0.0) : 0.0;
+        rcu[j] = lu[j] > 0 ? mu - su[j] * lu[j] - (corrector ? dsu[j] * dlu[j] : 0.0) : 0.0;
+      }
+    }
+    // The eliminated part of dy = sigma dr + w.
+    Vec w() const {
+      return (rcu - lu.cwiseProduct(rpu)).cwiseQuotient(su) - (rcl - ll.cwiseProduct(rpl)).cwiseQuotient(sl);
+    }
+    void directions(const Vec& dr) {
+      for (int j = 0; j < kRows; ++j) {
+        dsl[j] = ll[j] > 0 ? dr[j] + rpl[j] : 0.0;
+        dsu[j] = lu[j] > 0 ? -dr[j] + rpu[j] : 0.0;
+        dll[j] = ll[j] > 0 ? (rcl[j] - ll[j] * dsl[j]) / sl[j] : 0.0;
+        dlu[j] = lu[j] > 0 ? (rcu[j] - lu[j] * dsu[j]) / su[j] : 0.0;
+      }
+    }
+    // The largest steps in (0, 1] keeping s, l >= (1 - tau) of themselves.
+    void max_steps(Scalar tau, Scalar& ap, Scalar& ad) const {
+      const auto cap = [tau](Scalar x, Scalar dx, Scalar& a) {
+        if (dx < 0) a = std::min(a, -tau * x / dx);
+      };
+      for (int j = 0; j < kRows; ++j) {
+        if (ll[j] > 0) cap(sl[j], dsl[j], ap), cap(ll[j], dll[j], ad);
+        if (lu[j] > 0) cap(su[j], dsu[j], ap), cap(lu[j], dlu[j], ad);
+      }
+    }
+    // Sum of s l over the finite sides after steps ap, ad; their count.
+    Scalar gap(Scalar ap, Scalar ad, int& count) const {
+      Scalar g = 0.0;
+      for (int j = 0; j < kRows; ++j) {
+        if (ll[j] > 0) g += (sl[j] + ap * dsl[j]) * (ll[j] + ad * dll[j]), ++count;
+        if (lu[j] > 0) g += (su[j] + ap * dsu[j]) * (lu[j] + ad * dlu[j]), ++count;
+      }
+      return g;
+    }
+    void step(Scalar ap, Scalar ad) {
+      for (int j = 0; j < kRows; ++j) {
+        if (ll[j] > 0) sl[j] += ap * dsl[j], ll[j] += ad * dll[j];
+        if (lu[j] > 0) su[j] += ap * dsu[j], lu[j] += ad * dlu[j];
+      }
+    }
+    // |y| times the distance to the side of y, and the bound violation, at r.
+    void check(const Vec& r, Scalar& feasibility, Scalar& complementarity) const {
+      const Vec yv = y();
+      for (int j = 0; j < kRows; ++j) {
+        feasibility = std::max({feasibility, lo[j] - r[j], r[j] - hi[j]});
+        const Scalar slack = yv[j] < 0 ? r[j] - lo[j] : hi[j] - r[j];
+        if (yv[j] != 0.0) complementarity = std::max(complementarity, std::abs(yv[j]) * std::abs(slack));
+      }
+    }
+    // -1 / +1 where the lower / upper side's multiplier exceeds its slack.
+    signed char side(int j) const {
+      if (ll[j] > sl[j]) return -1;
+      return lu[j] > su[j] ? 1 : 0;
+    }
+  };
+
+  // A trajectory of the equality-constrained LQ problem.
+  struct Trajectory {
+    std::array<StageVec, kN> v;
+    StateVec xN;
+    std::array<StateVec, kN> lambda;
+  };
+
+  // Row values of stage i, of the terminal rows and of xi.
+  RowVec stage_rows(int i, const StageVec& v, Scalar xi) const {
+    RowVec r;
+    r.template head<kNu>() = v.template tail<kNu>();
+    int m = 0;
+    for (int k = 0; k < kNx; ++k) {
+      if (P::kBoundedStates[k]) r[kNu + m++] = v[k];
+    }
+    if constexpr (kNg > 0) r.template tail<kNg>() = qp_->D[i] * v + qp_->d_xi[i] * xi;
+    return r;
+  }
+  TerminalRowVec terminal_rows(const StateVec& x) const {
+    TerminalRowVec r;
+    int m = 0;
+    for (int k = 0; k < kNx; ++k) {
+      if (P::kBoundedStates[k]) r[m++] = x[k];
+    }
+    return r;
+  }
+  // M_i' y (stage rows' transpose times y) and M_i' diag(s) M_i added to h.
+  StageVec stage_rows_transpose(int i, const RowVec& y) const {
+    StageVec g = StageVec::Zero();
+    g.template tail<kNu>() = y.template head<kNu>();
+    int m = 0;
+    for (int k = 0; k < kNx; ++k) {
+      if (P::kBoundedStates[k]) g[k] += y[kNu + m++];
+    }
+    if constexpr (kNg > 0) g.noalias() += qp_->D[i].transpose() * y.template tail<kNg>();
+    return g;
+  }
+  StateVec terminal_rows_transpose(const TerminalRowVec& y) const {
+    StateVec g = StateVec::Zero();
+    int m = 0;
+    for (int k = 0; k < kNx; ++k) {
+      if (P::kBoundedStates[k]) g[k] += y[m++];
+    }
+    return g;
+  }
+  void add_stage_barrier(int i, const RowVec& s, typename Data::StageMat& h) const {
+    for (int k = 0; k < kNu; ++k) h(kNx + k, kNx + k) += s[k];
+    int m = 0;
+    for (int k = 0; k < kNx; ++k) {
+      if (P::kBoundedStates[k]) h(k, k) += s[kNu + m++];
+    }
+    if constexpr (kNg > 0) {
+      h.noalias() += qp_->D[i].transpose() * s.template tail<kNg>().asDiagonal() * qp_->D[i];
+    }
+  }
+  // The xi column of stage i's rows.
+  RowVec stage_xi_column(int i) const {
+    RowVec m = RowVec::Zero();
+    if constexpr (kNg > 0) m.template tail<kNg>() = qp_->d_xi[i];
+    return m;
+  }
+
+  // Cholesky L L' of a small block in place (lower), every pivot above
+  // pivot_tol times the largest diagonal entry (qp.hpp's convexity test).
+  static bool cholesky(Eigen::Matrix<Scalar, kNu, kNu>& a, Scalar pivot_tol) {
+    const Scalar scale = a.diagonal().cwiseAbs().maxCoeff();
+    for (int j = 0; j < kNu; ++j) {
+      const Scalar d = a(j, j) - a.row(j).head(j).squaredNorm();
+      if (!(d > pivot_tol * scale) || !std::isfinite(d)) return false;
+      a(j, j) = std::sqrt(d);
+      for (int i = j + 1; i < kNu; ++i) a(i, j) = (a(i, j) - a.row(i).head(j).dot(a.row(j).head(j))) / a(j, j);
+    }
+    return true;
+  }
+
+  // rhs = (L L')^-1 rhs.
+  template <class M>
+  static void cholesky_solve(const Eigen::Matrix<Scalar, kNu, kNu>& l, M& rhs) {
+    l.template triangularView<Eigen::Lower>().solveInPlace(rhs);
+    l.transpose().template triangularView<Eigen::Upper>().solveInPlace(rhs);
+  }
+
+  // The Riccati factorisation of the LQ problem with Hessians Q_i + M_i'
+  // sigma_i M_i and Q_N + M_N' sigma_N M_N (sigma = 0: the QP's own). False
+  // at a pivot below the tolerance.
+  bool factor(bool barrier, Scalar pivot_tol) {
+    P_[kN] = qp_->QN;
+    if (barrier) {
+      const TerminalRowVec s = terminal_.sigma();
+      int m = 0;
+      for (int k = 0; k < kNx; ++k) {
+        if (P::kBoundedStates[k]) P_[kN](k, k) += s[m++];
+      }
+    }
+    for (int i = kN - 1; i >= 0; --i) {
+      typename Data::StageMat g = qp_->Q[i];
+      if (barrier) add_stage_barrier(i, stage_[i].sigma(), g);
+      const auto& a = qp_->A[i];
+      g.noalias() += a.transpose() * (P_[i + 1] * a);
+      L_[i] = g.template bottomRightCorner<kNu, kNu>();
+      if (!cholesky(L_[i], pivot_tol)) return false;
+      Eigen::Matrix<Scalar, kNu, kNx> k = g.template bottomLeftCorner<kNu, kNx>();
+      cholesky_solve(L_[i], k);
+      K_[i] = -k;
+      P_[i] = g.template topLeftCorner<kNx, kNx>();
+      P_[i].noalias() += g.template topRightCorner<kNx, kNu>() * K_[i];
+      P_[i] = (0.5 * (P_[i] + P_[i].transpose())).eval();
+    }
+    return true;
+  }
+
+  // The LQ problem's solution for gradients (grad, grad_N) and dynamics
+  // offsets e from dx_0 = x0, with the last factorisation.
+  void solve_lq(const std::array<StageVec, kN>& grad, const StateVec& grad_n, const std::array<StateVec, kN>& e,
+                const StateVec& x0, Trajectory& t) {
+    p_[kN] = grad_n;
+    for (int i = kN - 1; i >= 0; --i) {
+      const auto& a = qp_->A[i];
+      const StageVec g = grad[i] + a.transpose() * (P_[i + 1] * e[i] + p_[i + 1]);
+      ControlVec k = g.template tail<kNu>();
+      cholesky_solve(L_[i], k);
+      k_[i] = -k;
+      p_[i] = g.template head<kNx>() + K_[i].transpose() * g.template tail<kNu>();
+    }
+    StateVec x = x0;
+    for (int i = 0; i < kN; ++i) {
+      t.v[i].template head<kNx>() = x;
+      t.v[i].template tail<kNu>() = K_[i] * x + k_[i];
+      x = qp_->A[i] * t.v[i] + e[i];
+      t.lambda[i] = P_[i + 1] * x + p_[i + 1];
+    }
+    t.xN = x;
+  }
+  // d/dxi of the LQ value along a trajectory: sum k_i'v_i + k_N'x_N + f_i'lambda_i.
+  Scalar xi_slope(const Trajectory& t) const {
+    Scalar s = cross_n_.dot(t.xN);
+    for (int i = 0; i < kN; ++i) s += cross_[i].dot(t.v[i]) + qp_->f[i].dot(t.lambda[i]);
+    return s;
+  }
+  // The cross vectors of xi (Hessian and barrier) and xi's curvature.
+  void xi_terms(bool barrier) {
+    xi_curvature_ = qp_->h_xi;
+    cross_n_ = qp_->qN_xi;
+    for (int i = 0; i < kN; ++i) {
+      cross_[i] = qp_->q_xi[i];
+      if (!barrier) continue;
+      const RowVec m = stage_xi_column(i);
+      const RowVec sm = stage_[i].sigma().cwiseProduct(m);
+      cross_[i] += stage_rows_transpose(i, sm);
+      xi_curvature_ += m.dot(sm);
+    }
+    if (barrier && xi_free_) xi_curvature_ += xi_side_.sigma()[0];
+  }
+
+  // The KKT residuals at the current point (stationarity of every block,
+  // dynamics, rows); the largest of each and the terms' magnitude.
+  struct Residuals {
+    Scalar dual = 0.0, dynamics = 0.0, primal = 0.0, scale = 1.0;
+  };
+  Residuals residuals();
+  // One Newton direction (predictor or corrector) into dir_.
+  void newton_direction(const Residuals& res);
+  Scalar complementarity_mean(Scalar ap, Scalar ad, int& count) const;
+  void take_step(Scalar ap, Scalar ad);
+  QpStatus certify(const QpSettings& settings);
+
+  const Data* qp_ = nullptr;
+  bool xi_free_ = false;
+  std::array<StateMat, kN + 1> P_;
+  std::array<StateVec, kN + 1> p_;
+  std::array<Eigen::Matrix<Scalar, kNu, kNx>, kN> K_;
+  std::array<Eigen::Matrix<Scalar, kNu, kNu>, kN> L_;
+  std::array<ControlVec, kN> k_;
+  std::array<StageVec, kN> cross_, rd_;
+  std::array<StateVec, kN> re_;
+  StateVec cross_n_, rd_n_;
+  Scalar xi_curvature_ = 0.0, rd_xi_ = 0.0;
+  Trajectory xi_dir_, dir_;  // d(solution)/dxi of the Newton system; the Newton direction
+  Scalar dxi_ = 0.0;
+  std::array<Sides<kR>, kN> stage_;
+  Sides<kB> terminal_;
+  Sides<1> xi_side_;
+  Result result_;
+};
+
+template <class P>
+auto RiccatiQp<P>::residuals() -> Residuals {
+  Residuals res;
+  Result& z = result_;
+  Scalar xi_grad = qp_->h_xi * z.xi + qp_->g_xi + qp_->qN_xi.dot(z.xN);
+  for (int i = 0; i < kN; ++i) {
+    const RowVec y = stage_[i].y();
+    const StageVec hv = qp_->Q[i] * z.v[i], at = qp_->A[i].transpose() * z.lambda[i];
+    const StageVec my = stage_rows_transpose(i, y);
+    rd_[i] = hv + qp_->q[i] + z.xi * qp_->q_xi[i] + at + my;
+    if (i > 0) rd_[i].template head<kNx>() -= z.lambda[i - 1];
+    if (i == 0) rd_[i].template head<kNx>().setZero();  // dx_0 is fixed
+    res.scale = std::max({res.scale, hv.cwiseAbs().maxCoeff(), qp_->q[i].cwiseAbs().maxCoeff(),
+                          at.cwiseAbs().maxCoeff(), my.cwiseAbs().maxCoeff()});
+    res.dual = std::max(res.dual, rd_[i].cwiseAbs().maxCoeff());
+    const StateVec next = i + 1 < kN ? StateVec(z.v[i + 1].template head<kNx>()) : z.xN;
+    re_[i] = qp_->A[i] * z.v[i] + qp_->b[i] + qp_->f[i] * z.xi - next;
+    res.dynamics = std::max(res.dynamics, re_[i].cwiseAbs().maxCoeff());
+    res.primal = std::max(res.primal, stage_[i].residual(stage_rows(i, z.v[i], z.xi)));
+    xi_grad += qp_->q_xi[i].dot(z.v[i]) + qp_->f[i].dot(z.lambda[i]) + stage_xi_column(i).dot(y);
+  }
+  const StateVec hx = qp_->QN * z.xN;
+  rd_n_ = hx + qp_->qN + z.xi * qp_->qN_xi - z.lambda[kN - 1] + terminal_rows_transpose(terminal_.y());
+  res.dual = std::max(res.dual, rd_n_.cwiseAbs().maxCoeff());
+  res.scale = std::max({res.scale, hx.cwiseAbs().maxCoeff(), qp_->qN.cwiseAbs().maxCoeff(),
+                        z.lambda[kN - 1].cwiseAbs().maxCoeff()});
+  res.primal = std::max(res.primal, terminal_.residual(terminal_rows(z.xN)));
+  if (xi_free_) {
+    const Eigen::Matrix<Scalar, 1, 1> r{z.xi};
+    res.primal = std::max(res.primal, xi_side_.residual(r));
+    rd_xi_ = xi_grad + xi_side_.y()[0];
+    res.dual = std::max(res.dual, std::abs(rd_xi_));
+  }
+  return res;
+}
+
+// The Newton system of the barrier KKT conditions reduces, with
+// dy = sigma dr + w per row, to the LQ problem in (dv, dx_N, dxi) with
+// Hessians Q + M' sigma M, gradients rd + M' w and offsets re; dxi by
+// bordering: the LQ solution is affine in dxi (xi_dir_ its slope).
+template <class P>
+void RiccatiQp<P>::newton_direction(const Residuals&) {
+  std::array<StageVec, kN> grad;
+  Scalar xi_grad = rd_xi_;
+  for (int i = 0; i < kN; ++i) {
+    const RowVec w = stage_[i].w();
+    grad[i] = rd_[i] + stage_rows_transpose(i, w);
+    xi_grad += stage_xi_column(i).dot(w);
+  }
+  const StateVec grad_n = rd_n_ + terminal_rows_transpose(terminal_.w());
+  solve_lq(grad, grad_n, re_, StateVec::Zero(), dir_);
+  dxi_ = 0.0;
+  if (xi_free_) {
+    xi_grad += xi_side_.w()[0];
+    dxi_ = -(xi_slope(dir_) + xi_grad) / (xi_slope(xi_dir_) + xi_curvature_);
+    for (int i = 0; i < kN; ++i) {
+      dir_.v[i] += dxi_ * xi_dir_.v[i];
+      dir_.lambda[i] += dxi_ * xi_dir_.lambda[i];
+    }
+    dir_.xN += dxi_ * xi_dir_.xN;
+    xi_side_.directions(Eigen::Matrix<Scalar, 1, 1>{dxi_});
+  }
+  for (int i = 0; i < kN; ++i) stage_[i].directions(stage_rows(i, dir_.v[i], dxi_));
+  terminal_.directions(terminal_rows(dir_.xN));
+}
+
+template <class P>
+auto RiccatiQp<P>::complementarity_mean(Scalar ap, Scalar ad, int& count) const -> Scalar {
+  count = 0;
+  Scalar g = terminal_.gap(ap, ad, count) + (xi_free_ ? xi_side_.gap(ap, ad, count) : 0.0);
+  for (const Sides<kR>& s : stage_) g += s.gap(ap, ad, count);
+  return count > 0 ? g / count : 0.0;
+}
+
+template <class P>
+void RiccatiQp<P>::take_step(Scalar ap, Scalar ad) {
+  Result& z = result_;
+  for (int i = 0; i < kN; ++i) {
+    z.v[i].template tail<kNu>() += ap * dir_.v[i].template tail<kNu>();
+    if (i > 0) z.v[i].template head<kNx>() += ap * dir_.v[i].template head<kNx>();
+    z.lambda[i] += ad * dir_.lambda[i];
+    stage_[i].step(ap, ad);
+  }
+  z.xN += ap * dir_.xN;
+  z.xi += ap * dxi_;
+  terminal_.step(ap, ad);
+  if (xi_free_) xi_side_.step(ap, ad);
+}
+
+template <class P>
+auto RiccatiQp<P>::solve(const Data& qp, const QpSettings& settings, const WorkingSet*) -> const Result& {
+  qp_ = &qp;
+  Result& z = result_;
+  z.iterations = 0;
+  z.working_set.clear();
+  xi_free_ = qp.xi_upper > 0.0;
+  // The start: dx_0 = x0, every other variable 0, the costates 0.
+  for (int i = 0; i < kN; ++i) {
+    z.v[i].setZero();
+    z.lambda[i].setZero();
+  }
+  z.v[0].template head<kNx>() = qp.x0;
+  z.xN.setZero();
+  z.xi = 0.0;
+  for (int i = 0; i < kN; ++i) {
+    Sides<kR>& s = stage_[i];
+    s.lo.template head<kNu>() = qp.ul[i];
+    s.hi.template head<kNu>() = qp.uu[i];
+    int m = 0;
+    for (int k = 0; k < kNx; ++k) {
+      if (!P::kBoundedStates[k]) continue;
+      s.lo[kNu + m] = i > 0 ? qp.xl[i][k] : -std::numeric_limits<Scalar>::infinity();
+      s.hi[kNu + m++] = i > 0 ? qp.xu[i][k] : std::numeric_limits<Scalar>::infinity();
+    }
+    if constexpr (kNg > 0) {
+      s.lo.template tail<kNg>() = qp.gl[i];
+      s.hi.template tail<kNg>() = qp.gu[i];
+    }
+    s.init(stage_rows(i, z.v[i], 0.0));
+  }
+  terminal_.lo = terminal_rows(qp.xl[kN]);
+  terminal_.hi = terminal_rows(qp.xu[kN]);
+  terminal_.init(TerminalRowVec::Zero());
+  xi_side_.lo[0] = 0.0;
+  xi_side_.hi[0] = qp.xi_upper;
+  xi_side_.init(Eigen::Matrix<Scalar, 1, 1>::Zero());
+
+  // The convexity test on the QP's own Hessian (no barrier terms).
+  const Scalar pivot_tol = settings.hessian_pivot_tol;
+  if (!factor(false, pivot_tol)) return z.status = QpStatus::kNonConvex, z;
+  if (xi_free_) {
+    xi_terms(false);
+    std::array<StageVec, kN> grad = cross_;
+    solve_lq(grad, cross_n_, qp.f, StateVec::Zero(), xi_dir_);
+    if (!(xi_slope(xi_dir_) + xi_curvature_ > pivot_tol * std::abs(xi_curvature_))) {
+      return z.status = QpStatus::kNonConvex, z;
+    }
+  }
+
+  const int max_iterations = settings.max_iterations > 0 ? settings.max_iterations : 100;
+  // The stop: each residual a tenth of the certificate's, and the mean
+  // complementarity that absolutely (the SQP's own complementarity test
+  // sees it as |y| slack on the rows that end inactive).
+  const Scalar stop = 0.1 * settings.certify_tol;
+  Scalar best_primal = std::numeric_limits<Scalar>::infinity();
+  int stalled = 0;
+  for (;; ++z.iterations) {
+    const Residuals res = residuals();
+    int count = 0;
+    const Scalar mu = complementarity_mean(0.0, 0.0, count);
+    if (!std::isfinite(res.dual + res.dynamics + res.primal + mu)) return z.status = QpStatus::kNumericalFailure, z;
+    const Scalar primal = std::max(res.dynamics, res.primal);
+    if (res.dual <= stop * res.scale && primal <= stop * res.scale && mu <= stop) {
+      z.status = certify(settings);
+      return z;
+    }
+    // No progress on the primal residual over many iterations: infeasible
+    // (header comment); an elastic QP is feasible, so it ran out instead.
+    stalled = primal < 0.5 * best_primal ? 0 : stalled + 1;
+    best_primal = std::min(best_primal, primal);
+    if (stalled >= 10 && !xi_free_) return z.status = QpStatus::kInfeasible, z;
+    if (z.iterations >= max_iterations) return z.status = QpStatus::kIterationLimit, z;
+
+    // The barrier terms' spread (up to 1 / mu) can cost the factorisation
+    // its last pivots: the point reached is then what the check judges.
+    if (!factor(true, 0.0)) return z.status = certify(settings), z;
+    if (xi_free_) {
+      xi_terms(true);
+      std::array<StageVec, kN> grad = cross_;
+      solve_lq(grad, cross_n_, qp.f, StateVec::Zero(), xi_dir_);
+    }
+    // Mehrotra's predictor-corrector.
+    const auto all_targets = [&](Scalar target, bool corrector) {
+      for (Sides<kR>& s : stage_) s.targets(target, corrector);
+      terminal_.targets(target, corrector);
+      xi_side_.targets(target, corrector);
+    };
+    const auto steps = [&](Scalar tau, Scalar& ap, Scalar& ad) {
+      ap = ad = 1.0;
+      for (const Sides<kR>& s : stage_) s.max_steps(tau, ap, ad);
+      terminal_.max_steps(tau, ap, ad);
+      if (xi_free_) xi_side_.max_steps(tau, ap, ad);
+    };
+    all_targets(0.0, false);
+    newton_direction(res);
+    Scalar ap, ad;
+    steps(1.0, ap, ad);
+    const Scalar mu_affine = complementarity_mean(ap, ad, count);
+    const Scalar sigma = mu > 0 ? std::pow(mu_affine / mu, 3) : 0.0;
+    all_targets(sigma * mu, true);
+    newton_direction(res);
+    steps(std::max(0.99, 1.0 - mu), ap, ad);
+    take_step(ap, ad);
+  }
+}
+
+// The independent check (header comment): the KKT residuals at the
+// returned point, from the data, each relative to its terms' magnitude.
+template <class P>
+QpStatus RiccatiQp<P>::certify(const QpSettings& settings) {
+  Result& z = result_;
+  const Residuals res = residuals();
+  Scalar feasibility = res.dynamics, complementarity = 0.0;
+  Scalar objective = 0.5 * qp_->h_xi * z.xi * z.xi + qp_->g_xi * z.xi +
+                     z.xN.dot(0.5 * (qp_->QN * z.xN) + qp_->qN + z.xi * qp_->qN_xi);
+  for (int i = 0; i < kN; ++i) {
+    stage_[i].check(stage_rows(i, z.v[i], z.xi), feasibility, complementarity);
+    z.y[i] = stage_[i].y();
+    objective += z.v[i].dot(0.5 * (qp_->Q[i] * z.v[i]) + qp_->q[i] + z.xi * qp_->q_xi[i]);
+    for (int k = 0; k < kNu; ++k) z.working_set.bounds[kNu * i + k] = stage_[i].side(k);
+    for (int m = 0; m < kB && i > 0; ++m) z.working_set.rows[kB * (i - 1) + m] = stage_[i].side(kNu + m);
+    for (int j = 0; j < kNg; ++j) z.working_set.rows[Data::kStateRows + kNg * i + j] = stage_[i].side(kNu + kB + j);
+  }
+  terminal_.check(terminal_rows(z.xN), feasibility, complementarity);
+  z.yN = terminal_.y();
+  for (int m = 0; m < kB; ++m) z.working_set.rows[kB * (kN - 1) + m] = terminal_.side(m);
+  z.y_xi = 0.0;
+  if (xi_free_) {
+    xi_side_.check(Eigen::Matrix<Scalar, 1, 1>{z.xi}, feasibility, complementarity);
+    z.y_xi = xi_side_.y()[0];
+    z.working_set.bounds[Data::kXi] = xi_side_.side(0);
+  } else {
+    feasibility = std::max(feasibility, std::abs(z.xi));
+  }
+  z.kkt = {res.dual, feasibility, complementarity};
+  z.objective = objective;
+  const Scalar tol = settings.certify_tol * res.scale;
+  return res.dual <= tol && feasibility <= tol && complementarity <= tol ? QpStatus::kOptimal
+                                                                         : QpStatus::kNumericalFailure;
+}
+
+// The subproblem: CondensedSubproblem's linearisation, quasi-Newton and
+// multiplier recovery, with the structured QP in place of the condensed one.
+template <class Nlp, class Probe = NoProbe>
+class StructuredSubproblem : public CondensedSubproblem<Nlp, Probe> {
+  using Base = CondensedSubproblem<Nlp, Probe>;
+  using P = typename Nlp::Problem;
+  static_assert(P::kInitialState == InitialState::kFixed,
+                "StructuredSubproblem needs a fixed x0: a free x0 and coupling rows need CondensedSubproblem");
+  static_assert(P::kNc == 0, "StructuredSubproblem has no coupling rows between x0 and xN: use CondensedSubproblem");
+
+ public:
+  using Qp = RiccatiQp<P>;
+  using QpData = typename Qp::Data;
+  using QpOut = typename Qp::Result;
+  using Vector = typename Base::Vector;
+  using ConVector = typename Base::ConVector;
+  using StateVec = typename Base::StateVec;
+  static constexpr int kN = Base::kN, kNx = Base::kNx, kNu = Base::kNu, kNg = Base::kNg, kEq = Base::kEq;
+
+  // The structured QP at x with constraint values c (header comment).
+  void assemble(const Nlp& nlp, const Vector& x, const ConVector& c, const Vector& xl, const Vector& xu,
+                double elastic_weight, QpData& qp) const {
+    const auto seeded = StageLayout<P>::seeded();
+    for (int i = 0; i < kN; ++i) {
+      const StageDerivatives<P>& s = this->stage_[i];
+      qp.Q[i].setZero();
+      for (int a = 0; a < Base::kSeeds; ++a) {
+        for (int b = 0; b < Base::kSeeds; ++b) qp.Q[i](seeded[a], seeded[b]) = s.hessian(a, b);
+      }
+      qp.q[i] = s.cost_gradient;
+      qp.q_xi[i].setZero();
+      qp.A[i] = s.jacobian;
+      qp.b[i] = c.template segment<kNx>(kNx * i);
+      qp.f[i] = -qp.b[i];
+      qp.ul[i] = Nlp::control(xl, i) - Nlp::control(x, i);
+      qp.uu[i] = Nlp::control(xu, i) - Nlp::control(x, i);
+      qp.xl[i + 1] = Nlp::state(xl, i + 1) - Nlp::state(x, i + 1);
+      qp.xu[i + 1] = Nlp::state(xu, i + 1) - Nlp::state(x, i + 1);
+      if constexpr (kNg > 0) {
+        qp.D[i] = s.g_jacobian;
+        for (int j = 0; j < kNg; ++j) {
+          const double gj = c[kEq + kNg * i + j], lo = nlp.data().g_lower[i][j], up = nlp.data().g_upper[i][j];
+          qp.d_xi[i][j] = violation_shift(gj, lo, up);
+          qp.gl[i][j] = lo - gj;
+          qp.gu[i][j] = up - gj;
+        }
+      }
+    }
+    qp.QN = this->terminal_.hessian;
+    qp.qN = this->terminal_.gradient;
+    qp.qN_xi.setZero();
+    qp.h_xi = elastic_weight > 0 ? elastic_weight : 1.0;
+    qp.g_xi = elastic_weight;
+    qp.xi_upper = elastic_weight > 0 ? 1.0 : 0.0;
+    qp.x0.setZero();
+  }
+
+  // A fixed x_0 moved by dx_0 after assemble (the real-time iteration's
+  // feedback): the QP's fixed dx_0.
+  void move_initial_state(const StateVec& dx0, QpData& qp) const { qp.x0 += dx0; }
+
+  // The full-space step and multipliers from the QP's solution, as
+  // CondensedSubproblem::recover (the state steps by the linearised
+  // dynamics, the costates by the backward recursion).
+  void recover(const ConVector& c, const QpOut& r, Vector& d, ConVector& y, Vector& y_bound, double& xi) const {
+    xi = r.xi;
+    d.setZero();
+    y.setZero();
+    y_bound.setZero();
+    for (int i = 0; i < kN; ++i) {
+      Nlp::control(d, i) = r.v[i].template tail<kNu>();
+      Nlp::control(y_bound, i) = r.y[i].template head<kNu>();
+      Nlp::state(d, i + 1) =
+          this->stage_[i].jacobian * Nlp::stage_input(d, i) + (1.0 - xi) * c.template segment<kNx>(kNx * i);
+      if constexpr (kNg > 0) y.template segment<kNg>(kEq + kNg * i) = r.y[i].template tail<kNg>();
+    }
+    for (int node = 1; node <= kN; ++node) {
+      int m = 0;
+      for (int k = 0; k < kNx; ++k) {
+        if (!P::kBoundedStates[k]) continue;
+        y_bound[Nlp::state_index(node, k)] = node < kN ? r.y[node][kNu + m] : r.yN[m];
+        ++m;
+      }
+    }
+    this->recover_continuity_multipliers(d, y, y_bound);
+  }
+};
+
+}  // namespace sailopt

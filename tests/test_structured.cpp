@@ -1,0 +1,204 @@
+// The stage-wise QP subproblem (ocp/structured_subproblem.hpp): its QP
+// against the condensed QP's dense active set, and the SQP on both paths
+// from the same start to the same KKT point (the condensed path the
+// reference, the dense-derivative KKT check of host/kkt.hpp the referee).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <memory>
+
+#include "kkt.hpp"
+#include "models/cart_pole.hpp"
+#include "models/unicycle.hpp"
+#include "sailopt/core/sqp.hpp"
+#include "sailopt/ocp/condensing.hpp"
+#include "sailopt/ocp/controller.hpp"
+#include "sailopt/ocp/integrator.hpp"
+#include "sailopt/ocp/structured_subproblem.hpp"
+
+using namespace sailopt;
+
+namespace {
+
+template <class Nlp>
+using CondensedSqp = Sqp<Nlp, CondensedSubproblem<Nlp>>;
+template <class Nlp>
+using StructuredSqp = Sqp<Nlp, StructuredSubproblem<Nlp>>;
+
+template <class V>
+double gap(const V& a, const V& b) {
+  return (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());
+}
+
+// One QP at x (the NLP's guess point, multipliers y): both subproblems
+// assembled and solved; the full-space steps and multipliers compared.
+// 1e-8: both QPs are certified to 1e-9 relative residuals, and the step's
+// sensitivity to them is of order cond(KKT) ~ 1e1..1e2 here.
+template <class Nlp>
+void same_qp_step(Nlp& nlp, const typename Nlp::Vector& x, const typename Nlp::ConVector& y, double elastic) {
+  using Cond = CondensedSubproblem<Nlp>;
+  using Struct = StructuredSubproblem<Nlp>;
+  auto cond = std::make_unique<Cond>();
+  auto structured = std::make_unique<Struct>();
+  auto cqp = std::make_unique<typename Cond::QpData>();
+  auto sqp = std::make_unique<typename Struct::QpData>();
+  typename Nlp::Vector xl, xu;
+  nlp.bounds(xl, xu);
+  double f;
+  typename Nlp::ConVector c;
+  REQUIRE(nlp.evaluate(x, f, c));
+  REQUIRE(cond->linearise(nlp, x, y, HessianMode::kExact));
+  REQUIRE(structured->linearise(nlp, x, y, HessianMode::kExact));
+  REQUIRE(cond->convexify_blocks(1e-3, 1e-6));  // both QPs positive definite
+  REQUIRE(structured->convexify_blocks(1e-3, 1e-6));
+  cond->assemble(nlp, x, c, xl, xu, elastic, *cqp);
+  structured->assemble(nlp, x, c, xl, xu, elastic, *sqp);
+  auto dense_solver = std::make_unique<typename Cond::Qp>();
+  auto riccati = std::make_unique<typename Struct::Qp>();
+  QpSettings qs;
+  qs.definite_only = true;
+  const auto& rc = dense_solver->solve(*cqp, qs);
+  REQUIRE(rc.status == QpStatus::kOptimal);
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  Eigen::internal::set_is_malloc_allowed(false);
+#endif
+  const auto& rs = riccati->solve(*sqp, qs);
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  Eigen::internal::set_is_malloc_allowed(true);
+#endif
+  INFO("riccati: " << to_string(rs.status) << " after " << rs.iterations << " iterations, kkt " << rs.kkt.stationarity
+                    << " " << rs.kkt.feasibility << " " << rs.kkt.complementarity);
+  REQUIRE(rs.status == QpStatus::kOptimal);
+  typename Nlp::Vector dc, ds, ybc, ybs;
+  typename Nlp::ConVector yc, ys;
+  double xic, xis;
+  cond->recover(c, rc, dc, yc, ybc, xic);
+  structured->recover(c, rs, ds, ys, ybs, xis);
+  CHECK(gap(ds, dc) <= 1e-8);
+  CHECK(gap(ys, yc) <= 1e-8);
+  CHECK(gap(ybs, ybc) <= 1e-8);
+  CHECK(std::abs(xis - xic) <= 1e-8);
+  CHECK(std::abs(rs.objective - rc.objective) <= 1e-8 * (1.0 + std::abs(rc.objective)));
+}
+
+// Both SQPs from the nlp's guess; both solved, at the same point (1e-8,
+// the SQP's tolerances 1e-8 / 1e-9 at a nondegenerate optimum), and the
+// structured one passes the dense-derivative KKT check.
+template <class Nlp>
+void same_kkt_point(Nlp& nlp) {
+  typename Nlp::Vector x0;
+  REQUIRE(nlp.initial_guess(x0));
+  auto dense = std::make_unique<CondensedSqp<Nlp>>();
+  auto structured = std::make_unique<StructuredSqp<Nlp>>();
+  const auto& rc = dense->solve(nlp, x0);
+  INFO("condensed: " << to_string(rc.status) << " after " << rc.iterations);
+  REQUIRE(rc.solved());
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  Eigen::internal::set_is_malloc_allowed(false);
+#endif
+  const auto& rs = structured->solve(nlp, x0);
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  Eigen::internal::set_is_malloc_allowed(true);
+#endif
+  INFO("condensed: " << rc.iterations << " iterations, structured: " << to_string(rs.status) << " after "
+                     << rs.iterations);
+  REQUIRE(rs.solved());
+  CHECK(gap(rs.x, rc.x) <= 1e-8);
+  CHECK(gap(rs.y, rc.y) <= 1e-6);  // multipliers: the dual tolerance over the constraints' conditioning
+  CHECK(std::abs(rs.objective - rc.objective) <= 1e-8 * (1.0 + std::abs(rc.objective)));
+  if constexpr (Nlp::kN <= 20) {  // the dense Jacobian of host/kkt.hpp on the stack
+    const NlpKkt k = kkt_residuals(nlp, rs.x, rs.y, rs.y_bound);
+    CHECK(k.stationarity <= 1e-7);
+    CHECK(k.feasibility <= 1e-8);
+    CHECK(k.complementarity <= 1e-8);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("structured QP: the Riccati interior point gives the condensed QP's step (unicycle)", "[structured]") {
+  auto nlp = std::make_unique<ShootingNlp<unicycle::Problem>>();
+  typename ShootingNlp<unicycle::Problem>::Vector x;
+  REQUIRE(nlp->initial_guess(x));
+  const auto y = ShootingNlp<unicycle::Problem>::ConVector::Zero().eval();
+  SECTION("elastic, at the guess (whose linearisation is infeasible)") { same_qp_step(*nlp, x, y, 10.0); }
+  SECTION("plain, near the solution (the obstacle and bounds active)") {
+    auto sqp = std::make_unique<CondensedSqp<ShootingNlp<unicycle::Problem>>>();
+    const auto& r = sqp->solve(*nlp, x);
+    REQUIRE(r.solved());
+    same_qp_step(*nlp, (r.x + 1e-3 * decltype(r.x)::Ones()).eval(), r.y, 0.0);
+  }
+}
+
+TEST_CASE("structured QP: the Riccati interior point gives the condensed QP's step (cart-pole N = 20)",
+          "[structured]") {
+  using Nlp = ShootingNlp<cart_pole::Problem<20>>;
+  auto nlp = std::make_unique<Nlp>();
+  typename Nlp::Vector x;
+  REQUIRE(nlp->initial_guess(x));
+  same_qp_step(*nlp, x, Nlp::ConVector::Zero().eval(), 0.0);
+}
+
+TEST_CASE("structured SQP: unicycle, the condensed path's KKT point", "[structured]") {
+  auto nlp = std::make_unique<ShootingNlp<unicycle::Problem>>();
+  same_kkt_point(*nlp);
+}
+
+TEST_CASE("structured SQP: cart-pole N = 20, the condensed path's KKT point", "[structured]") {
+  auto nlp = std::make_unique<ShootingNlp<cart_pole::Problem<20>>>();
+  same_kkt_point(*nlp);
+}
+
+TEST_CASE("structured SQP: cart-pole N = 80, the condensed path's KKT point", "[structured]") {
+  auto nlp = std::make_unique<ShootingNlp<cart_pole::Problem<80>>>();
+  same_kkt_point(*nlp);
+}
+
+namespace {
+
+// The cart-pole closed loop on the structured path: the controller's
+// plant is the model itself, integrated with 8 RK4 substeps per interval
+// (the NLP uses 2). Swung up: |theta| <= 0.05 rad and |p| <= the track
+// over the last second of 4 s (upright is theta = 0; from theta = pi).
+template <ControllerMode kMode>
+void swings_up_and_holds() {
+  using Prob = cart_pole::Problem<20>;
+  using Nlp = ShootingNlp<Prob>;
+  using C = Controller<Nlp, kMode, StructuredSubproblem<Nlp>>;
+  auto controller = std::make_unique<C>();
+  const Prob model;
+  typename Nlp::StateVec x;
+  x << 0.0, M_PI, 0.0, 0.0;
+  controller->reset(x, {});
+  const int steps = static_cast<int>(4.0 / Prob::kDt);
+  double worst_late = 0.0, worst_track = 0.0;
+  for (int k = 0; k < steps; ++k) {
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+    Eigen::internal::set_is_malloc_allowed(false);
+#endif
+    const auto r = controller->step(x, {});
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+    Eigen::internal::set_is_malloc_allowed(true);
+#endif
+    INFO("step " << k << ": " << to_string(r.status));
+    REQUIRE_FALSE(r.fallback);
+    Values<double, 4> xs{x[0], x[1], x[2], x[3]}, next;
+    const Values<double, 1> u{r.u[0]};
+    const auto f = [&](const Values<double, 4>& s, Values<double, 4>& out) { return model.dynamics(s, u, {}, out); };
+    REQUIRE(rk4<8>(f, xs, Prob::kDt, next) == cart_pole::Status::kOk);
+    for (int j = 0; j < 4; ++j) x[j] = next[j];
+    worst_track = std::max(worst_track, std::abs(x[0]));
+    if (k >= steps - static_cast<int>(1.0 / Prob::kDt)) worst_late = std::max(worst_late, std::abs(x[1]));
+  }
+  CHECK(worst_late <= 0.05);
+  CHECK(worst_track <= Prob::kTrack + 1e-6);
+}
+
+}  // namespace
+
+TEST_CASE("structured controller: the cart-pole (N = 20) swings up and holds, SQP mode", "[structured]") {
+  swings_up_and_holds<ControllerMode::kSqp>();
+}
+
+TEST_CASE("structured controller: the cart-pole (N = 20) swings up and holds, RTI mode", "[structured]") {
+  swings_up_and_holds<ControllerMode::kRti>();
+}
