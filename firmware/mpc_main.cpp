@@ -1,4 +1,5 @@
-// The controller firmware (issue 11): the 120 s closed loop of the channel
+// SPDX-License-Identifier: BSD-2-Clause
+// The controller firmware: the 120 s closed loop of the channel
 // beat on the target, plant and controller both, the same code as the
 // host's `sailopt mpc` (models/sailboat/closed_loop.hpp). One JSON line per
 // control step (step, status, iterations, instructions of the controller
@@ -8,6 +9,7 @@
 #include <cstdint>
 
 #include "board.hpp"
+#include "footprint.hpp"
 #include "json_line.hpp"
 #include "sailopt/models/sailboat/closed_loop.hpp"
 
@@ -16,10 +18,10 @@ namespace {
 using namespace sailopt;
 
 #ifdef SAILOPT_MPC_RTI
-using MpcController = Controller<ChannelBeatNlp, ControllerMode::kRti>;
+using MpcController = Controller<ChannelBeat, ControllerMode::kRti>;
 constexpr const char* kMode = "rti";
 #else
-using MpcController = Controller<ChannelBeatNlp, ControllerMode::kSqp>;
+using MpcController = Controller<ChannelBeat, ControllerMode::kSqp>;
 constexpr const char* kMode = "sqp";
 #endif
 
@@ -76,7 +78,8 @@ int main() {
 
   const bool stack_ok = stack_peak < board::stack_size_bytes();
   if (!stack_ok) board::write("stack overflow\n");
-  const bool ok = stack_ok && !s.plant_failed && s.steps == settings.steps;
+  const bool footprint_ok = write_footprint(stack_peak);
+  const bool ok = stack_ok && footprint_ok && !s.plant_failed && s.steps == settings.steps;
   board::write(ok ? "DONE\nPASS\n" : "DONE\nFAIL\n");
   return ok ? 0 : 1;
 }

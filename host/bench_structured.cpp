@@ -1,4 +1,5 @@
-// Host time per SQP iteration on the cart-pole (tests/models/cart_pole.hpp)
+// SPDX-License-Identifier: BSD-2-Clause
+// Host time per SQP iteration on the cart-pole (examples/cart_pole)
 // at N = 20 .. 320, the condensed path (dense active-set QP) beside the
 // structured one (Riccati interior point), in one run; and each solver's
 // sizeof. A benchmark: it prints figures, it asserts nothing.
@@ -7,7 +8,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "models/cart_pole.hpp"
+#include "cart_pole/cart_pole.hpp"
 #include "sailopt/core/sqp.hpp"
 #include "sailopt/ocp/condensing.hpp"
 #include "sailopt/ocp/structured_subproblem.hpp"
@@ -39,7 +40,7 @@ Timing time_solve(Solver& sqp, Nlp& nlp, const typename Nlp::Vector& x0, int rep
 
 template <int kN>
 void row(int reps) {
-  using Nlp = ShootingNlp<cart_pole::Problem<kN>>;
+  using Nlp = ShootingNlp<cart_pole::CartPole<kN>>;
   using Dense = Sqp<Nlp, CondensedSubproblem<Nlp>>;
   using Structured = Sqp<Nlp, StructuredSubproblem<Nlp>>;
   auto nlp = std::make_unique<Nlp>();
@@ -57,7 +58,7 @@ void row(int reps) {
 }  // namespace
 
 int main() {
-  std::printf("cart-pole swing-up from rest, 2 s horizon; host time per SQP iteration (us)\n");
+  std::printf("cart-pole swing-up from rest, 1 s horizon; host time per SQP iteration (us)\n");
   std::printf("   N | sizeof(Sqp) dense structured | dense: status it objective us/it | "
               "structured: status it objective us/it | ratio\n");
   row<20>(20);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The controller (ocp/controller.hpp) in the closed loop of the channel beat
 // (models/sailboat/closed_loop.hpp): the issue-11 requirements, fault
 // injection, and no heap in a controller step.
@@ -15,7 +16,7 @@ using namespace sailopt;
 
 namespace {
 
-using SqpController = Controller<ChannelBeatNlp, ControllerMode::kSqp>;
+using SqpController = Controller<ChannelBeat, ControllerMode::kSqp>;
 
 std::uint64_t no_clock() { return 0; }
 
@@ -46,12 +47,12 @@ TEST_CASE("mpc: the closed loop completes 400 steps without a fallback", "[mpc]"
   CHECK(s.unsafe == 0);
 }
 
-// Issue 11: the largest excursion beyond W/2 is at most 0.5 m.
+// The task: the largest excursion beyond W/2 is at most 0.5 m.
 TEST_CASE("mpc: the boat stays in the channel", "[mpc]") {
   CHECK(nominal().summary.max_channel_excursion_m <= 0.5);
 }
 
-// Issue 11: at least 4 tacks in 120 s and an average VMG of at least 85% of
+// The task: at least 4 tacks in 120 s and an average VMG of at least 85% of
 // the close-hauled optimum 4.6432 m/s (measured: 11 tacks, 97.7%). Every tack
 // is the optimiser's choice of the tack start over the plan.
 TEST_CASE("mpc: at least 4 tacks and 85% of the close-hauled VMG", "[mpc]") {
@@ -61,7 +62,7 @@ TEST_CASE("mpc: at least 4 tacks and 85% of the close-hauled VMG", "[mpc]") {
   CHECK(s.alternatives >= s.tacks);
 }
 
-// The same targets with seeded measurement noise (issue 11: "state noise
+// The same targets with seeded measurement noise (the task: "state noise
 // optional, seeded"): +-0.5 m on each position and +-0.2 m/s on each
 // velocity, uniform, fresh at every step (measured: 10 tacks, 95.7% of the
 // close-hauled VMG, no excursion; `sailopt mpc --noise 0.5 0.2`).
@@ -110,7 +111,7 @@ TEST_CASE("mpc: the targets hold in two other seeded winds", "[mpc]") {
 // RTI on the exact Hessian made 57 tacks, 13.4%, 10 m beyond the side,
 // 21 fallbacks).
 TEST_CASE("mpc: the RTI closed loop stays in the channel, tacks and keeps 85% of the VMG", "[mpc]") {
-  auto c = std::make_unique<Controller<ChannelBeatNlp, ControllerMode::kRti>>();
+  auto c = std::make_unique<Controller<ChannelBeat, ControllerMode::kRti>>();
   int rti_steps = 0;
   const auto s = run_channel_beat(*c, ClosedLoopSettings{}, no_clock, [&](const StepRecord& step) {
     rti_steps += step.status == ControlStatus::kRtiStep ? 1 : 0;
@@ -164,17 +165,14 @@ TEST_CASE("mpc: the terminal weight is the close-hauled costate", "[mpc]") {
 
 // Warm start: in the steady parts (steady_step: no tack, |v_y| above 1 m/s
 // before and after the step, and the previous step converged), how many SQP
-// iterations the warm start from the shifted plan takes. Issue 11 asks for
-// <= 3; the distribution is printed (and by `sailopt mpc`). Not met:
-// measured 3 iterations at 295, 4 at 93 and 5 at 5 of 393 steady steps
-// (before the shift recomputed the new nodes' costates: 130, 237, 15, 7 at
-// 6 and 2 at 7 of 391). The steps are full Newton steps, converging
-// quadratically, and on the 93 the third leaves a stationarity just above
-// the controller's 1e-6 (seen in a trace of the iterates). Neither the
-// wind's changes nor the plant's finer integration is the cause: in a
-// constant wind with the model as the plant 48 of 399 still take 4
-// (`sailopt mpc --gust 0 --shift 0 --plant-substeps 1`); the horizon's new
-// interval is. So [!mayfail].
+// iterations the warm start from the shifted plan takes. The task asks for
+// <= 3; the distribution is printed (and by `sailopt mpc`). Not met: about
+// a quarter of the steady steps take 4. The steps are full Newton steps,
+// converging quadratically, and on those the third leaves a stationarity
+// just above the controller's 1e-6. Neither the wind's changes nor the
+// plant's finer integration is the cause: in a constant wind with the model
+// as the plant some still take 4 (`sailopt mpc --gust 0 --shift 0
+// --plant-substeps 1`); the horizon's new interval is. So [!mayfail].
 TEST_CASE("mpc: warm-start iterations in steady sailing", "[mpc][!mayfail]") {
   const auto& steps = nominal().steps;
   WarmStartCounts warm;
@@ -190,32 +188,26 @@ namespace {
 // brought to rest with least effort, its final position pinned at the
 // origin by a coupling row p_N = 0: the row's multiplier enters x_N's
 // stationarity, so the new costates must carry it (Plan::new_costates).
-struct PinnedPoint {
-  static constexpr int kNx = 2, kNu = 1, kNp = 0, kN = 8, kNg = 0, kNc = 1, kSubsteps = 1;
-  static constexpr InitialState kInitialState = InitialState::kFixed;
+struct PinnedPoint : OcpDefaults<2, 1, 8> {
+  static constexpr int kNc = 1;
   static constexpr Integrator kIntegrator = Integrator::kDiscrete;
   static constexpr std::array<bool, 3> kSeeded = {false, true, true};  // p enters affinely
-  static constexpr std::array<bool, 2> kBoundedStates = {false, false};
   static constexpr std::array<CouplingTerm, 1> kCoupling = {CouplingTerm{0, true, 0, 1.0}};
-  enum class Status { kOk, kNonFinite };
   template <class T>
-  Status discrete_step(const std::array<T, 2>& x, const std::array<T, 1>& a, const std::array<double, 0>&,
-                       double dt, std::array<T, 2>& next) const {
-    next[0] = x[0] + dt * x[1];
-    next[1] = x[1] + dt * a[0];
+  Status discrete_step(const Stage<0>& s, const std::array<T, 2>& x, const std::array<T, 1>& a,
+                       std::array<T, 2>& next) const {
+    next[0] = x[0] + s.dt * x[1];
+    next[1] = x[1] + s.dt * a[0];
     return Status::kOk;
   }
   template <class T>
-  T stage_cost(int, const std::array<T, 2>&, const std::array<T, 1>& a, const std::array<double, 0>&) const {
+  T stage_cost(const Stage<0>&, const std::array<T, 2>&, const std::array<T, 1>& a) const {
     return 0.5 * (a[0] * a[0]);
   }
   template <class T>
-  T terminal_cost(const std::array<T, 2>& x, const std::array<double, 0>&) const {
+  T terminal_cost(const Stage<0>&, const std::array<T, 2>& x) const {
     return 10.0 * (x[1] * x[1]);
   }
-  template <class T>
-  void path_constraints(int, const std::array<T, 2>&, const std::array<T, 1>&, const std::array<double, 0>&,
-                        std::array<T, 0>&) const {}
   template <class Data>
   void defaults(Data& d) const {
     d.dt = 0.25;
@@ -265,7 +257,7 @@ TEST_CASE("mpc: the shifted plan is stationary in its last two states", "[mpc]")
 
 TEST_CASE("mpc: the new costates carry a coupling row's multiplier at x_N", "[mpc]") {
   using Nlp = ShootingNlp<PinnedPoint>;
-  auto c = std::make_unique<Controller<Nlp>>();
+  auto c = std::make_unique<Controller<PinnedPoint>>();
   const Nlp::StateVec x0(1.0, 0.0);
   c->reset(x0, {});
   const auto r = c->step(x0, {});
@@ -371,7 +363,7 @@ TEST_CASE("mpc: a controller step does not touch the heap", "[mpc]") {
   FAIL("build the tests with -DEIGEN_RUNTIME_NO_MALLOC and without NDEBUG");
 #else
   auto c = std::make_unique<SqpController>();
-  auto rti = std::make_unique<Controller<ChannelBeatNlp, ControllerMode::kRti>>();
+  auto rti = std::make_unique<Controller<ChannelBeat, ControllerMode::kRti>>();
   const auto x0 = ChannelBeat::initial_state<ChannelBeatNlp::StateVec>();
   c->reset(x0, {-5.0, 0.0});
   rti->reset(x0, {-5.0, 0.0});

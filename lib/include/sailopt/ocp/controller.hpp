@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // A receding-horizon controller for any OcpProblem with a fixed initial state
 // (the measured state), on the SQP with the condensed QP.
 //
@@ -49,6 +50,7 @@
 #include "sailopt/core/sqp.hpp"
 #include "sailopt/ocp/condensing.hpp"
 #include "sailopt/ocp/shooting_nlp.hpp"
+#include "sailopt/ocp/solver.hpp"
 #include "sailopt/ocp/stage.hpp"
 
 namespace sailopt {
@@ -84,8 +86,8 @@ struct ControllerSettings {
   // The SQP's own settings, with KKT tolerances of 1e-6 instead of the
   // solver's 1e-8..1e-9: the first control then agrees with the exact
   // solution's to ~1e-6 (rad, rad/s), far below any actuator's resolution,
-  // and a warm step needs one Newton iteration less (measured: 4 -> 3 on
-  // about 40% of the channel beat's steady steps, the same track).
+  // and a warm step needs one Newton iteration less on about 40% of the
+  // channel beat's steady steps, on the same track.
   // The start is the shifted plan, a point near a solution whose active
   // bounds are information, and a call has a few iterations: it is neither
   // pushed off its bounds nor held to short steps (sqp.hpp, "Starts in
@@ -103,38 +105,31 @@ struct ControllerSettings {
   // rti_absolute_floor, then rti_regularisation * (1 + |H|max) added to the
   // condensed H's diagonal, for the inputs no block curves (the sailboat's
   // slack). The feedback's QP is then positive definite: one factorisation,
-  // no retries. Full steps on the indefinite exact Hessian instead steered
-  // the boat out of the channel (measured: 57 tacks, 13.4% of the
-  // close-hauled VMG, 21 fallbacks).
-  // (The floor hardly matters: 1e-5, 1e-3, 1e-2 and clipping instead of
-  // mirroring gave 11 tacks and 97.1-97.8% with 2 preparation iterations.)
+  // no retries. Full steps on the indefinite exact Hessian instead steer
+  // the boat out of the channel. The floor's value hardly matters (1e-5 to
+  // 1e-2 sail alike).
   double rti_relative_floor = 1e-3;
   double rti_absolute_floor = 1e-6;
   double rti_regularisation = 1e-8;
   // RTI's preparation: SQP iterations at the predicted state before the
-  // feedback (acados' advanced-step RTI; 0: plain RTI). Measured on the
-  // channel beat (seed 11, before the tack start was continued over steps):
-  // 0: 85 tacks, 13% of the close-hauled VMG (one full step per period
-  // cannot hold the boat's unstable turn); 1: 16 tacks, 87%, 0.44 m beyond
-  // the side; 2: 11 tacks, 97.8%, in the channel; 3: 11 tacks, 98.3%.
+  // feedback (acados' advanced-step RTI; 0: plain RTI). 2 is the fewest
+  // that keep the channel beat in its channel (about 98% of the
+  // close-hauled VMG); with 0 one full step per period cannot hold the
+  // boat's unstable turn (docs/controller.md).
   int rti_preparation_iterations = 2;
   // The problem's alternative start (ProposesAlternative) replaces the plan
   // only if its solve converges and its objective is lower by more than the
   // margin (the objective's unit). Only converged: an iterate at the cap
   // depends on rounding through its whole path, and so would the choice
-  // (measured: accepting capped iterates feasible to 1e-6 made host and
-  // target choose differently at one step of 400).
+  // (host and target would choose differently).
   // alternative_max_iterations: its SQP iterations per call. An alternative
   // not converged within them is continued at the next call from its own
   // iterate (try_alternative), so a start that needs more is spread over
   // steps; the call at which it converges can then differ between builds by
   // one (tests/test_mpc_firmware.cpp). The sailboat's tack start needs 9-10
-  // from the problem's guess. Measured on the channel beat (`sailopt mpc
-  // --wind-seed N --tack-iterations CAP`, seeds 11, 3, 5, 7; the most
-  // iterations of a step, the VMG): 10: 14-18, 94.6-99.9%; 5: 10,
-  // 94.5-99.6%; 4: 9, 96.6-99.4%; 3: 13, 88.6-95.2% and up to 2 tacks fewer.
-  // (One call of 10, not continued, 036387f, seed 11: 15, 97.4%, and 2,096
-  // iterations over the run against 1,633 with 4.)
+  // from the problem's guess; 4 gives the channel beat its smallest worst
+  // step (9 iterations) at 96.6-99.4% of the VMG over four wind seeds
+  // (`sailopt mpc --wind-seed N --tack-iterations CAP`, docs/controller.md).
   int alternative_max_iterations = 4;
   double alternative_margin = 0.0;
   // A plan's state bounds count as holding within this (same unit as the bounds).
@@ -193,7 +188,7 @@ struct Plan {
     Values<double, P::kNu> ui;
     for (int k = 0; k < P::kNx; ++k) xi[k] = x[Nlp::state_index(Nlp::kN - 1, k)];
     for (int k = 0; k < P::kNu; ++k) ui[k] = x[Nlp::control_index(Nlp::kN - 1, k)];
-    if (step(nlp.problem(), xi, ui, nlp.data().parameters, nlp.dt(), next) != P::Status::kOk) return;
+    if (step(nlp.problem(), nlp.stage(Nlp::kN - 1), xi, ui, next) != P::Status::kOk) return;
     for (int k = 0; k < P::kNx; ++k) x[Nlp::state_index(Nlp::kN, k)] = next[k];
   }
   // The continuity multipliers y_i of F(x_i, u_i) - x_{i+1} = 0 are the
@@ -204,10 +199,10 @@ struct Plan {
   // at the new last stage (A, G_x: its Jacobians in x). Shifted, the old
   // terminal costate would sit in y_{N-2}, which x_{N-1}'s new stage does
   // not match: the warm start's largest stationarity residual, whose
-  // Hessian weights the first QP sees (the channel beat: 130 -> 300 of 391
-  // steady steps within 3 iterations, tests/test_mpc.cpp). The recursion
-  // stops there: further back the shifted controls are optimal for the old
-  // multipliers, and recomputing all of them was measured worse. Where an
+  // Hessian weights the first QP sees (recomputing it more than doubles
+  // the channel beat's steady steps within 3 iterations, tests/test_mpc.cpp).
+  // The recursion stops there: further back the shifted controls are
+  // optimal for the old multipliers, and recomputing all of them is worse. Where an
   // evaluation fails the rest stays as shifted (the NLP records its status,
   // hence the non-const nlp). The first-order passes are those the BFGS
   // linearisation compiles anyway: no further copy of the AD in flash.
@@ -342,9 +337,9 @@ class RtiIteration {
 
 // Sub: the SQP's QP subproblem, CondensedSubproblem or StructuredSubproblem
 // (ocp/structured_subproblem.hpp, for long horizons).
-template <class Nlp, ControllerMode kMode = ControllerMode::kSqp, class Sub = CondensedSubproblem<Nlp>>
+template <class P, ControllerMode kMode = ControllerMode::kSqp, class Sub = CondensedSubproblem<ShootingNlp<P>>>
 class Controller {
-  using P = typename Nlp::Problem;
+  using Nlp = ShootingNlp<P>;
   static_assert(P::kInitialState == InitialState::kFixed, "a controller needs a problem with a fixed x0");
 
  public:
@@ -376,7 +371,7 @@ class Controller {
         Nlp::control(plan_.x, i) = ControlVec::Zero().cwiseMax(nlp_.data().u_lower[i]).cwiseMin(nlp_.data().u_upper[i]);
       return;
     }
-    if constexpr (kMode == ControllerMode::kRti) cold_start();
+    cold_start();
   }
 
   // One control period: the measurement in, the control out.
@@ -495,8 +490,8 @@ class Controller {
   // The problem's alternative start (the sailboat: the tack), under its own
   // cap per call. A first offer starts from the problem's controls,
   // simulated from x0, with the plan's multipliers (the costates of progress
-  // and speed hardly depend on the board: the sailboat's worst step 19 -> 17
-  // iterations, measured) and an empty working set. While the problem keeps
+  // and speed hardly depend on the board, and they save the sailboat's
+  // worst step two iterations) and an empty working set. While the problem keeps
   // offering it, the next call continues from the alternative's last iterate
   // instead: its controls simulated from the new x0, its own multipliers and
   // working set. Not shifted: the alternative is a manoeuvre that starts now
@@ -571,11 +566,16 @@ class Controller {
     return q;
   }
 
-  // RTI starts from a converged plan (as acados' RTI is initialised), the
-  // SQP solved to its tolerances at the first state; kept unless it fails.
+  // Both modes start from a converged plan (as acados' RTI is initialised),
+  // the SQP solved to its tolerances and its own iteration limit at the
+  // first state: capped, the first step of a far start applies an iterate,
+  // not the optimum's control. Kept unless it fails.
   void cold_start() {
-    auto& sqp = engine_.sqp();
+    Sqp_& sqp = this->sqp();
+    const SqpSettings per_call = sqp.settings();
+    sqp.set_settings(settings_.sqp);  // kSqp: its own limit, not the per-call cap
     const auto& r = sqp.solve(nlp_, plan_.x);
+    sqp.set_settings(per_call);
     if (r.status != SqpStatus::kSolved && r.status != SqpStatus::kIterationLimit) return;
     plan_.x = r.x;
     plan_.y = r.y;
@@ -601,7 +601,7 @@ class Controller {
     for (int k = 0; k < P::kNx; ++k) xs[k] = x0[k];
     for (int k = 0; k < P::kNu; ++k) us[k] = plan_.x[Nlp::control_index(0, k)];
     StageValues<P, double> out;
-    r.eval_status = evaluate_stage(nlp_.problem(), 0, xs, us, p, nlp_.dt(), out);
+    r.eval_status = evaluate_stage(nlp_.problem(), Stage<P::kNp>{0, nlp_.dt(), p}, xs, us, out);
     if (r.eval_status != P::Status::kOk) {
       r.status = ControlStatus::kModelFailure;
       return false;

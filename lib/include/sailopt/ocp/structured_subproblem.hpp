@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // The SQP's QP subproblem of a ShootingNlp with its stage structure kept:
 // a primal-dual interior point whose Newton systems are solved by a
 // Riccati recursion (as HPIPM's ocp_qp_ipm), O(N (nx + nu)^3) time and
@@ -618,10 +619,10 @@ auto RiccatiQp<P>::solve(const Data& qp, const QpSettings& settings, const Worki
   }
 
   const int max_iterations = settings.max_iterations > 0 ? settings.max_iterations : 100;
-  // The stop: each residual a tenth of the certificate's, and the mean
+  // The stop: each residual a hundredth of the certificate's, and the mean
   // complementarity that absolutely (the SQP's own complementarity test
   // sees it as |y| slack on the rows that end inactive).
-  const Scalar stop = 0.1 * settings.certify_tol;
+  const Scalar stop = 1e-2 * settings.certify_tol;
   Scalar best_primal = std::numeric_limits<Scalar>::infinity();
   int stalled = 0;
   for (;; ++z.iterations) {
