@@ -9,7 +9,7 @@
 
 #include "kkt.hpp"
 #include "cart_pole/cart_pole.hpp"
-#include "models/unicycle.hpp"
+#include "unicycle.hpp"
 #include "sailopt/core/sqp.hpp"
 #include "sailopt/ocp/condensing.hpp"
 #include "sailopt/ocp/controller.hpp"
