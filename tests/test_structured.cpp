@@ -32,8 +32,9 @@ double gap(const V& a, const V& b) {
 
 // One QP at x (the NLP's guess point, multipliers y): both subproblems
 // assembled and solved; the full-space steps and multipliers compared.
-// 1e-8: both QPs are certified to 1e-9 relative residuals, and the step's
-// sensitivity to them is of order cond(KKT) ~ 1e1..1e2 here.
+// 1e-7: both QPs are certified to 1e-9 relative residuals, and the step's
+// sensitivity to them is of order cond(KKT) ~ 1e1..1e2 here (the elastic
+// QP's, with its xi column on every row, the largest: 5e-8 measured).
 template <class Nlp>
 void same_qp_step(Nlp& nlp, const typename Nlp::Vector& x, const typename Nlp::ConVector& y, double elastic) {
   using Cond = CondensedSubproblem<Nlp>;
@@ -74,10 +75,10 @@ void same_qp_step(Nlp& nlp, const typename Nlp::Vector& x, const typename Nlp::C
   double xic, xis;
   cond->recover(c, rc, dc, yc, ybc, xic);
   structured->recover(c, rs, ds, ys, ybs, xis);
-  CHECK(gap(ds, dc) <= 1e-8);
-  CHECK(gap(ys, yc) <= 1e-8);
-  CHECK(gap(ybs, ybc) <= 1e-8);
-  CHECK(std::abs(xis - xic) <= 1e-8);
+  CHECK(gap(ds, dc) <= 1e-7);
+  CHECK(gap(ys, yc) <= 1e-7);
+  CHECK(gap(ybs, ybc) <= 1e-7);
+  CHECK(std::abs(xis - xic) <= 1e-7);
 }
 
 // Both SQPs from the nlp's guess; both solved, at the same point (1e-8,

@@ -148,21 +148,57 @@ struct StructuredQpData {
       g_xi -= rho * t * d_xi[i][j];
     }
   }
-  // The convexification's scales (sqp.hpp, convexification_scales): the
-  // largest Hessian entry and the largest squared row norm.
+  // The convexification's scales (sqp.hpp, convexification_scales) as the
+  // condensed QP's: its Hessian's largest diagonal entry (the largest entry
+  // where it is positive semidefinite) and its rows' largest squared norm,
+  // by recursions over the stages instead of forming it. With the controls
+  // only, du_i's column is (0, e) at stage i and then the free response, so
+  // its diagonal is R_i + B_i' S_{i+1} B_i with S_i = Qxx_i + Ax_i' S_{i+1} Ax_i,
+  // S_N = Q_N; xi's column is the response z to the offsets f.
   Scalar hessian_scale() const {
-    Scalar s = std::abs(h_xi);
-    for (const StageMat& m : Q) s = std::max(s, m.cwiseAbs().maxCoeff());
-    return std::max(s, QN.cwiseAbs().maxCoeff());
-  }
-  Scalar row_scale() const {
-    Scalar s = kB > 0 ? 1.0 : 0.0;
-    if constexpr (kNg > 0) {
-      for (int i = 0; i < kN; ++i) {
-        s = std::max(s, (D[i].rowwise().squaredNorm() + d_xi[i].cwiseAbs2()).maxCoeff());
-      }
+    StateMat s = QN;
+    Scalar scale = 0.0;
+    for (int i = kN - 1; i >= 0; --i) {
+      const auto ax = A[i].template leftCols<kNx>();
+      const auto bu = A[i].template rightCols<kNu>();
+      const Eigen::Matrix<Scalar, kNu, kNu> uu = Q[i].template bottomRightCorner<kNu, kNu>() + bu.transpose() * s * bu;
+      scale = std::max(scale, uu.diagonal().cwiseAbs().maxCoeff());
+      s = (Q[i].template topLeftCorner<kNx, kNx>() + ax.transpose() * s * ax).eval();
     }
-    return s;
+    StateVec z = StateVec::Zero();
+    Scalar xi = h_xi;
+    for (int i = 0; i < kN; ++i) {
+      xi += z.dot(Q[i].template topLeftCorner<kNx, kNx>() * z);
+      z = (A[i].template leftCols<kNx>() * z + f[i]).eval();
+    }
+    xi += z.dot(QN * z);
+    return std::max(scale, std::abs(xi));
+  }
+  // The rows on dx_i = Z_i w + e_i: |Z_i row k|^2 = G_i(k, k) + z_i(k)^2 with
+  // the controls' Gramian G_{i+1} = Ax G_i Ax' + B B' (G_0 = 0) and xi's
+  // column z; a path row adds its control part and its xi column.
+  Scalar row_scale() const {
+    StateMat g = StateMat::Zero();
+    StateVec z = StateVec::Zero();
+    Scalar scale = 0.0;
+    for (int i = 0; i <= kN; ++i) {
+      for (int k = 0; k < kNx && i > 0; ++k) {
+        if (P::kBoundedStates[k]) scale = std::max(scale, g(k, k) + z[k] * z[k]);
+      }
+      if (i == kN) break;
+      const auto ax = A[i].template leftCols<kNx>();
+      const auto bu = A[i].template rightCols<kNu>();
+      if constexpr (kNg > 0) {
+        const auto dx = D[i].template leftCols<kNx>();
+        const PathVec through = dx * z + d_xi[i];
+        const PathVec norms = (dx * g * dx.transpose()).diagonal() +
+                              D[i].template rightCols<kNu>().rowwise().squaredNorm() + through.cwiseAbs2();
+        scale = std::max(scale, norms.maxCoeff());
+      }
+      g = (ax * g * ax.transpose() + bu * bu.transpose()).eval();
+      z = (ax * z + f[i]).eval();
+    }
+    return scale;
   }
   // The real-time iteration's regularisation: delta on du only.
   void regularise_controls(Scalar delta) {
