@@ -35,6 +35,7 @@ Timing time_solve(Solver& sqp, Nlp& nlp, const typename Nlp::Vector& x0, int rep
     iterations += r->iterations;
   }
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  if (r->status == SqpStatus::kQpFailure) std::printf("  (qp status %s)\n", to_string(r->qp_status));
   return {to_string(r->status), r->iterations, r->objective, us / (iterations > 0 ? iterations : 1)};
 }
 

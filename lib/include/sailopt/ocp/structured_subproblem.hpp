@@ -660,7 +660,7 @@ auto RiccatiQp<P>::solve(const Data& qp, const QpSettings& settings, const Worki
   // sees it as |y| slack on the rows that end inactive).
   const Scalar stop = 1e-2 * settings.certify_tol;
   Scalar best_primal = std::numeric_limits<Scalar>::infinity();
-  int stalled = 0;
+  int stalled = 0, short_steps = 0;
   for (;; ++z.iterations) {
     const Residuals res = residuals();
     int count = 0;
@@ -671,12 +671,18 @@ auto RiccatiQp<P>::solve(const Data& qp, const QpSettings& settings, const Worki
       z.status = certify(settings);
       return z;
     }
-    // No progress on the primal residual over many iterations: infeasible
-    // (header comment); an elastic QP is feasible, so it ran out instead.
-    stalled = primal < 0.5 * best_primal ? 0 : stalled + 1;
+    // No progress on a primal residual above the stop over many
+    // iterations: infeasible (header comment); an elastic QP is feasible.
+    stalled = primal < 0.5 * best_primal || primal <= stop * res.scale ? 0 : stalled + 1;
     best_primal = std::min(best_primal, primal);
     if (stalled >= 10 && !xi_free_) return z.status = QpStatus::kInfeasible, z;
-    if (z.iterations >= max_iterations) return z.status = QpStatus::kIterationLimit, z;
+    // Out of iterations, or the steps too short to change the point: what
+    // is reached is judged by the check (kIterationLimit if it fails).
+    if (z.iterations >= max_iterations || short_steps >= 3) {
+      z.status = certify(settings);
+      if (z.status != QpStatus::kOptimal) z.status = QpStatus::kIterationLimit;
+      return z;
+    }
 
     // The barrier terms' spread (up to 1 / mu) can cost the factorisation
     // its last pivots: the point reached is then what the check judges.
@@ -707,6 +713,7 @@ auto RiccatiQp<P>::solve(const Data& qp, const QpSettings& settings, const Worki
     all_targets(sigma * mu, true);
     newton_direction(res);
     steps(std::max(0.99, 1.0 - mu), ap, ad);
+    short_steps = std::max(ap, ad) < 1e-8 ? short_steps + 1 : 0;
     take_step(ap, ad);
   }
 }
