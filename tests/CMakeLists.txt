@@ -42,7 +42,7 @@ catch_discover_tests(sailopt_tests)
 # The model writer's API: derivative check, the grid's home, the cold start.
 add_executable(sailopt_api_tests test_problem_api.cpp)
 target_link_libraries(sailopt_api_tests PRIVATE sailopt_test_main sailopt::sailopt sailopt::host Catch2::Catch2)
-target_include_directories(sailopt_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sailopt_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples/unicycle)
 target_compile_options(sailopt_api_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
 catch_discover_tests(sailopt_api_tests)
 
@@ -224,7 +224,7 @@ add_test(NAME consumer_uses_the_installed_package
 add_test(NAME consumer_add_subdirectory_gets_the_library_only
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/subdirectory
           -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/subdirectory/run_subdirectory.cmake)
-set_tests_properties(consumer_add_subdirectory_gets_the_library_only PROPERTIES TIMEOUT 600 COST 30)
+set_tests_properties(consumer_add_subdirectory_gets_the_library_only PROPERTIES TIMEOUT 600 COST 20)
 # COST: ctest -j starts the most costly tests first; without the measured
 # costs of an earlier run (a fresh clone), it has only these, so the longest
 # tests (seconds, measured) do not start last and run alone at the end.
