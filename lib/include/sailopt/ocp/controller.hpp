@@ -264,11 +264,10 @@ concept ChecksMeasurement = requires(const P& p, const StateVec& x0, const Value
 
 // The RTI's iteration, on the SQP's own subproblem and QP data (one copy
 // of each in memory): the SQP itself gives the cold start.
-template <class Nlp>
+template <class Nlp, class Sub = CondensedSubproblem<Nlp>>
 class RtiIteration {
  public:
-  using Sqp_ = Sqp<Nlp, CondensedSubproblem<Nlp>>;
-  using Sub = CondensedSubproblem<Nlp>;
+  using Sqp_ = Sqp<Nlp, Sub>;
   using Vector = typename Nlp::Vector;
   using ConVector = typename Nlp::ConVector;
 
@@ -287,8 +286,12 @@ class RtiIteration {
     nlp.bounds(xl_, xu_);
     auto& qp = sqp_.qp_data();
     sub.assemble(nlp, plan.x, c_, xl_, xu_, 0.0, qp);
-    const double delta = settings_.rti_regularisation * (1.0 + qp.H.cwiseAbs().maxCoeff());
-    qp.H.diagonal().template head<Sub::kXi>().array() += delta;
+    if constexpr (requires { qp.regularise_controls(1.0); }) {  // a structured QP (structured_subproblem.hpp)
+      qp.regularise_controls(settings_.rti_regularisation * (1.0 + qp.hessian_scale()));
+    } else {
+      const double delta = settings_.rti_regularisation * (1.0 + qp.H.cwiseAbs().maxCoeff());
+      qp.H.diagonal().template head<Sub::kXi>().array() += delta;
+    }
     x0_predicted_ = Nlp::state(plan.x, 0);
     prepared_ = true;
     return true;
@@ -338,7 +341,9 @@ class RtiIteration {
 };
 }  // namespace detail
 
-template <class P, ControllerMode kMode = ControllerMode::kSqp>
+// Sub: the SQP's QP subproblem, CondensedSubproblem or StructuredSubproblem
+// (ocp/structured_subproblem.hpp, for long horizons).
+template <class P, ControllerMode kMode = ControllerMode::kSqp, class Sub = CondensedSubproblem<ShootingNlp<P>>>
 class Controller {
   using Nlp = ShootingNlp<P>;
   static_assert(P::kInitialState == InitialState::kFixed, "a controller needs a problem with a fixed x0");
@@ -349,7 +354,7 @@ class Controller {
   using ControlVec = Eigen::Matrix<double, Nlp::kNu, 1>;
   using Params = Values<double, P::kNp>;
   using Controls = std::array<ControlVec, Nlp::kN>;
-  using Sqp_ = OcpSqp<Nlp>;
+  using Sqp_ = Sqp<Nlp, Sub>;
   static constexpr ControllerMode kModeValue = kMode;
 
   explicit Controller(const P& problem = P{}, const ControllerSettings& s = {})
@@ -426,7 +431,7 @@ class Controller {
   }
 
  private:
-  using Engine = std::conditional_t<kMode == ControllerMode::kSqp, Sqp_, detail::RtiIteration<Nlp>>;
+  using Engine = std::conditional_t<kMode == ControllerMode::kSqp, Sqp_, detail::RtiIteration<Nlp, Sub>>;
 
   // kSqp's step, and either mode's recovery: the SQP from the plan (a fresh
   // one if the last is no start) within max_iterations, and the
