@@ -1100,6 +1100,10 @@ class QpSolver {
   // every constraint with a finite side stays satisfied along it: A d = 0,
   // and row'd (d_i for a bound) moves only towards infinite sides.
   bool descent_ray() {
+    // A ray certifies unboundedness only from a feasible point (result_ holds
+    // x_): in float the proximal steps can leave x_ outside a bound by more
+    // than the rounding, and a direction from there proves nothing.
+    if (!constraints_certified(result_, set_.certify_tol)) return false;
     z_ = x_ - xc_;
     const Scalar m = z_.template lpNorm<Eigen::Infinity>();
     if (!(m > 0.0)) return false;
