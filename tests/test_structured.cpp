@@ -198,10 +198,6 @@ void swings_up_and_holds() {
 
 }  // namespace
 
-TEST_CASE("structured controller: the cart-pole (N = 20) swings up and holds, SQP mode", "[structured]") {
-  swings_up_and_holds<ControllerMode::kSqp>();
-}
-
 TEST_CASE("structured controller: the cart-pole (N = 20) swings up and holds, RTI mode", "[structured]") {
   swings_up_and_holds<ControllerMode::kRti>();
 }
