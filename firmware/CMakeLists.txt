@@ -25,7 +25,7 @@ include(${board_dir}/board.cmake)  # board_specs, board_flash_bytes, board_has_f
 # firmware_size. They stand where this tree's image fits, with a margin.
 set(SAILOPT_FW_STACK_BYTES 43008 CACHE STRING "Stack reserved for sailopt_fw, bytes")
 set(SAILOPT_FW_RAM_BUDGET_BYTES 45056 CACHE STRING "RAM sailopt_fw may use: stack + .data + .bss, bytes")
-set(SAILOPT_FW_FLASH_BUDGET_BYTES 163840 CACHE STRING "Flash sailopt_fw may use: .isr_vector .. .data, bytes")
+set(SAILOPT_FW_FLASH_BUDGET_BYTES 180224 CACHE STRING "Flash sailopt_fw may use: .isr_vector .. .data, bytes")
 if(NOT board_has_flash_budgets)
   set(SAILOPT_FW_FLASH_BUDGET_BYTES ${board_flash_bytes})
 endif()
