@@ -394,7 +394,7 @@ static double sail(sailopt_controller* h, int periods, sailopt_control_status ex
     const double px = xs[1];
     CHECK(sailopt_controller_step(h) == SAILOPT_OK && sailopt_controller_result(h, &c) == SAILOPT_OK, "a control");
     CHECK(c.status == expected && !c.fallback && c.safe, "steady sailing in the paper's wind needs no fallback");
-    CHECK(c.iterations >= 1 && c.iterations <= max_iterations, "within the cap");
+    CHECK(c.iterations >= 0 && c.iterations <= max_iterations, "within the cap (0: the plan is already a KKT point)");
     CHECK(fabs(c.control[0]) <= 2.0 * DEG + 1e-12 && fabs(c.control[1]) <= 12.0 * DEG + 1e-12,
           "|omega| <= 2 deg/s (28), |alpha| <= 12 deg (27)");
     CHECK(c.slack >= 0.0 && c.slack < 1e-6, "near the centre line the channel needs no slack");
@@ -415,8 +415,8 @@ static void test_controller_sqp(void) {
   CHECK(sailopt_controller_set_state(h, kBeatStart, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the start");
   CHECK(sailopt_controller_set_wind(h, -5.0, 0.0) == SAILOPT_OK, "the paper's wind (26)");
   CHECK(sailopt_controller_step(h) == SAILOPT_OK && sailopt_controller_result(h, &c) == SAILOPT_OK, "a control");
-  CHECK(c.status == SAILOPT_CONTROL_CONVERGED && c.sqp_status == SAILOPT_OK && c.iterations > 1,
-        "from the cold plan (its multipliers zero) the SQP converges within 50 (22 here)");
+  CHECK(c.status == SAILOPT_CONTROL_CONVERGED && c.sqp_status == SAILOPT_OK && c.iterations <= 50,
+        "the first step's plan is solved to convergence from the cold guess (as in RTI mode)");
   CHECK(c.stationarity <= 1e-6 && c.feasibility <= 1e-6 && c.complementarity <= 1e-6,
         "converged means within the controller's KKT tolerances (1e-6, ControllerSettings)");
   CHECK(c.qp_status == SAILOPT_QP_OPTIMAL && c.model_status == SAILOPT_MODEL_OK, "no cause on success");
@@ -426,8 +426,9 @@ static void test_controller_sqp(void) {
   CHECK(us[(SAILOPT_CONTROLLER_N - 1) * SAILOPT_CONTROLLER_NU + 1] ==
             us[(SAILOPT_CONTROLLER_N - 2) * SAILOPT_CONTROLLER_NU + 1], "the shift repeats the last control");
   CHECK(sailopt_controller_set_state(h, xs, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the prediction as measurement");
-  CHECK(sail(h, 6, SAILOPT_CONTROL_CONVERGED, c.iterations - 1) > 8.0,
-        "warm-started from its plan a period needs fewer iterations than the cold start; 7 periods make ~10 m");
+  CHECK(sail(h, 6, SAILOPT_CONTROL_CONVERGED, 5) > 8.0,
+        "warm-started from its plan a steady period needs a few iterations (the controller's default cap of 10 "
+        "allows for 1-3 and the tack start); 7 periods make ~10 m");
   free(owner);
 }
 
@@ -473,10 +474,21 @@ static void test_controller_iteration_cap(void) {
   void* owner;
   sailopt_controller* h = controller_in(&owner, SAILOPT_CONTROLLER_SQP, 1);
   sailopt_control c;
+  double jumped[SAILOPT_CONTROLLER_NX];
+  int k;
   CHECK(sailopt_controller_set_state(h, kBeatStart, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the start");
   CHECK(sailopt_controller_step(h) == SAILOPT_OK && sailopt_controller_result(h, &c) == SAILOPT_OK, "a control");
+  CHECK(c.status == SAILOPT_CONTROL_CONVERGED, "the first plan is solved to convergence, not to the per-call cap");
+  /* A measurement far from the plan's prediction (heading +3 deg, v_x -0.5
+   * m/s): the boat's lift and drag are nonlinear in both, so one SQP
+   * iteration from the shifted plan is not a KKT point. */
+  for (k = 0; k < SAILOPT_CONTROLLER_NX; ++k) jumped[k] = kBeatStart[k];
+  jumped[0] += 3.0 * DEG;
+  jumped[3] -= 0.5;
+  CHECK(sailopt_controller_set_state(h, jumped, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "a jump");
+  CHECK(sailopt_controller_step(h) == SAILOPT_OK && sailopt_controller_result(h, &c) == SAILOPT_OK, "a control");
   CHECK(c.status == SAILOPT_CONTROL_ITERATION_CAP && c.sqp_status == SAILOPT_ITERATION_LIMIT && c.iterations == 1,
-        "the cold plan's multipliers start at zero: one iteration is not a KKT point");
+        "one iteration after a jump is not a KKT point: the cap of 1 ends the call");
   CHECK(!c.fallback && fabs(c.control[0]) <= 2.0 * DEG && fabs(c.control[1]) <= 12.0 * DEG,
         "the last iterate's control is used, within its bounds");
   CHECK(c.stationarity > 1e-8 && isfinite(c.stationarity), "the residuals of that iterate: not converged");
