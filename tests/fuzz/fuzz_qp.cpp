@@ -114,7 +114,7 @@ bool feasible(const QpProblem<N, ME, MI>& qp, const R& r, bool with_multipliers,
 // Independent KKT check at tol (100x the solver's certify_tol: 1e-7 in
 // double), on the data the solver saw and its point, in double.
 template <int N, int ME, int MI, class R>
-bool kkt_ok(const QpProblem<N, ME, MI>& qp, const R& r, double tol) {
+bool kkt_ok(const QpProblem<N, ME, MI>& qp, const R& r, double tol, double floor) {
   double res = 0.0, scale = 0.0;  // norm-wise, as qp.hpp documents its certificate
   for (int i = 0; i < N; ++i) {
     long double s = qp.g[i] + r.y_bound[i];
@@ -130,8 +130,10 @@ bool kkt_ok(const QpProblem<N, ME, MI>& qp, const R& r, double tol) {
     scale = std::fmax(scale, a);
   }
   // Products below the normal range lose their relative accuracy (the terms
-  // themselves underflow): the smallest normal double is the floor.
-  if (!(res <= tol * scale + std::numeric_limits<double>::min())) {
+  // themselves underflow): the smallest normal number of the precision the
+  // solver ran in is the floor (a float solve cannot resolve a residual of
+  // 1e-46, the size of its terms, which all round to zero there).
+  if (!(res <= tol * scale + floor)) {
     std::fprintf(stderr, "stationarity %g vs terms %g\n", res, scale);
     return false;
   }
@@ -262,7 +264,7 @@ void run(Bytes& in, bool check_feasibility) {
   const PointInDouble<N, ME, MI> p{r.x.template cast<double>(), r.y_bound.template cast<double>(),
                                    r.y_eq.template cast<double>(), r.y_ineq.template cast<double>()};
   if (r.status == QpStatus::kOptimal) {
-    if (!kkt_ok(qp, p, tol)) finding("optimal at a point failing the independent KKT check", r.status);
+    if (!kkt_ok(qp, p, tol, double(std::numeric_limits<Scalar>::min()))) finding("optimal at a point failing the independent KKT check", r.status);
   } else if (r.status == QpStatus::kUnbounded) {
     const Eigen::Matrix<double, N, 1> ray = solver.ray().template cast<double>();
     if (!ray_ok(qp, p, ray, tol)) finding("unbounded without a ray that passes the independent check", r.status);
