@@ -13,7 +13,8 @@
 //    check, from a point feasible to the data's scale;
 //  - the reported iterations never exceed the cap, the attempts 1..3;
 //  - a non-optimal status keeps the last iterate or NaN, and its reported
-//    feasibility is that of the point returned (the documented contract).
+//    feasibility is that of the point returned (the documented contract):
+//    finite, or infinite only where the point's terms overflow the precision.
 // Each input runs in double, then again in float: the problem rounded to
 // float (whose values are then exact in double, for the checks), solved with
 // the float defaults, checked at 100x the float certify_tol (the exact
@@ -143,6 +144,18 @@ bool kkt_ok(const QpProblem<N, ME, MI>& qp, const R& r, double tol, double floor
 // The ray of kUnbounded, checked from the data: |d|_inf = 1, H d ~ 0 and
 // g'd < 0 (relative to |H|, |g|), each row and bound with a finite side in
 // d's direction flat along d (1e-7 of |row|_1), and x feasible.
+// Does some row's sum of |a_ij x_j| (in double) exceed half of big, the
+// largest number of the solver's precision? Then its residual may overflow
+// there: an infinite feasibility is the honest measure of such a point.
+template <int N, int ME, int MI, class R>
+bool terms_overflow(const QpProblem<N, ME, MI>& qp, const R& r, double big) {
+  const Eigen::Matrix<double, N, 1> ax = r.x.cwiseAbs();
+  double most = ax.template lpNorm<Eigen::Infinity>();
+  if constexpr (ME > 0) most = std::fmax(most, (qp.A.cwiseAbs() * ax).template lpNorm<Eigen::Infinity>());
+  if constexpr (MI > 0) most = std::fmax(most, (qp.C.cwiseAbs() * ax).template lpNorm<Eigen::Infinity>());
+  return most > big / 2;
+}
+
 template <int N, int ME, int MI, class R, class V>
 bool ray_ok(const QpProblem<N, ME, MI>& qp, const R& r, const V& d, double tol) {
   if (!d.allFinite() || std::fabs(d.template lpNorm<Eigen::Infinity>() - 1.0) > tol) return false;
@@ -268,7 +281,8 @@ void run(Bytes& in, bool check_feasibility) {
   } else if (r.status == QpStatus::kUnbounded) {
     const Eigen::Matrix<double, N, 1> ray = solver.ray().template cast<double>();
     if (!ray_ok(qp, p, ray, tol)) finding("unbounded without a ray that passes the independent check", r.status);
-  } else if (r.x.allFinite() && !std::isfinite(r.kkt.feasibility)) {
+  } else if (r.x.allFinite() && !std::isfinite(r.kkt.feasibility) &&
+             !(std::isinf(r.kkt.feasibility) && terms_overflow(qp, p, double(std::numeric_limits<Scalar>::max())))) {
     finding("a non-optimal iterate without its residuals", r.status);
   }
   // The exact oracle in double only: float's Farkas check, at its
