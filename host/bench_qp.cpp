@@ -128,20 +128,6 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-// The double problem in Scalar.
-template <class Scalar, int kVars, int kEq, int kIneq>
-void round_to(const sailopt::QpProblem<kVars, kEq, kIneq>& d, sailopt::QpProblem<kVars, kEq, kIneq, Scalar>& qp) {
-  qp.H = d.H.template cast<Scalar>();
-  qp.g = d.g.template cast<Scalar>();
-  qp.A = d.A.template cast<Scalar>();
-  qp.b = d.b.template cast<Scalar>();
-  qp.C = d.C.template cast<Scalar>();
-  qp.cl = d.cl.template cast<Scalar>();
-  qp.cu = d.cu.template cast<Scalar>();
-  qp.xl = d.xl.template cast<Scalar>();
-  qp.xu = d.xu.template cast<Scalar>();
-}
-
 template <int kVars, int kEq, int kIneq, class Scalar>
 void bench(Curvature curvature, int problems, int repeats) {
   using Solver = sailopt::QpSolver<kVars, kEq, kIneq, sailopt::NoProbe, sailopt::QpHessian::kSemidefinite, Scalar>;
@@ -153,13 +139,13 @@ void bench(Curvature curvature, int problems, int repeats) {
   int failures = 0;
   for (int p = 0; p < problems; ++p) {
     make_problem(rng, curvature, made);
-    round_to(made, base);
+    sailopt::convert_problem(made, base);
     const auto& r0 = solver.solve(base);
     if (r0.status != sailopt::QpStatus::kOptimal) ++failures;
     const sailopt::QpWorkingSet<kVars, kIneq> ws = r0.working_set;
     perturbed = made;
     perturb(rng, perturbed);
-    round_to(perturbed, qp);
+    sailopt::convert_problem(perturbed, qp);
     std::vector<double> tc, tw;
     for (int r = 0; r < repeats; ++r) {
       auto t0 = std::chrono::steady_clock::now();

@@ -235,19 +235,6 @@ bool feasible_2d(const QpProblem<2, 1, 3>& qp) {
   std::abort();
 }
 
-// The problem in Scalar, and back: a double problem with Scalar's values.
-template <class To, class From, int N, int ME, int MI>
-void convert(const QpProblem<N, ME, MI, From>& from, QpProblem<N, ME, MI, To>& to) {
-  to.H = from.H.template cast<To>();
-  to.g = from.g.template cast<To>();
-  to.A = from.A.template cast<To>();
-  to.b = from.b.template cast<To>();
-  to.C = from.C.template cast<To>();
-  to.cl = from.cl.template cast<To>();
-  to.cu = from.cu.template cast<To>();
-  to.xl = from.xl.template cast<To>();
-  to.xu = from.xu.template cast<To>();
-}
 template <int N, int ME, int MI>
 struct PointInDouble {
   Eigen::Matrix<double, N, 1> x, y_bound;
@@ -261,8 +248,8 @@ void run(Bytes& in, bool check_feasibility) {
   static QpProblem<N, ME, MI, Scalar> qs;
   static QpSolver<N, ME, MI, NoProbe, QpHessian::kSemidefinite, Scalar> solver;
   decode(in, qp, check_feasibility);
-  convert(qp, qs);
-  convert(qs, qp);
+  convert_problem(qp, qs);
+  convert_problem(qs, qp);
   BasicQpSettings<Scalar> set;
   if (in.byte() % 8 == 0) set.max_iterations = 1 + in.byte() % 8;
   const int cap = set.max_iterations > 0 ? set.max_iterations : qp_auto_max_iterations(N, ME, MI);

@@ -191,6 +191,21 @@ struct QpProblem {
   }
 };
 
+// The same problem in another scalar type, each value rounded to it (a
+// double problem solved in float, or a float one checked in double).
+template <int kVars, int kEq, int kIneq, class From, class To>
+void convert_problem(const QpProblem<kVars, kEq, kIneq, From>& from, QpProblem<kVars, kEq, kIneq, To>& to) {
+  to.H = from.H.template cast<To>();
+  to.g = from.g.template cast<To>();
+  to.A = from.A.template cast<To>();
+  to.b = from.b.template cast<To>();
+  to.C = from.C.template cast<To>();
+  to.cl = from.cl.template cast<To>();
+  to.cu = from.cu.template cast<To>();
+  to.xl = from.xl.template cast<To>();
+  to.xu = from.xu.template cast<To>();
+}
+
 // -1 active at the lower bound, +1 at the upper bound, 0 inactive. Fixed rows
 // and bounds (cl == cu) are always reported active, with the sign of their
 // multiplier (-1 when it is zero).
