@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: BSD-2-Clause
 // Host time per SQP iteration on the cart-pole (examples/cart_pole)
 // at N = 20 .. 320, the condensed path (dense active-set QP) beside the
-// structured one (Riccati interior point), in one run; and each solver's
-// sizeof. A benchmark: it prints figures, it asserts nothing.
+// structured one (Riccati interior point), in one run; each solver's
+// sizeof; and each path's growth from N = 80 to N = 320. A benchmark: it
+// prints figures, it asserts nothing.
 //   cmake --build build/host --target bench_structured && build/host/host/bench_structured
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <memory>
 
 #include "cart_pole/cart_pole.hpp"
@@ -18,54 +21,64 @@ using namespace sailopt;
 namespace {
 
 struct Timing {
-  const char* status;
-  int iterations;
-  double objective, us_per_iteration;
+  const char* status = "";
+  int iterations = 0;
+  double objective = 0.0, us_per_iteration = std::numeric_limits<double>::infinity();
 };
 
-// The median-free figure: total time of `reps` solves from the guess over
-// their SQP iterations (the solves are identical, so this is a mean).
+// One solve from the guess; the fastest of the repetitions is kept (the
+// solves are identical, so the others differ only by the host's load).
 template <class Solver, class Nlp>
-Timing time_solve(Solver& sqp, Nlp& nlp, const typename Nlp::Vector& x0, int reps) {
+void time_solve(Solver& sqp, Nlp& nlp, const typename Nlp::Vector& x0, Timing& t) {
   const auto start = std::chrono::steady_clock::now();
-  int iterations = 0;
-  const typename Solver::Result* r = nullptr;
-  for (int k = 0; k < reps; ++k) {
-    r = &sqp.solve(nlp, x0);
-    iterations += r->iterations;
-  }
+  const auto& r = sqp.solve(nlp, x0);
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-  if (r->status == SqpStatus::kQpFailure) std::printf("  (qp status %s)\n", to_string(r->qp_status));
-  return {to_string(r->status), r->iterations, r->objective, us / (iterations > 0 ? iterations : 1)};
+  if (r.status == SqpStatus::kQpFailure) std::printf("  (qp status %s)\n", to_string(r.qp_status));
+  t = {to_string(r.status), r.iterations, r.objective,
+       std::min(t.us_per_iteration, us / (r.iterations > 0 ? r.iterations : 1))};
 }
 
+struct Row {
+  Timing dense, structured;
+};
+
+// The two paths alternate, so that both see the same load.
 template <int kN>
-void row(int reps) {
+Row row(int reps) {
   using Nlp = ShootingNlp<cart_pole::CartPole<kN>>;
   using Dense = Sqp<Nlp, CondensedSubproblem<Nlp>>;
   using Structured = Sqp<Nlp, StructuredSubproblem<Nlp>>;
   auto nlp = std::make_unique<Nlp>();
   typename Nlp::Vector x0;
-  if (!nlp->initial_guess(x0)) return;
+  Row r;
+  if (!nlp->initial_guess(x0)) return r;
   auto dense = std::make_unique<Dense>();
   auto structured = std::make_unique<Structured>();
-  const Timing d = time_solve(*dense, *nlp, x0, reps);
-  const Timing s = time_solve(*structured, *nlp, x0, reps);
+  for (int k = 0; k < reps; ++k) {
+    time_solve(*dense, *nlp, x0, r.dense);
+    time_solve(*structured, *nlp, x0, r.structured);
+  }
+  const Timing& d = r.dense;
+  const Timing& s = r.structured;
   std::printf("%4d | %9zu %9zu | %-8s %3d %12.6f %10.1f | %-8s %3d %12.6f %10.1f | %6.3f\n", kN, sizeof(Dense),
               sizeof(Structured), d.status, d.iterations, d.objective, d.us_per_iteration, s.status, s.iterations,
               s.objective, s.us_per_iteration, s.us_per_iteration / d.us_per_iteration);
+  return r;
 }
 
 }  // namespace
 
 int main() {
-  std::printf("cart-pole swing-up from rest, 1 s horizon; host time per SQP iteration (us)\n");
+  std::printf("cart-pole swing-up from rest, 1 s horizon; host time per SQP iteration (us, the fastest of the runs)\n");
   std::printf("   N | sizeof(Sqp) dense structured | dense: status it objective us/it | "
               "structured: status it objective us/it | ratio\n");
   row<20>(20);
   row<40>(10);
-  row<80>(4);
-  row<160>(2);
-  row<320>(1);
+  const Row r80 = row<80>(6);
+  row<160>(3);
+  const Row r320 = row<320>(2);
+  std::printf("growth N = 80 -> 320 per iteration: dense %.1fx, structured %.1fx\n",
+              r320.dense.us_per_iteration / r80.dense.us_per_iteration,
+              r320.structured.us_per_iteration / r80.structured.us_per_iteration);
   return 0;
 }

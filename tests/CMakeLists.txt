@@ -180,9 +180,6 @@ sailopt_compile_fail_test(ocp_concept_rejects_a_bad_problem problem_without_stat
   "OcpProblem: needs an enum Status")
 sailopt_compile_fail_test(ocp_concept_names_a_missing_guess problem_without_guess
   "OcpProblem: needs void defaults.*initial_guess")
-# The structured QP path refuses a free x0 (the paper's problems) by name.
-sailopt_compile_fail_test(structured_refuses_a_free_start structured_free_start
-  "StructuredSubproblem needs a fixed x0")
 # std::sin(jet) is a compile error that names sin and the jet.
 sailopt_compile_fail_test(jet_std_sin_is_a_compile_error std_sin_of_a_jet
   "no matching function for call to 'sin\\(const sailopt::Jet")
@@ -281,9 +278,10 @@ endif()
 
 # The stage-wise (Riccati) QP subproblem: its own executable, the heap
 # check compiled in.
-add_executable(sailopt_structured_tests test_structured.cpp)
+add_executable(sailopt_structured_tests test_structured.cpp test_structured_sailboat.cpp)
 target_compile_definitions(sailopt_structured_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_include_directories(sailopt_structured_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/examples/unicycle)
 target_compile_options(sailopt_structured_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
-target_link_libraries(sailopt_structured_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main sailopt::host)
+target_link_libraries(sailopt_structured_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main sailopt::host
+  sailopt_test_instances)
 catch_discover_tests(sailopt_structured_tests)

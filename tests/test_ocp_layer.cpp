@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 
+#include "bounded_tack.hpp"
 #include "instances.hpp"
 #include "ipopt_solver.hpp"
 #include "kkt.hpp"
@@ -18,16 +19,7 @@ using namespace sailopt;
 
 namespace {
 
-// tack10 with v_x <= 4.6 m/s at every node: vx joins the masked states.
-struct BoundedTack10 : PaperProblem<10, Manoeuvre::kTack> {
-  static constexpr std::array<bool, 5> kBoundedStates = {true, false, false, true, false};
-  static constexpr double kVxMax = 4.6;  // m/s, below the unbounded optimum's peak
-  template <class Data>
-  void defaults(Data& d) const {
-    PaperProblem::defaults(d);
-    for (auto& up : d.x_upper) up[kVx] = kVxMax;
-  }
-};
+using test::BoundedTack10;
 
 template <class Nlp>
 using DenseSqp = Sqp<Nlp, DenseSubproblem<Nlp>>;

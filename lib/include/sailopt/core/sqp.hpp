@@ -488,7 +488,7 @@ class Sqp {
   // formed once per QP. The QP reads only H's lower triangle (QpProblem), and
   // the assembly's symmetric copy is not read after convexification_scales.
   void store_equality_products() {
-    if constexpr (kQpEq > 0) {
+    if constexpr (kQpEq > 0 && !kStructuredQp) {  // a structured QP keeps its coupling rows by stage
       for (int j = 0; j < Subproblem::kQpVars; ++j) {
         for (int i = j + 1; i < Subproblem::kQpVars; ++i) qp_.H(j, i) = qp_.A.col(i).dot(qp_.A.col(j));
       }

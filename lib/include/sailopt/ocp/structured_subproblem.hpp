@@ -8,15 +8,29 @@
 // The QP, in the stage variables v_i = (dx_i, du_i), dx_N and Powell's
 // elastic variable xi (condensing.hpp: every linearised row scaled by 1 - xi):
 //   min  sum_i 1/2 v_i'Q_i v_i + q_i'v_i + 1/2 dx_N'Q_N dx_N + q_N'dx_N + 1/2 h xi^2 + g xi
-//        (+ xi times the cross vectors the convexification adds)
-//   s.t. dx_{i+1} = A_i v_i + b_i + f_i xi,  dx_0 fixed,
+//        (+ xi times the cross vectors and dx_N'Q_N0 dx_0, which the convexification adds)
+//   s.t. dx_{i+1} = A_i v_i + b_i + f_i xi,  dx_0 fixed, or free within bounds,
+//        C_0 dx_0 + C_N dx_N + c_r (1 - xi) = 0  (the coupling rows),
 //        bounds on du_i and the masked dx_i (nodes 1..N), path rows
 //        gl <= D_i v_i + d_i xi <= gu, 0 <= xi <= xi_upper.
 // On the manifold of the dynamics this is the condensed QP exactly: the
 // same objective, rows and bounds, so the SQP's convexification (rho over
-// the working set's rows, delta over du and xi) means the same here, and
-// Hessian positive definiteness of the condensed QP is the Riccati
-// recursion's pivots being positive (its test, before any iteration).
+// the coupling rows and the working set's rows, delta over dx_0, du and
+// xi) means the same here, and Hessian positive definiteness of the
+// condensed QP is the Riccati recursion's pivots being positive and the
+// reduced Hessian in (dx_0, xi) being positive definite (its test, before
+// any iteration).
+//
+// The border. The Riccati recursion solves the LQ problem from a given
+// dx_0; the Newton system's other unknowns, t = (dx_0 if free, xi, the
+// coupling rows' multipliers nu), enter it linearly: its solution is
+// T_0 + sum_j t_j T_j, one LQ solution T_j per unknown (a unit dx_0, the
+// xi column's offsets f and cross vectors, a unit nu's gradient C_N'e_r at
+// x_N), and their own equations (stationarity in dx_0 and xi, the coupling
+// rows) are then a dense system of size nx + 1 + nc in t (Schur complement
+// of the stages). With a fixed x_0 and no coupling rows it is xi's scalar
+// equation. The stationarity in dx_0 along an LQ solution is the gradient
+// of its value function, P_0 dx_0 + p_0 (the envelope theorem).
 //
 // Why an interior point, not a Riccati-based active set or dual Newton:
 //  - cost per iteration: one Riccati factorisation of the stage blocks
@@ -40,12 +54,10 @@
 //    non-elastic QP whose interior point makes no progress on its primal
 //    residual is reported kInfeasible without a Farkas certificate (the
 //    SQP's answer to it is the elastic QP, which is always feasible).
-//
-// What it refuses at compile time: a free x_0 and coupling rows between
-// x_0 and x_N (the paper's sailboat problems): those stay on the condensed path.
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -60,25 +72,29 @@ namespace sailopt {
 
 // The structured QP's data (header comment), with the condensed QP's row
 // and bound numbering for the working set: state rows kB (i - 1) + m of
-// node i, path rows kStateRows + kNg i + j, bounds kNu i + k of du_i and
-// kXi of xi.
-template <class P>
+// node i, path rows kStateRows + kNg i + j, bounds k of a free dx_0,
+// kZ0 + kNu i + k of du_i and kXi of xi.
+template <class P, class S = double>
 struct StructuredQpData {
-  using Scalar = double;
-  static constexpr int kN = P::kN, kNx = P::kNx, kNu = P::kNu, kNg = P::kNg, kStride = kNx + kNu;
+  using Scalar = S;
+  static constexpr int kN = P::kN, kNx = P::kNx, kNu = P::kNu, kNg = P::kNg, kNc = P::kNc, kStride = kNx + kNu;
+  static constexpr bool kFreeStart = P::kInitialState == InitialState::kFree;
+  static constexpr int kZ0 = kFreeStart ? kNx : 0;
   static constexpr int kB = [] {
     int n = 0;
     for (bool b : P::kBoundedStates) n += b ? 1 : 0;
     return n;
   }();
-  static constexpr int kEq = 0;  // no rows outside the stages (the SQP's equality rows)
-  static constexpr int kXi = kNu * kN, kQpVars = kXi + 1, kStateRows = kB * kN, kQpIneq = kStateRows + kNg * kN;
+  static constexpr int kEq = kNc;  // the coupling rows (the SQP's equality rows)
+  static constexpr int kXi = kZ0 + kNu * kN, kQpVars = kXi + 1, kStateRows = kB * kN, kQpIneq = kStateRows + kNg * kN;
   using StageMat = Eigen::Matrix<Scalar, kStride, kStride>;
   using StageVec = Eigen::Matrix<Scalar, kStride, 1>;
   using StateMat = Eigen::Matrix<Scalar, kNx, kNx>;
   using StateVec = Eigen::Matrix<Scalar, kNx, 1>;
   using ControlVec = Eigen::Matrix<Scalar, kNu, 1>;
   using PathVec = Eigen::Matrix<Scalar, kNg, 1>;
+  using CouplingMat = Eigen::Matrix<Scalar, kNc, kNx>;
+  using CouplingVec = Eigen::Matrix<Scalar, kNc, 1>;
   using WorkingSet = QpWorkingSet<kQpVars, kQpIneq>;
 
   std::array<StageMat, kN> Q;
@@ -86,25 +102,40 @@ struct StructuredQpData {
   std::array<Eigen::Matrix<Scalar, kNx, kStride>, kN> A;
   std::array<StateVec, kN> b, f;
   StateMat QN;
+  StateMat QN_x0 = StateMat::Zero();  // the objective's dx_N'QN_x0 dx_0 (free dx_0)
   StateVec qN, qN_xi;
-  Scalar h_xi = 1.0, g_xi = 0.0, xi_upper = 0.0;
-  StateVec x0 = StateVec::Zero();  // the fixed dx_0
+  Scalar h_xi = 1, g_xi = 0, xi_upper = 0;
+  StateVec x0 = StateVec::Zero();  // a fixed dx_0
+  StateVec x0l, x0u;               // a free dx_0's bounds
+  CouplingMat C0 = CouplingMat::Zero(), CN = CouplingMat::Zero();  // C0 zero with a fixed dx_0
+  CouplingVec cr = CouplingVec::Zero();
   std::array<ControlVec, kN> ul, uu;
   std::array<StateVec, kN + 1> xl, xu;  // read at the masked components of nodes 1..N
   std::array<Eigen::Matrix<Scalar, kNg, kStride>, kN> D;
   std::array<PathVec, kN> d_xi, gl, gu;
 
   // The SQP's convexification (sqp.hpp, augment) in these variables: delta
-  // on du and xi (the condensed QP's variables), rho (r'z - target)^2 / 2
-  // over the working set's rows and bounds; negative values undo it.
+  // on dx_0 (free), du and xi (the condensed QP's variables), rho (r'z -
+  // target)^2 / 2 over the coupling rows and the working set's rows and
+  // bounds; negative values undo it.
   void augment(Scalar rho, Scalar delta, const WorkingSet& ws) {
     h_xi += delta;
     for (int i = 0; i < kN; ++i) Q[i].diagonal().template tail<kNu>().array() += delta;
-    if (rho == 0.0) return;
+    if constexpr (kFreeStart) Q[0].diagonal().template head<kNx>().array() += delta;
+    if (rho == 0) return;
     const auto target = [&](signed char side, Scalar lo, Scalar hi) { return side < 0 ? lo : hi; };
+    if constexpr (kFreeStart) {
+      for (int k = 0; k < kNx; ++k) {
+        const signed char side = ws.bounds[k];
+        const Scalar t = target(side, x0l[k], x0u[k]);
+        if (side == 0 || !std::isfinite(t)) continue;
+        Q[0](k, k) += rho;
+        q[0][k] -= rho * t;
+      }
+    }
     for (int i = 0; i < kN; ++i) {
       for (int k = 0; k < kNu; ++k) {
-        const signed char side = ws.bounds[kNu * i + k];
+        const signed char side = ws.bounds[kZ0 + kNu * i + k];
         const Scalar t = target(side, ul[i][k], uu[i][k]);
         if (side == 0 || !std::isfinite(t)) continue;
         Q[i](kNx + k, kNx + k) += rho;
@@ -128,10 +159,11 @@ struct StructuredQpData {
         }
       }
     }
+    if constexpr (kNc > 0) augment_coupling_rows(rho);
     const signed char side = ws.bounds[kXi];
     if (side != 0) {
       h_xi += rho;
-      g_xi -= rho * (side < 0 ? 0.0 : xi_upper);
+      g_xi -= rho * (side < 0 ? Scalar(0) : xi_upper);
     }
   }
   // augment's path rows of stage i (each with its xi column).
@@ -148,16 +180,32 @@ struct StructuredQpData {
       g_xi -= rho * t * d_xi[i][j];
     }
   }
+  // augment's coupling rows: rho/2 |C0 dx_0 + CN dx_N - c_r xi + c_r|^2,
+  // whose dx_0-dx_N part is the cross term QN_x0.
+  void augment_coupling_rows(Scalar rho) {
+    QN.noalias() += rho * CN.transpose() * CN;
+    qN.noalias() += rho * CN.transpose() * cr;
+    qN_xi.noalias() -= rho * CN.transpose() * cr;
+    h_xi += rho * cr.squaredNorm();
+    g_xi -= rho * cr.squaredNorm();
+    if constexpr (kFreeStart) {
+      Q[0].template topLeftCorner<kNx, kNx>().noalias() += rho * C0.transpose() * C0;
+      q[0].template head<kNx>().noalias() += rho * C0.transpose() * cr;
+      q_xi[0].template head<kNx>().noalias() -= rho * C0.transpose() * cr;
+      QN_x0.noalias() += rho * CN.transpose() * C0;
+    }
+  }
   // The convexification's scales (sqp.hpp, convexification_scales) as the
   // condensed QP's: its Hessian's largest diagonal entry (the largest entry
-  // where it is positive semidefinite) and its rows' largest squared norm,
-  // by recursions over the stages instead of forming it. With the controls
-  // only, du_i's column is (0, e) at stage i and then the free response, so
-  // its diagonal is R_i + B_i' S_{i+1} B_i with S_i = Qxx_i + Ax_i' S_{i+1} Ax_i,
-  // S_N = Q_N; xi's column is the response z to the offsets f.
+  // where it is positive semidefinite) and the sum of its equality and
+  // inequality rows' largest squared norms, by recursions over the stages
+  // instead of forming it. du_i's column is (0, e) at stage i and then the
+  // free response, so its diagonal is R_i + B_i' S_{i+1} B_i with
+  // S_i = Qxx_i + Ax_i' S_{i+1} Ax_i, S_N = Q_N, and a free dx_0's is S_0's;
+  // xi's column is the response z to the offsets f.
   Scalar hessian_scale() const {
     StateMat s = QN;
-    Scalar scale = 0.0;
+    Scalar scale = 0;
     for (int i = kN - 1; i >= 0; --i) {
       const auto ax = A[i].template leftCols<kNx>();
       const auto bu = A[i].template rightCols<kNu>();
@@ -165,6 +213,7 @@ struct StructuredQpData {
       scale = std::max(scale, uu.diagonal().cwiseAbs().maxCoeff());
       s = (Q[i].template topLeftCorner<kNx, kNx>() + ax.transpose() * s * ax).eval();
     }
+    if constexpr (kFreeStart) scale = std::max(scale, s.diagonal().cwiseAbs().maxCoeff());
     StateVec z = StateVec::Zero();
     Scalar xi = h_xi;
     for (int i = 0; i < kN; ++i) {
@@ -175,12 +224,16 @@ struct StructuredQpData {
     return std::max(scale, std::abs(xi));
   }
   // The rows on dx_i = Z_i w + e_i: |Z_i row k|^2 = G_i(k, k) + z_i(k)^2 with
-  // the controls' Gramian G_{i+1} = Ax G_i Ax' + B B' (G_0 = 0) and xi's
-  // column z; a path row adds its control part and its xi column.
+  // the Gramian of dx_0's and the controls' columns G_{i+1} = Ax G_i Ax' + B B'
+  // (G_0 = I for a free dx_0, else 0) and xi's column z; a path row adds
+  // its control part and its xi column; a coupling row C0 dx_0 + CN dx_N its
+  // dx_0 part through Phi_N = Ax_{N-1} .. Ax_0.
   Scalar row_scale() const {
     StateMat g = StateMat::Zero();
+    if constexpr (kFreeStart) g.setIdentity();
+    StateMat phi = StateMat::Identity();
     StateVec z = StateVec::Zero();
-    Scalar scale = 0.0;
+    Scalar scale = 0;
     for (int i = 0; i <= kN; ++i) {
       for (int k = 0; k < kNx && i > 0; ++k) {
         if (P::kBoundedStates[k]) scale = std::max(scale, g(k, k) + z[k] * z[k]);
@@ -197,6 +250,15 @@ struct StructuredQpData {
       }
       g = (ax * g * ax.transpose() + bu * bu.transpose()).eval();
       z = (ax * z + f[i]).eval();
+      if constexpr (kFreeStart && kNc > 0) phi = (ax * phi).eval();
+    }
+    if constexpr (kNc > 0) {
+      const CouplingVec through = CN * z - cr;
+      CouplingVec norms = (CN * g * CN.transpose()).diagonal() + through.cwiseAbs2();
+      if constexpr (kFreeStart) {
+        norms += (2 * (CN * phi).cwiseProduct(C0)).rowwise().sum() + C0.rowwise().squaredNorm();
+      }
+      scale += norms.maxCoeff();
     }
     return scale;
   }
@@ -207,40 +269,50 @@ struct StructuredQpData {
 };
 
 // The interior point on StructuredQpData (header comment). The workspace
-// (the Riccati factors, two solutions, the slacks and multipliers) is this
-// object: O(N (nx + nu)^2).
-template <class P>
+// (the Riccati factors, the border's LQ solutions, the slacks and
+// multipliers) is this object: O(N (nx + nu)^2).
+template <class P, class S = double>
 class RiccatiQp {
  public:
-  using Data = StructuredQpData<P>;
-  using Scalar = typename Data::Scalar;
-  static constexpr int kN = Data::kN, kNx = Data::kNx, kNu = Data::kNu, kNg = Data::kNg;
-  static constexpr int kStride = Data::kStride, kB = Data::kB, kR = kNu + kB + kNg;
+  using Data = StructuredQpData<P, S>;
+  using Scalar = S;
+  static constexpr int kN = Data::kN, kNx = Data::kNx, kNu = Data::kNu, kNg = Data::kNg, kNc = Data::kNc;
+  static constexpr int kStride = Data::kStride, kB = Data::kB, kR = kNu + kB + kNg, kZ0 = Data::kZ0;
+  static constexpr bool kFreeStart = Data::kFreeStart;
+  // The border's unknowns (header comment): dx_0 (free), xi, nu.
+  static constexpr int kBorderXi = kZ0, kBorderNu = kZ0 + 1, kBorder = kZ0 + 1 + kNc;
   using StageVec = typename Data::StageVec;
   using StateVec = typename Data::StateVec;
   using StateMat = typename Data::StateMat;
   using ControlVec = typename Data::ControlVec;
+  using CouplingVec = typename Data::CouplingVec;
   using RowVec = Eigen::Matrix<Scalar, kR, 1>;
   using TerminalRowVec = Eigen::Matrix<Scalar, kB, 1>;
+  using StartVec = Eigen::Matrix<Scalar, kZ0, 1>;
+  using BorderVec = Eigen::Matrix<Scalar, kBorder, 1>;
+  using BorderMat = Eigen::Matrix<Scalar, kBorder, kBorder>;
   using WorkingSet = typename Data::WorkingSet;
+  using Settings = BasicQpSettings<Scalar>;
 
   struct Result {
     QpStatus status = QpStatus::kNumericalFailure;
     int iterations = 0;
     std::array<StageVec, kN> v;       // (dx_i, du_i)
     StateVec xN;
-    Scalar xi = 0.0;
+    Scalar xi = 0;
     std::array<StateVec, kN> lambda;  // of dx_{i+1} = A_i v_i + ...
+    CouplingVec nu;                   // of the coupling rows
     std::array<RowVec, kN> y;         // rows of stage i: du_i, masked dx_i, path; < 0 at the lower side
     TerminalRowVec yN;
-    Scalar y_xi = 0.0;
+    StartVec y_start;                 // a free dx_0's bounds
+    Scalar y_xi = 0;
     WorkingSet working_set;
-    QpKkt kkt{};
-    Scalar objective = 0.0;
+    BasicQpKkt<Scalar> kkt{};
+    Scalar objective = 0;
   };
 
   // The warm start is accepted for the dense QP's interface and not used.
-  [[nodiscard]] const Result& solve(const Data& qp, const QpSettings& settings = {},
+  [[nodiscard]] const Result& solve(const Data& qp, const Settings& settings = {},
                                     const WorkingSet* /*warm_start*/ = nullptr);
 
  private:
@@ -254,27 +326,28 @@ class RiccatiQp {
     void init(const Vec& r) {
       for (int j = 0; j < kRows; ++j) {
         const bool fl = std::isfinite(lo[j]), fu = std::isfinite(hi[j]);
-        sl[j] = fl ? std::max(r[j] - lo[j], Scalar(1)) : 1.0;
-        su[j] = fu ? std::max(hi[j] - r[j], Scalar(1)) : 1.0;
-        ll[j] = fl ? 1.0 : 0.0;
-        lu[j] = fu ? 1.0 : 0.0;
+        sl[j] = fl ? std::max(r[j] - lo[j], Scalar(1)) : Scalar(1);
+        su[j] = fu ? std::max(hi[j] - r[j], Scalar(1)) : Scalar(1);
+        ll[j] = fl ? Scalar(1) : Scalar(0);
+        lu[j] = fu ? Scalar(1) : Scalar(0);
       }
     }
     Vec y() const { return lu - ll; }
     // The primal residuals at r (0 on infinite sides); their largest.
     Scalar residual(const Vec& r) {
       for (int j = 0; j < kRows; ++j) {
-        rpl[j] = std::isfinite(lo[j]) ? r[j] - lo[j] - sl[j] : 0.0;
-        rpu[j] = std::isfinite(hi[j]) ? hi[j] - r[j] - su[j] : 0.0;
+        rpl[j] = std::isfinite(lo[j]) ? r[j] - lo[j] - sl[j] : Scalar(0);
+        rpu[j] = std::isfinite(hi[j]) ? hi[j] - r[j] - su[j] : Scalar(0);
       }
-      return kRows > 0 ? std::max(rpl.cwiseAbs().maxCoeff(), rpu.cwiseAbs().maxCoeff()) : 0.0;
+      if constexpr (kRows > 0) return std::max(rpl.cwiseAbs().maxCoeff(), rpu.cwiseAbs().maxCoeff());
+      return 0;
     }
     Vec sigma() const { return ll.cwiseQuotient(sl) + lu.cwiseQuotient(su); }
     // rc = target - s l - (ds dl of the predictor when corrected).
     void targets(Scalar mu, bool corrector) {
       for (int j = 0; j < kRows; ++j) {
-        rcl[j] = ll[j] > 0 ? mu - sl[j] * ll[j] - (corrector ? dsl[j] * dll[j] : 0.0) : 0.0;
-        rcu[j] = lu[j] > 0 ? mu - su[j] * lu[j] - (corrector ? dsu[j] * dlu[j] : 0.0) : 0.0;
+        rcl[j] = ll[j] > 0 ? mu - sl[j] * ll[j] - (corrector ? dsl[j] * dll[j] : Scalar(0)) : Scalar(0);
+        rcu[j] = lu[j] > 0 ? mu - su[j] * lu[j] - (corrector ? dsu[j] * dlu[j] : Scalar(0)) : Scalar(0);
       }
     }
     // The eliminated part of dy = sigma dr + w.
@@ -283,10 +356,10 @@ class RiccatiQp {
     }
     void directions(const Vec& dr) {
       for (int j = 0; j < kRows; ++j) {
-        dsl[j] = ll[j] > 0 ? dr[j] + rpl[j] : 0.0;
-        dsu[j] = lu[j] > 0 ? -dr[j] + rpu[j] : 0.0;
-        dll[j] = ll[j] > 0 ? (rcl[j] - ll[j] * dsl[j]) / sl[j] : 0.0;
-        dlu[j] = lu[j] > 0 ? (rcu[j] - lu[j] * dsu[j]) / su[j] : 0.0;
+        dsl[j] = ll[j] > 0 ? dr[j] + rpl[j] : Scalar(0);
+        dsu[j] = lu[j] > 0 ? -dr[j] + rpu[j] : Scalar(0);
+        dll[j] = ll[j] > 0 ? (rcl[j] - ll[j] * dsl[j]) / sl[j] : Scalar(0);
+        dlu[j] = lu[j] > 0 ? (rcu[j] - lu[j] * dsu[j]) / su[j] : Scalar(0);
       }
     }
     // The largest steps in (0, 1] keeping s, l >= (1 - tau) of themselves.
@@ -301,7 +374,7 @@ class RiccatiQp {
     }
     // Sum of s l over the finite sides after steps ap, ad; their count.
     Scalar gap(Scalar ap, Scalar ad, int& count) const {
-      Scalar g = 0.0;
+      Scalar g = 0;
       for (int j = 0; j < kRows; ++j) {
         if (ll[j] > 0) g += (sl[j] + ap * dsl[j]) * (ll[j] + ad * dll[j]), ++count;
         if (lu[j] > 0) g += (su[j] + ap * dsu[j]) * (lu[j] + ad * dlu[j]), ++count;
@@ -320,7 +393,7 @@ class RiccatiQp {
       for (int j = 0; j < kRows; ++j) {
         feasibility = std::max({feasibility, lo[j] - r[j], r[j] - hi[j]});
         const Scalar slack = yv[j] < 0 ? r[j] - lo[j] : hi[j] - r[j];
-        if (yv[j] != 0.0) complementarity = std::max(complementarity, std::abs(yv[j]) * std::abs(slack));
+        if (yv[j] != 0) complementarity = std::max(complementarity, std::abs(yv[j]) * std::abs(slack));
       }
     }
     // -1 / +1 where the lower / upper side's multiplier exceeds its slack.
@@ -330,11 +403,13 @@ class RiccatiQp {
     }
   };
 
-  // A trajectory of the equality-constrained LQ problem.
+  // A trajectory of the equality-constrained LQ problem, and the gradient
+  // of its value in dx_0 (P_0 dx_0 + p_0).
   struct Trajectory {
     std::array<StageVec, kN> v;
     StateVec xN;
     std::array<StateVec, kN> lambda;
+    StateVec x0_grad;
   };
 
   // Row values of stage i, of the terminal rows and of xi.
@@ -356,6 +431,7 @@ class RiccatiQp {
     }
     return r;
   }
+  static StartVec start_rows(const StageVec& v0) { return v0.template head<kZ0>(); }
   // M_i' y (stage rows' transpose times y) and M_i' diag(s) M_i added to h.
   StageVec stage_rows_transpose(int i, const RowVec& y) const {
     StageVec g = StageVec::Zero();
@@ -384,6 +460,9 @@ class RiccatiQp {
     if constexpr (kNg > 0) {
       h.noalias() += qp_->D[i].transpose() * s.template tail<kNg>().asDiagonal() * qp_->D[i];
     }
+    if constexpr (kFreeStart) {
+      if (i == 0) h.diagonal().template head<kZ0>() += start_.sigma();
+    }
   }
   // The xi column of stage i's rows.
   RowVec stage_xi_column(int i) const {
@@ -392,24 +471,36 @@ class RiccatiQp {
     return m;
   }
 
-  // Cholesky L L' of a small block in place (lower), every pivot above
-  // pivot_tol times the largest diagonal entry (qp.hpp's convexity test).
-  static bool cholesky(Eigen::Matrix<Scalar, kNu, kNu>& a, Scalar pivot_tol) {
-    const Scalar scale = a.diagonal().cwiseAbs().maxCoeff();
-    for (int j = 0; j < kNu; ++j) {
+  // Cholesky L L' of the leading n x n block in place (lower), every pivot
+  // above pivot_tol times the largest diagonal entry (qp.hpp's convexity test).
+  template <int kSize>
+  static bool cholesky(Eigen::Matrix<Scalar, kSize, kSize>& a, Scalar pivot_tol, int n = kSize) {
+    const Scalar scale = a.diagonal().head(n).cwiseAbs().maxCoeff();
+    for (int j = 0; j < n; ++j) {
       const Scalar d = a(j, j) - a.row(j).head(j).squaredNorm();
       if (!(d > pivot_tol * scale) || !std::isfinite(d)) return false;
       a(j, j) = std::sqrt(d);
-      for (int i = j + 1; i < kNu; ++i) a(i, j) = (a(i, j) - a.row(i).head(j).dot(a.row(j).head(j))) / a(j, j);
+      for (int i = j + 1; i < n; ++i) a(i, j) = (a(i, j) - a.row(i).head(j).dot(a.row(j).head(j))) / a(j, j);
     }
     return true;
   }
 
-  // rhs = (L L')^-1 rhs.
-  template <class M>
-  static void cholesky_solve(const Eigen::Matrix<Scalar, kNu, kNu>& l, M& rhs) {
-    l.template triangularView<Eigen::Lower>().solveInPlace(rhs);
-    l.transpose().template triangularView<Eigen::Upper>().solveInPlace(rhs);
+  // rhs = (L L')^-1 rhs, by substitution (Eigen's triangular solver is a
+  // blocked one for large matrices: most of the recursion's time at kNu = 1).
+  template <int kCols>
+  static void cholesky_solve(const Eigen::Matrix<Scalar, kNu, kNu>& l, Eigen::Matrix<Scalar, kNu, kCols>& rhs) {
+    for (int c = 0; c < kCols; ++c) {
+      for (int i = 0; i < kNu; ++i) {
+        Scalar s = rhs(i, c);
+        for (int k = 0; k < i; ++k) s -= l(i, k) * rhs(k, c);
+        rhs(i, c) = s / l(i, i);
+      }
+      for (int i = kNu - 1; i >= 0; --i) {
+        Scalar s = rhs(i, c);
+        for (int k = i + 1; k < kNu; ++k) s -= l(k, i) * rhs(k, c);
+        rhs(i, c) = s / l(i, i);
+      }
+    }
   }
 
   // The Riccati factorisation of the LQ problem with Hessians Q_i + M_i'
@@ -436,7 +527,7 @@ class RiccatiQp {
       K_[i] = -k;
       P_[i] = g.template topLeftCorner<kNx, kNx>();
       P_[i].noalias() += g.template topRightCorner<kNx, kNu>() * K_[i];
-      P_[i] = (0.5 * (P_[i] + P_[i].transpose())).eval();
+      P_[i] = (Scalar(0.5) * (P_[i] + P_[i].transpose())).eval();
     }
     return true;
   }
@@ -462,6 +553,7 @@ class RiccatiQp {
       t.lambda[i] = P_[i + 1] * x + p_[i + 1];
     }
     t.xN = x;
+    t.x0_grad = P_[0] * x0 + p_[0];
   }
   // d/dxi of the LQ value along a trajectory: sum k_i'v_i + k_N'x_N + f_i'lambda_i.
   Scalar xi_slope(const Trajectory& t) const {
@@ -483,18 +575,36 @@ class RiccatiQp {
     }
     if (barrier && xi_free_) xi_curvature_ += xi_side_.sigma()[0];
   }
+  // The border's equations along an LQ solution (header comment): dx_0's
+  // stationarity, xi's (its LQ part) and the coupling rows (their dx part).
+  BorderVec border_rows(const Trajectory& t) const {
+    BorderVec r;
+    if constexpr (kFreeStart) r.template head<kZ0>() = t.x0_grad + qp_->QN_x0.transpose() * t.xN;
+    r[kBorderXi] = xi_free_ ? xi_slope(t) : Scalar(0);
+    if constexpr (kNc > 0) {
+      r.template tail<kNc>() = qp_->CN * t.xN;
+      if constexpr (kFreeStart) r.template tail<kNc>() += qp_->C0 * t.v[0].template head<kNx>();
+    }
+    return r;
+  }
+  bool border_active(int j) const { return j != kBorderXi || xi_free_; }
+  // The border's LQ solutions T_j and its matrix after a factorisation;
+  // with barrier false, the convexity test of its (dx_0, xi) block. False
+  // where that test fails or the matrix is singular.
+  bool factor_border(bool barrier, Scalar pivot_tol);
+  void border_column(int j, Trajectory& t);
 
   // The KKT residuals at the current point (stationarity of every block,
-  // dynamics, rows); the largest of each and the terms' magnitude.
+  // dynamics and coupling rows, the rows); the largest of each and the terms' magnitude.
   struct Residuals {
-    Scalar dual = 0.0, dynamics = 0.0, primal = 0.0, scale = 1.0;
+    Scalar dual = 0, dynamics = 0, primal = 0, scale = 1;
   };
   Residuals residuals();
   // One Newton direction (predictor or corrector) into dir_.
-  void newton_direction(const Residuals& res);
+  void newton_direction();
   Scalar complementarity_mean(Scalar ap, Scalar ad, int& count) const;
   void take_step(Scalar ap, Scalar ad);
-  QpStatus certify(const QpSettings& settings);
+  QpStatus certify(const Settings& settings);
 
   const Data* qp_ = nullptr;
   bool xi_free_ = false;
@@ -506,27 +616,87 @@ class RiccatiQp {
   std::array<StageVec, kN> cross_, rd_;
   std::array<StateVec, kN> re_;
   StateVec cross_n_, rd_n_;
-  Scalar xi_curvature_ = 0.0, rd_xi_ = 0.0;
-  Trajectory xi_dir_, dir_;  // d(solution)/dxi of the Newton system; the Newton direction
-  Scalar dxi_ = 0.0;
+  CouplingVec rc_;  // the coupling rows' residual
+  Scalar xi_curvature_ = 0, rd_xi_ = 0;
+  std::array<Trajectory, kBorder> border_;  // d(solution)/dt_j of the Newton system
+  Eigen::PartialPivLU<BorderMat> border_lu_;
+  Trajectory dir_;  // the Newton direction
+  Scalar dxi_ = 0;
+  CouplingVec dnu_;
   std::array<Sides<kR>, kN> stage_;
   Sides<kB> terminal_;
+  Sides<kZ0> start_;
   Sides<1> xi_side_;
   Result result_;
 };
 
-template <class P>
-auto RiccatiQp<P>::residuals() -> Residuals {
+template <class P, class S>
+void RiccatiQp<P, S>::border_column(int j, Trajectory& t) {
+  if (j == kBorderXi) return solve_lq(cross_, cross_n_, qp_->f, StateVec::Zero(), t);
+  std::array<StageVec, kN> grad;
+  for (StageVec& g : grad) g.setZero();
+  std::array<StateVec, kN> e;
+  for (StateVec& o : e) o.setZero();
+  StateVec x0 = StateVec::Zero(), grad_n = StateVec::Zero();
+  if (j < kZ0) {  // a unit dx_0, seen at x_N through the cross term
+    x0[j] = 1;
+    grad_n = qp_->QN_x0.col(j);
+  } else {  // a unit nu_r: C0' e_r at dx_0 (its value gradient), CN' e_r at dx_N
+    if constexpr (kNc > 0) {
+      grad_n = qp_->CN.row(j - kBorderNu).transpose();
+      if constexpr (kFreeStart) grad[0].template head<kNx>() = qp_->C0.row(j - kBorderNu).transpose();
+    }
+  }
+  solve_lq(grad, grad_n, e, x0, t);
+}
+
+template <class P, class S>
+bool RiccatiQp<P, S>::factor_border(bool barrier, Scalar pivot_tol) {
+  xi_terms(barrier);
+  BorderMat m = BorderMat::Identity();
+  for (int j = 0; j < kBorder; ++j) {
+    if (!border_active(j)) continue;
+    border_column(j, border_[j]);
+    m.col(j) = border_rows(border_[j]);
+  }
+  if (xi_free_) m(kBorderXi, kBorderXi) += xi_curvature_;
+  if constexpr (kNc > 0) {
+    if (xi_free_) {
+      m.row(kBorderXi).template tail<kNc>() -= qp_->cr.transpose();
+      m.col(kBorderXi).template tail<kNc>() -= qp_->cr;
+    }
+  }
+  if (!barrier) {  // the condensed Hessian's Schur complement in (dx_0, xi)
+    Eigen::Matrix<Scalar, kZ0 + 1, kZ0 + 1> h = m.template topLeftCorner<kZ0 + 1, kZ0 + 1>();
+    const int n = kZ0 + (xi_free_ ? 1 : 0);
+    if (n > 0 && !cholesky(h, pivot_tol, n)) return false;
+  }
+  if (!m.allFinite()) return false;
+  border_lu_.compute(m);
+  return true;
+}
+
+template <class P, class S>
+auto RiccatiQp<P, S>::residuals() -> Residuals {
   Residuals res;
   Result& z = result_;
   Scalar xi_grad = qp_->h_xi * z.xi + qp_->g_xi + qp_->qN_xi.dot(z.xN);
+  if constexpr (kNc > 0) xi_grad -= qp_->cr.dot(z.nu);
   for (int i = 0; i < kN; ++i) {
     const RowVec y = stage_[i].y();
     const StageVec hv = qp_->Q[i] * z.v[i], at = qp_->A[i].transpose() * z.lambda[i];
     const StageVec my = stage_rows_transpose(i, y);
     rd_[i] = hv + qp_->q[i] + z.xi * qp_->q_xi[i] + at + my;
     if (i > 0) rd_[i].template head<kNx>() -= z.lambda[i - 1];
-    if (i == 0) rd_[i].template head<kNx>().setZero();  // dx_0 is fixed
+    if (i == 0) {
+      if constexpr (kFreeStart) {
+        const StateVec start = start_.y() + qp_->C0.transpose() * z.nu + qp_->QN_x0.transpose() * z.xN;
+        rd_[0].template head<kNx>() += start;
+        res.scale = std::max(res.scale, start.cwiseAbs().maxCoeff());
+      } else {
+        rd_[0].template head<kNx>().setZero();  // dx_0 is fixed
+      }
+    }
     res.scale = std::max({res.scale, hv.cwiseAbs().maxCoeff(), qp_->q[i].cwiseAbs().maxCoeff(),
                           at.cwiseAbs().maxCoeff(), my.cwiseAbs().maxCoeff()});
     res.dual = std::max(res.dual, rd_[i].cwiseAbs().maxCoeff());
@@ -538,10 +708,22 @@ auto RiccatiQp<P>::residuals() -> Residuals {
   }
   const StateVec hx = qp_->QN * z.xN;
   rd_n_ = hx + qp_->qN + z.xi * qp_->qN_xi - z.lambda[kN - 1] + terminal_rows_transpose(terminal_.y());
+  if constexpr (kFreeStart) rd_n_ += qp_->QN_x0 * z.v[0].template head<kNx>();
+  if constexpr (kNc > 0) {
+    const StateVec cn = qp_->CN.transpose() * z.nu;
+    rd_n_ += cn;
+    const CouplingVec at_end = qp_->CN * z.xN;
+    rc_ = at_end - qp_->cr * z.xi + qp_->cr;
+    if constexpr (kFreeStart) rc_ += qp_->C0 * z.v[0].template head<kNx>();
+    res.dynamics = std::max(res.dynamics, rc_.cwiseAbs().maxCoeff());
+    res.scale = std::max({res.scale, cn.cwiseAbs().maxCoeff(), at_end.cwiseAbs().maxCoeff(),
+                          qp_->cr.cwiseAbs().maxCoeff()});
+  }
   res.dual = std::max(res.dual, rd_n_.cwiseAbs().maxCoeff());
   res.scale = std::max({res.scale, hx.cwiseAbs().maxCoeff(), qp_->qN.cwiseAbs().maxCoeff(),
                         z.lambda[kN - 1].cwiseAbs().maxCoeff()});
   res.primal = std::max(res.primal, terminal_.residual(terminal_rows(z.xN)));
+  res.primal = std::max(res.primal, start_.residual(start_rows(z.v[0])));
   if (xi_free_) {
     const Eigen::Matrix<Scalar, 1, 1> r{z.xi};
     res.primal = std::max(res.primal, xi_side_.residual(r));
@@ -552,11 +734,12 @@ auto RiccatiQp<P>::residuals() -> Residuals {
 }
 
 // The Newton system of the barrier KKT conditions reduces, with
-// dy = sigma dr + w per row, to the LQ problem in (dv, dx_N, dxi) with
-// Hessians Q + M' sigma M, gradients rd + M' w and offsets re; dxi by
-// bordering: the LQ solution is affine in dxi (xi_dir_ its slope).
-template <class P>
-void RiccatiQp<P>::newton_direction(const Residuals&) {
+// dy = sigma dr + w per row, to the LQ problem in (dv, dx_N) with
+// Hessians Q + M' sigma M, gradients rd + M' w and offsets re, bordered by
+// (dx_0, dxi, dnu) (header comment): T_0 from dx_0 = 0, then the border's
+// system, then the sum.
+template <class P, class S>
+void RiccatiQp<P, S>::newton_direction() {
   std::array<StageVec, kN> grad;
   Scalar xi_grad = rd_xi_;
   for (int i = 0; i < kN; ++i) {
@@ -564,61 +747,71 @@ void RiccatiQp<P>::newton_direction(const Residuals&) {
     grad[i] = rd_[i] + stage_rows_transpose(i, w);
     xi_grad += stage_xi_column(i).dot(w);
   }
+  if constexpr (kFreeStart) grad[0].template head<kNx>() += start_.w();
   const StateVec grad_n = rd_n_ + terminal_rows_transpose(terminal_.w());
   solve_lq(grad, grad_n, re_, StateVec::Zero(), dir_);
-  dxi_ = 0.0;
-  if (xi_free_) {
-    xi_grad += xi_side_.w()[0];
-    dxi_ = -(xi_slope(dir_) + xi_grad) / (xi_slope(xi_dir_) + xi_curvature_);
+  BorderVec rhs = border_rows(dir_);
+  if (xi_free_) rhs[kBorderXi] += xi_grad + xi_side_.w()[0];
+  if constexpr (kNc > 0) rhs.template tail<kNc>() += rc_;
+  const BorderVec t = -border_lu_.solve(rhs);
+  for (int j = 0; j < kBorder; ++j) {
+    if (!border_active(j)) continue;
     for (int i = 0; i < kN; ++i) {
-      dir_.v[i] += dxi_ * xi_dir_.v[i];
-      dir_.lambda[i] += dxi_ * xi_dir_.lambda[i];
+      dir_.v[i] += t[j] * border_[j].v[i];
+      dir_.lambda[i] += t[j] * border_[j].lambda[i];
     }
-    dir_.xN += dxi_ * xi_dir_.xN;
-    xi_side_.directions(Eigen::Matrix<Scalar, 1, 1>{dxi_});
+    dir_.xN += t[j] * border_[j].xN;
   }
+  dxi_ = xi_free_ ? t[kBorderXi] : Scalar(0);
+  dnu_ = t.template tail<kNc>();
+  if (xi_free_) xi_side_.directions(Eigen::Matrix<Scalar, 1, 1>{dxi_});
   for (int i = 0; i < kN; ++i) stage_[i].directions(stage_rows(i, dir_.v[i], dxi_));
   terminal_.directions(terminal_rows(dir_.xN));
+  start_.directions(start_rows(dir_.v[0]));
 }
 
-template <class P>
-auto RiccatiQp<P>::complementarity_mean(Scalar ap, Scalar ad, int& count) const -> Scalar {
+template <class P, class S>
+auto RiccatiQp<P, S>::complementarity_mean(Scalar ap, Scalar ad, int& count) const -> Scalar {
   count = 0;
-  Scalar g = terminal_.gap(ap, ad, count) + (xi_free_ ? xi_side_.gap(ap, ad, count) : 0.0);
+  Scalar g = terminal_.gap(ap, ad, count) + start_.gap(ap, ad, count) + (xi_free_ ? xi_side_.gap(ap, ad, count) : 0);
   for (const Sides<kR>& s : stage_) g += s.gap(ap, ad, count);
-  return count > 0 ? g / count : 0.0;
+  return count > 0 ? g / count : Scalar(0);
 }
 
-template <class P>
-void RiccatiQp<P>::take_step(Scalar ap, Scalar ad) {
+template <class P, class S>
+void RiccatiQp<P, S>::take_step(Scalar ap, Scalar ad) {
   Result& z = result_;
   for (int i = 0; i < kN; ++i) {
     z.v[i].template tail<kNu>() += ap * dir_.v[i].template tail<kNu>();
-    if (i > 0) z.v[i].template head<kNx>() += ap * dir_.v[i].template head<kNx>();
+    if (i > 0 || kFreeStart) z.v[i].template head<kNx>() += ap * dir_.v[i].template head<kNx>();
     z.lambda[i] += ad * dir_.lambda[i];
     stage_[i].step(ap, ad);
   }
   z.xN += ap * dir_.xN;
   z.xi += ap * dxi_;
+  z.nu += ad * dnu_;
   terminal_.step(ap, ad);
+  start_.step(ap, ad);
   if (xi_free_) xi_side_.step(ap, ad);
 }
 
-template <class P>
-auto RiccatiQp<P>::solve(const Data& qp, const QpSettings& settings, const WorkingSet*) -> const Result& {
+template <class P, class S>
+auto RiccatiQp<P, S>::solve(const Data& qp, const Settings& settings, const WorkingSet*) -> const Result& {
   qp_ = &qp;
   Result& z = result_;
   z.iterations = 0;
   z.working_set.clear();
-  xi_free_ = qp.xi_upper > 0.0;
-  // The start: dx_0 = x0, every other variable 0, the costates 0.
+  xi_free_ = qp.xi_upper > 0;
+  // The start: dx_0 = x0 (fixed) or 0, every other variable 0, the costates 0.
   for (int i = 0; i < kN; ++i) {
     z.v[i].setZero();
     z.lambda[i].setZero();
   }
-  z.v[0].template head<kNx>() = qp.x0;
+  if constexpr (!kFreeStart) z.v[0].template head<kNx>() = qp.x0;
   z.xN.setZero();
-  z.xi = 0.0;
+  z.xi = 0;
+  z.nu.setZero();
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   for (int i = 0; i < kN; ++i) {
     Sides<kR>& s = stage_[i];
     s.lo.template head<kNu>() = qp.ul[i];
@@ -626,45 +819,40 @@ auto RiccatiQp<P>::solve(const Data& qp, const QpSettings& settings, const Worki
     int m = 0;
     for (int k = 0; k < kNx; ++k) {
       if (!P::kBoundedStates[k]) continue;
-      s.lo[kNu + m] = i > 0 ? qp.xl[i][k] : -std::numeric_limits<Scalar>::infinity();
-      s.hi[kNu + m++] = i > 0 ? qp.xu[i][k] : std::numeric_limits<Scalar>::infinity();
+      s.lo[kNu + m] = i > 0 ? qp.xl[i][k] : -kInf;
+      s.hi[kNu + m++] = i > 0 ? qp.xu[i][k] : kInf;
     }
     if constexpr (kNg > 0) {
       s.lo.template tail<kNg>() = qp.gl[i];
       s.hi.template tail<kNg>() = qp.gu[i];
     }
-    s.init(stage_rows(i, z.v[i], 0.0));
+    s.init(stage_rows(i, z.v[i], 0));
   }
   terminal_.lo = terminal_rows(qp.xl[kN]);
   terminal_.hi = terminal_rows(qp.xu[kN]);
   terminal_.init(TerminalRowVec::Zero());
-  xi_side_.lo[0] = 0.0;
+  start_.lo = qp.x0l.template head<kZ0>();
+  start_.hi = qp.x0u.template head<kZ0>();
+  start_.init(StartVec::Zero());
+  xi_side_.lo[0] = 0;
   xi_side_.hi[0] = qp.xi_upper;
   xi_side_.init(Eigen::Matrix<Scalar, 1, 1>::Zero());
 
   // The convexity test on the QP's own Hessian (no barrier terms).
   const Scalar pivot_tol = settings.hessian_pivot_tol;
-  if (!factor(false, pivot_tol)) return z.status = QpStatus::kNonConvex, z;
-  if (xi_free_) {
-    xi_terms(false);
-    std::array<StageVec, kN> grad = cross_;
-    solve_lq(grad, cross_n_, qp.f, StateVec::Zero(), xi_dir_);
-    if (!(xi_slope(xi_dir_) + xi_curvature_ > pivot_tol * std::abs(xi_curvature_))) {
-      return z.status = QpStatus::kNonConvex, z;
-    }
-  }
+  if (!factor(false, pivot_tol) || !factor_border(false, pivot_tol)) return z.status = QpStatus::kNonConvex, z;
 
   const int max_iterations = settings.max_iterations > 0 ? settings.max_iterations : 100;
   // The stop: each residual a hundredth of the certificate's, and the mean
   // complementarity that absolutely (the SQP's own complementarity test
   // sees it as |y| slack on the rows that end inactive).
-  const Scalar stop = 1e-2 * settings.certify_tol;
-  Scalar best_primal = std::numeric_limits<Scalar>::infinity();
+  const Scalar stop = Scalar(1e-2) * settings.certify_tol;
+  Scalar best_primal = kInf;
   int stalled = 0, short_steps = 0;
   for (;; ++z.iterations) {
     const Residuals res = residuals();
     int count = 0;
-    const Scalar mu = complementarity_mean(0.0, 0.0, count);
+    const Scalar mu = complementarity_mean(0, 0, count);
     if (!std::isfinite(res.dual + res.dynamics + res.primal + mu)) return z.status = QpStatus::kNumericalFailure, z;
     const Scalar primal = std::max(res.dynamics, res.primal);
     if (res.dual <= stop * res.scale && primal <= stop * res.scale && mu <= stop) {
@@ -673,7 +861,7 @@ auto RiccatiQp<P>::solve(const Data& qp, const QpSettings& settings, const Worki
     }
     // No progress on a primal residual above the stop over many
     // iterations: infeasible (header comment); an elastic QP is feasible.
-    stalled = primal < 0.5 * best_primal || primal <= stop * res.scale ? 0 : stalled + 1;
+    stalled = primal < Scalar(0.5) * best_primal || primal <= stop * res.scale ? 0 : stalled + 1;
     best_primal = std::min(best_primal, primal);
     if (stalled >= 10 && !xi_free_) return z.status = QpStatus::kInfeasible, z;
     // Out of iterations, or the steps too short to change the point: what
@@ -686,59 +874,60 @@ auto RiccatiQp<P>::solve(const Data& qp, const QpSettings& settings, const Worki
 
     // The barrier terms' spread (up to 1 / mu) can cost the factorisation
     // its last pivots: the point reached is then what the check judges.
-    if (!factor(true, 0.0)) return z.status = certify(settings), z;
-    if (xi_free_) {
-      xi_terms(true);
-      std::array<StageVec, kN> grad = cross_;
-      solve_lq(grad, cross_n_, qp.f, StateVec::Zero(), xi_dir_);
-    }
+    if (!factor(true, 0) || !factor_border(true, 0)) return z.status = certify(settings), z;
     // Mehrotra's predictor-corrector.
     const auto all_targets = [&](Scalar target, bool corrector) {
       for (Sides<kR>& s : stage_) s.targets(target, corrector);
       terminal_.targets(target, corrector);
+      start_.targets(target, corrector);
       xi_side_.targets(target, corrector);
     };
     const auto steps = [&](Scalar tau, Scalar& ap, Scalar& ad) {
-      ap = ad = 1.0;
+      ap = ad = 1;
       for (const Sides<kR>& s : stage_) s.max_steps(tau, ap, ad);
       terminal_.max_steps(tau, ap, ad);
+      start_.max_steps(tau, ap, ad);
       if (xi_free_) xi_side_.max_steps(tau, ap, ad);
     };
-    all_targets(0.0, false);
-    newton_direction(res);
+    all_targets(0, false);
+    newton_direction();
     Scalar ap, ad;
-    steps(1.0, ap, ad);
+    steps(1, ap, ad);
     const Scalar mu_affine = complementarity_mean(ap, ad, count);
-    const Scalar sigma = mu > 0 ? std::pow(mu_affine / mu, 3) : 0.0;
+    const Scalar sigma = mu > 0 ? std::pow(mu_affine / mu, 3) : Scalar(0);
     all_targets(sigma * mu, true);
-    newton_direction(res);
-    steps(std::max(0.99, 1.0 - mu), ap, ad);
-    short_steps = std::max(ap, ad) < 1e-8 ? short_steps + 1 : 0;
+    newton_direction();
+    steps(std::max(Scalar(0.99), 1 - mu), ap, ad);
+    short_steps = std::max(ap, ad) < Scalar(1e-8) ? short_steps + 1 : 0;
     take_step(ap, ad);
   }
 }
 
 // The independent check (header comment): the KKT residuals at the
 // returned point, from the data, each relative to its terms' magnitude.
-template <class P>
-QpStatus RiccatiQp<P>::certify(const QpSettings& settings) {
+template <class P, class S>
+QpStatus RiccatiQp<P, S>::certify(const Settings& settings) {
   Result& z = result_;
   const Residuals res = residuals();
-  Scalar feasibility = res.dynamics, complementarity = 0.0;
-  Scalar objective = 0.5 * qp_->h_xi * z.xi * z.xi + qp_->g_xi * z.xi +
-                     z.xN.dot(0.5 * (qp_->QN * z.xN) + qp_->qN + z.xi * qp_->qN_xi);
+  Scalar feasibility = res.dynamics, complementarity = 0;
+  Scalar objective = Scalar(0.5) * qp_->h_xi * z.xi * z.xi + qp_->g_xi * z.xi +
+                     z.xN.dot(Scalar(0.5) * (qp_->QN * z.xN) + qp_->qN + z.xi * qp_->qN_xi);
+  if constexpr (kFreeStart) objective += z.xN.dot(qp_->QN_x0 * z.v[0].template head<kNx>());
   for (int i = 0; i < kN; ++i) {
     stage_[i].check(stage_rows(i, z.v[i], z.xi), feasibility, complementarity);
     z.y[i] = stage_[i].y();
-    objective += z.v[i].dot(0.5 * (qp_->Q[i] * z.v[i]) + qp_->q[i] + z.xi * qp_->q_xi[i]);
-    for (int k = 0; k < kNu; ++k) z.working_set.bounds[kNu * i + k] = stage_[i].side(k);
+    objective += z.v[i].dot(Scalar(0.5) * (qp_->Q[i] * z.v[i]) + qp_->q[i] + z.xi * qp_->q_xi[i]);
+    for (int k = 0; k < kNu; ++k) z.working_set.bounds[kZ0 + kNu * i + k] = stage_[i].side(k);
     for (int m = 0; m < kB && i > 0; ++m) z.working_set.rows[kB * (i - 1) + m] = stage_[i].side(kNu + m);
     for (int j = 0; j < kNg; ++j) z.working_set.rows[Data::kStateRows + kNg * i + j] = stage_[i].side(kNu + kB + j);
   }
   terminal_.check(terminal_rows(z.xN), feasibility, complementarity);
   z.yN = terminal_.y();
   for (int m = 0; m < kB; ++m) z.working_set.rows[kB * (kN - 1) + m] = terminal_.side(m);
-  z.y_xi = 0.0;
+  start_.check(start_rows(z.v[0]), feasibility, complementarity);
+  z.y_start = start_.y();
+  for (int k = 0; k < kZ0; ++k) z.working_set.bounds[k] = start_.side(k);
+  z.y_xi = 0;
   if (xi_free_) {
     xi_side_.check(Eigen::Matrix<Scalar, 1, 1>{z.xi}, feasibility, complementarity);
     z.y_xi = xi_side_.y()[0];
@@ -759,22 +948,22 @@ template <class Nlp, class Probe = NoProbe>
 class StructuredSubproblem : public CondensedSubproblem<Nlp, Probe> {
   using Base = CondensedSubproblem<Nlp, Probe>;
   using P = typename Nlp::Problem;
-  static_assert(P::kInitialState == InitialState::kFixed,
-                "StructuredSubproblem needs a fixed x0: a free x0 and coupling rows need CondensedSubproblem");
-  static_assert(P::kNc == 0, "StructuredSubproblem has no coupling rows between x0 and xN: use CondensedSubproblem");
 
  public:
-  using Qp = RiccatiQp<P>;
+  using Scalar = NlpScalar<Nlp>;
+  using Qp = RiccatiQp<P, Scalar>;
   using QpData = typename Qp::Data;
   using QpOut = typename Qp::Result;
   using Vector = typename Base::Vector;
   using ConVector = typename Base::ConVector;
   using StateVec = typename Base::StateVec;
-  static constexpr int kN = Base::kN, kNx = Base::kNx, kNu = Base::kNu, kNg = Base::kNg, kEq = Base::kEq;
+  static constexpr int kN = Base::kN, kNx = Base::kNx, kNu = Base::kNu, kNg = Base::kNg, kNc = Base::kNc;
+  static constexpr int kEq = Base::kEq;
+  static constexpr bool kFreeStart = Base::kFreeStart;
 
   // The structured QP at x with constraint values c (header comment).
   void assemble(const Nlp& nlp, const Vector& x, const ConVector& c, const Vector& xl, const Vector& xu,
-                double elastic_weight, QpData& qp) const {
+                Scalar elastic_weight, QpData& qp) const {
     const auto seeded = StageLayout<P>::seeded();
     for (int i = 0; i < kN; ++i) {
       const StageDerivatives<P>& s = this->stage_[i];
@@ -794,7 +983,7 @@ class StructuredSubproblem : public CondensedSubproblem<Nlp, Probe> {
       if constexpr (kNg > 0) {
         qp.D[i] = s.g_jacobian;
         for (int j = 0; j < kNg; ++j) {
-          const double gj = c[kEq + kNg * i + j], lo = nlp.data().g_lower[i][j], up = nlp.data().g_upper[i][j];
+          const Scalar gj = c[kEq + kNg * i + j], lo = nlp.data().g_lower[i][j], up = nlp.data().g_upper[i][j];
           qp.d_xi[i][j] = violation_shift(gj, lo, up);
           qp.gl[i][j] = lo - gj;
           qp.gu[i][j] = up - gj;
@@ -804,29 +993,41 @@ class StructuredSubproblem : public CondensedSubproblem<Nlp, Probe> {
     qp.QN = this->terminal_.hessian;
     qp.qN = this->terminal_.gradient;
     qp.qN_xi.setZero();
-    qp.h_xi = elastic_weight > 0 ? elastic_weight : 1.0;
+    qp.QN_x0.setZero();
+    qp.h_xi = elastic_weight > 0 ? elastic_weight : Scalar(1);
     qp.g_xi = elastic_weight;
-    qp.xi_upper = elastic_weight > 0 ? 1.0 : 0.0;
+    qp.xi_upper = elastic_weight > 0 ? Scalar(1) : Scalar(0);
     qp.x0.setZero();
+    qp.x0l = Nlp::state(xl, 0) - Nlp::state(x, 0);
+    qp.x0u = Nlp::state(xu, 0) - Nlp::state(x, 0);
+    if constexpr (kNc > 0) assemble_coupling_rows(c, qp);
   }
 
   // A fixed x_0 moved by dx_0 after assemble (the real-time iteration's
   // feedback): the QP's fixed dx_0.
-  void move_initial_state(const StateVec& dx0, QpData& qp) const { qp.x0 += dx0; }
+  void move_initial_state(const StateVec& dx0, QpData& qp) const
+    requires(!kFreeStart)
+  {
+    qp.x0 += dx0;
+  }
 
   // The full-space step and multipliers from the QP's solution, as
   // CondensedSubproblem::recover (the state steps by the linearised
   // dynamics, the costates by the backward recursion).
-  void recover(const ConVector& c, const QpOut& r, Vector& d, ConVector& y, Vector& y_bound, double& xi) const {
+  void recover(const ConVector& c, const QpOut& r, Vector& d, ConVector& y, Vector& y_bound, Scalar& xi) const {
     xi = r.xi;
     d.setZero();
     y.setZero();
     y_bound.setZero();
+    if constexpr (kFreeStart) {
+      Nlp::state(d, 0) = r.v[0].template head<kNx>();
+      Nlp::state(y_bound, 0) = r.y_start;
+    }
     for (int i = 0; i < kN; ++i) {
       Nlp::control(d, i) = r.v[i].template tail<kNu>();
       Nlp::control(y_bound, i) = r.y[i].template head<kNu>();
       Nlp::state(d, i + 1) =
-          this->stage_[i].jacobian * Nlp::stage_input(d, i) + (1.0 - xi) * c.template segment<kNx>(kNx * i);
+          this->stage_[i].jacobian * Nlp::stage_input(d, i) + (1 - xi) * c.template segment<kNx>(kNx * i);
       if constexpr (kNg > 0) y.template segment<kNg>(kEq + kNg * i) = r.y[i].template tail<kNg>();
     }
     for (int node = 1; node <= kN; ++node) {
@@ -837,7 +1038,32 @@ class StructuredSubproblem : public CondensedSubproblem<Nlp, Probe> {
         ++m;
       }
     }
+    y.template segment<kNc>(Nlp::kContinuity) = r.nu;
     this->recover_continuity_multipliers(d, y, y_bound);
+  }
+
+ private:
+  // c_r + C0 dx_0 + CN dx_N = xi c_r, as CondensedSubproblem::set_coupling_rows
+  // (a fixed dx_0 is no variable there: C0 stays zero), with its unit
+  // curvature along a row that fixes one component of a free dx_0 alone.
+  void assemble_coupling_rows(const ConVector& c, QpData& qp) const {
+    qp.C0.setZero();
+    qp.CN.setZero();
+    qp.cr = c.template segment<kNc>(Nlp::kContinuity);
+    std::array<int, kNc> terms{}, start_component{};
+    for (const CouplingTerm& t : P::kCoupling) {
+      ++terms[t.row];
+      if (t.at_end) {
+        qp.CN(t.row, t.component) += t.coefficient;
+        start_component[t.row] = -1;
+      } else if constexpr (kFreeStart) {
+        qp.C0(t.row, t.component) += t.coefficient;
+        if (start_component[t.row] == 0) start_component[t.row] = t.component + 1;
+      }
+    }
+    for (int r = 0; r < kNc; ++r) {
+      if (terms[r] == 1 && start_component[r] > 0) qp.Q[0](start_component[r] - 1, start_component[r] - 1) += 1;
+    }
   }
 };
 
