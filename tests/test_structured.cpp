@@ -100,3 +100,7 @@ void swings_up_and_holds() {
 TEST_CASE("structured controller: the cart-pole (N = 20) swings up and holds, RTI mode", "[structured]") {
   swings_up_and_holds<ControllerMode::kRti>();
 }
+
+TEST_CASE("structured controller: the cart-pole (N = 20) swings up and holds, SQP mode", "[structured]") {
+  swings_up_and_holds<ControllerMode::kSqp>();
+}

@@ -41,7 +41,9 @@ TEST_CASE("structured SQP: tack10, the condensed path's KKT point", "[structured
 
 TEST_CASE("structured SQP: tack10 with v_x <= 4.6, the condensed path's KKT point on the bound", "[structured]") {
   auto nlp = std::make_unique<ShootingNlp<BoundedTack10>>();
-  const auto x = same_kkt_point(*nlp);
+  // The bound at x_0 and at x_N and the coupling row v_x,0 = v_x,N are
+  // dependent where active: the multipliers are not unique (the KKT check judges them).
+  const auto x = same_kkt_point(*nlp, false);
   double vx_max = -1.0;
   for (int i = 0; i <= 10; ++i) vx_max = std::max(vx_max, x[nlp->state_index(i, kVx)]);
   CHECK(std::abs(vx_max - BoundedTack10::kVxMax) <= 1e-9);  // active, to the feasibility tolerance

@@ -323,7 +323,13 @@ class RiccatiQp {
   struct Sides {
     using Vec = Eigen::Matrix<Scalar, kRows, 1>;
     Vec lo, hi, sl, su, ll, lu, dsl, dsu, dll, dlu, rcl, rcu, rpl, rpu;
+    // The start at row values r: no direction yet (the workspace is the
+    // solver object, uninitialised where it lives on the stack).
     void init(const Vec& r) {
+      dsl.setZero();
+      dsu.setZero();
+      dll.setZero();
+      dlu.setZero();
       for (int j = 0; j < kRows; ++j) {
         const bool fl = std::isfinite(lo[j]), fu = std::isfinite(hi[j]);
         sl[j] = fl ? std::max(r[j] - lo[j], Scalar(1)) : Scalar(1);
@@ -847,10 +853,20 @@ auto RiccatiQp<P, S>::solve(const Data& qp, const Settings& settings, const Work
   // complementarity that absolutely (the SQP's own complementarity test
   // sees it as |y| slack on the rows that end inactive).
   const Scalar stop = Scalar(1e-2) * settings.certify_tol;
-  Scalar best_primal = kInf;
+  Scalar best_primal = kInf, last_dual = kInf, ap = 0, ad = 0;
   int stalled = 0, short_steps = 0;
   for (;; ++z.iterations) {
-    const Residuals res = residuals();
+    Residuals res = residuals();
+    // A step that lost the stationarity reached (a degenerate active set,
+    // dependent rows or bounds, makes the Newton systems singular as the
+    // barrier's weights grow): the point before it, if the check passes it.
+    if (res.dual > 10 * last_dual && last_dual <= settings.certify_tol * res.scale) {
+      take_step(-ap, -ad);
+      if (certify(settings) == QpStatus::kOptimal) return z.status = QpStatus::kOptimal, z;
+      take_step(ap, ad);
+      res = residuals();
+    }
+    last_dual = res.dual;
     int count = 0;
     const Scalar mu = complementarity_mean(0, 0, count);
     if (!std::isfinite(res.dual + res.dynamics + res.primal + mu)) return z.status = QpStatus::kNumericalFailure, z;
@@ -891,7 +907,6 @@ auto RiccatiQp<P, S>::solve(const Data& qp, const Settings& settings, const Work
     };
     all_targets(0, false);
     newton_direction();
-    Scalar ap, ad;
     steps(1, ap, ad);
     const Scalar mu_affine = complementarity_mean(ap, ad, count);
     const Scalar sigma = mu > 0 ? std::pow(mu_affine / mu, 3) : Scalar(0);
