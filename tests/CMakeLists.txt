@@ -122,6 +122,13 @@ target_compile_options(sailopt_float_tests PRIVATE -O1 -Wall -Wextra -Wpedantic 
 target_link_libraries(sailopt_float_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_float_tests)
 
+# The OCP layer, the models and the controller in float (test_ocp_float.cpp).
+add_executable(sailopt_ocp_float_tests test_ocp_float.cpp)
+target_include_directories(sailopt_ocp_float_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sailopt_ocp_float_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_ocp_float_tests PRIVATE sailopt::sailopt sailopt::host Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_ocp_float_tests)
+
 # QP sanitizer build (ASan + UBSan, -O1, any finding aborts). Off by default; .ci/test.sh turns it on.
 option(SAILOPT_QP_SANITIZE "Build and register the QP tests under ASan + UBSan" OFF)
 if(SAILOPT_QP_SANITIZE)

@@ -18,6 +18,8 @@ target_link_libraries(cart_pole_closed_loop PRIVATE sailopt::sailopt)
 add_test(NAME "example cart-pole: the open loop solves" COMMAND cart_pole_open_loop)
 set_tests_properties("example cart-pole: the open loop solves" PROPERTIES PASS_REGULAR_EXPRESSION "^solved after")
 add_test(NAME "example cart-pole: the closed loop is upright within 1.5 s and holds" COMMAND cart_pole_closed_loop)
+add_test(NAME "example cart-pole float: the closed loop is upright within 1.5 s and holds"
+  COMMAND cart_pole_closed_loop --float)
 
 if(TARGET sailopt::ipopt)
   add_executable(cart_pole_crosscheck crosscheck.cpp)

@@ -15,10 +15,13 @@
 //            time step), and 1/2 x_N' Q x_N at the end:
 //            Q = 2 diag(1e3, 1e3, 1e-2, 1e-2), R = 2e-2
 //   grid     N intervals over 1 s, one RK4 step each (acados' ERK default)
+// Scalar: the type it computes in; the constants are its own copies in it,
+// so that a float instance never computes in double.
 #pragma once
 
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <numbers>
 
 #include "sailopt/ocp/problem.hpp"
@@ -34,9 +37,12 @@ inline constexpr double kHorizon = 1.0;    // s
 inline constexpr std::array<double, 4> kQ = {2e3, 2e3, 2e-2, 2e-2};
 inline constexpr double kR = 2e-2;
 
-template <int kIntervals = 20>
-struct CartPole : sailopt::OcpDefaults<4, 1, kIntervals> {
-  using Stage = sailopt::Stage<0>;
+template <int kIntervals = 20, std::floating_point ScalarType = double>
+struct CartPole : sailopt::OcpDefaults<4, 1, kIntervals, ScalarType> {
+  using Scalar = ScalarType;
+  using Stage = sailopt::Stage<0, Scalar>;
+  static constexpr Scalar kM = kCartMass, kMp = kPoleMass, kL = kLength, kG = kGravity, kRu = kR;
+  static constexpr std::array<Scalar, 4> kW = {kQ[0], kQ[1], kQ[2], kQ[3]};
   template <class T>
   using X = std::array<T, 4>;
   template <class T>
@@ -48,29 +54,28 @@ struct CartPole : sailopt::OcpDefaults<4, 1, kIntervals> {
     using std::cos;
     using std::sin;
     const T c = cos(x[1]), s = sin(x[1]);
-    const T d = (kCartMass + kPoleMass) - kPoleMass * c * c;
+    const T d = (kM + kMp) - kMp * c * c;
     const T w2 = x[3] * x[3];
     xdot[0] = x[2];
     xdot[1] = x[3];
-    xdot[2] = ((-kPoleMass * kLength) * s * w2 + (kPoleMass * kGravity) * c * s + u[0]) / d;
-    xdot[3] = ((-kPoleMass * kLength) * c * s * w2 + u[0] * c + ((kCartMass + kPoleMass) * kGravity) * s) /
-              (kLength * d);
+    xdot[2] = ((-kMp * kL) * s * w2 + (kMp * kG) * c * s + u[0]) / d;
+    xdot[3] = ((-kMp * kL) * c * s * w2 + u[0] * c + ((kM + kMp) * kG) * s) / (kL * d);
     return Status::kOk;
   }
   template <class T>
   T stage_cost(const Stage& s, const X<T>& x, const U<T>& u) const {
-    return (0.5 * s.dt) * (weighted_squares(x) + kR * (u[0] * u[0]));
+    return (Scalar(0.5) * s.dt) * (weighted_squares(x) + kRu * (u[0] * u[0]));
   }
   template <class T>
   T terminal_cost(const Stage&, const X<T>& x) const {
-    return 0.5 * weighted_squares(x);
+    return Scalar(0.5) * weighted_squares(x);
   }
   template <class Data>
   void defaults(Data& d) const {
-    d.dt = kHorizon / kIntervals;
-    d.x0 << 0.0, std::numbers::pi, 0.0, 0.0;  // hanging, at rest
-    for (auto& f : d.u_lower) f[0] = -kForceMax;
-    for (auto& f : d.u_upper) f[0] = kForceMax;
+    d.dt = Scalar(kHorizon / kIntervals);
+    d.x0 << Scalar(0), Scalar(std::numbers::pi), Scalar(0), Scalar(0);  // hanging, at rest
+    for (auto& f : d.u_lower) f[0] = Scalar(-kForceMax);
+    for (auto& f : d.u_upper) f[0] = Scalar(kForceMax);
   }
   template <class StateVec, class Controls>
   void initial_guess(StateVec&, Controls& u) const {
@@ -80,8 +85,8 @@ struct CartPole : sailopt::OcpDefaults<4, 1, kIntervals> {
  private:
   template <class T>
   static T weighted_squares(const X<T>& x) {
-    T sum = kQ[0] * (x[0] * x[0]);
-    for (int k = 1; k < 4; ++k) sum += kQ[k] * (x[k] * x[k]);
+    T sum = kW[0] * (x[0] * x[0]);
+    for (int k = 1; k < 4; ++k) sum += kW[k] * (x[k] * x[k]);
     return sum;
   }
 };

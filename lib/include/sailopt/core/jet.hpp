@@ -39,6 +39,7 @@
 #include <concepts>
 #include <cstring>
 #include <type_traits>
+#include <utility>
 
 namespace sailopt {
 
@@ -104,6 +105,10 @@ inline constexpr bool kIsJet<Jet<kDim, kSo, kC, S>> = true;
 template <std::floating_point T> T value_of(T x) { return x; }
 template <int kDim, bool kSo, int kC, class S>
 S value_of(const Jet<kDim, kSo, kC, S>& x) { return x.v; }
+// The scalar a plain scalar or a jet computes in: model code converts its
+// constants to it, so that a float model never computes in double.
+template <class T>
+using ScalarOf = decltype(value_of(std::declval<const T&>()));
 
 // The jet type of a two-argument function called with a jet and a jet of
 // the same type or a constant (no type otherwise, so the std function on

@@ -41,6 +41,7 @@ class CondensedSubproblem {
   using Scope = typename Probe::Scope;
 
  public:
+  using Scalar = NlpScalar<Nlp>;
   static constexpr int kN = Nlp::kN, kNx = Nlp::kNx, kNu = Nlp::kNu, kNg = Nlp::kNg, kNc = Nlp::kNc;
   static constexpr int kStride = Nlp::kStride, kVars = Nlp::kVars, kCons = Nlp::kCons, kEq = Nlp::kEq;
   static constexpr bool kFreeStart = P::kInitialState == InitialState::kFree;
@@ -54,24 +55,24 @@ class CondensedSubproblem {
   }();
   static constexpr int kStateRows = kBoundedPerNode * kN;  // nodes 1..N
   static constexpr int kQpIneq = kStateRows + kNg * kN;
-  using Vector = Eigen::Matrix<double, kVars, 1>;
-  using ConVector = Eigen::Matrix<double, kCons, 1>;
-  using Qp = QpSolver<kQpVars, kNc, kQpIneq, Probe, QpHessian::kDefinite>;  // the SQP convexifies
-  using QpData = QpProblem<kQpVars, kNc, kQpIneq>;
-  using QpOut = QpResult<kQpVars, kNc, kQpIneq>;
-  using StateVec = Eigen::Matrix<double, kNx, 1>;
-  using StageVec = Eigen::Matrix<double, kStride, 1>;
-  using Sensitivity = Eigen::Matrix<double, kNx, kQpVars>;        // d dx_i / dw
-  using StageSensitivity = Eigen::Matrix<double, kStride, kQpVars>;  // d (dx_i, du_i) / dw
+  using Vector = Eigen::Matrix<Scalar, kVars, 1>;
+  using ConVector = Eigen::Matrix<Scalar, kCons, 1>;
+  using Qp = QpSolver<kQpVars, kNc, kQpIneq, Probe, QpHessian::kDefinite, Scalar>;  // the SQP convexifies
+  using QpData = QpProblem<kQpVars, kNc, kQpIneq, Scalar>;
+  using QpOut = QpResult<kQpVars, kNc, kQpIneq, Scalar>;
+  using StateVec = Eigen::Matrix<Scalar, kNx, 1>;
+  using StageVec = Eigen::Matrix<Scalar, kStride, 1>;
+  using Sensitivity = Eigen::Matrix<Scalar, kNx, kQpVars>;        // d dx_i / dw
+  using StageSensitivity = Eigen::Matrix<Scalar, kStride, kQpVars>;  // d (dx_i, du_i) / dw
   static constexpr int kSeeds = StageLayout<P>::kSeeds;
-  using SeededVec = Eigen::Matrix<double, kSeeds, 1>;
-  using SeededHessian = Eigen::Matrix<double, kSeeds, kSeeds>;
+  using SeededVec = Eigen::Matrix<Scalar, kSeeds, 1>;
+  using SeededHessian = Eigen::Matrix<Scalar, kSeeds, kSeeds>;
 
   [[nodiscard]] bool linearise(Nlp& nlp, const Vector& x, const ConVector& y, HessianMode mode) {
     const bool exact = mode == HessianMode::kExact;
     for (int i = 0; i < kN; ++i) {
       const StateVec w = y.template segment<kNx>(kNx * i);
-      const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(kEq + kNg * i);
+      const Eigen::Matrix<Scalar, kNg, 1> mu = y.template segment<kNg>(kEq + kNg * i);
       if (exact) {
         if (!nlp.template stage_derivatives_at<true>(i, x, w, mu, stage_[i])) return false;
         continue;
@@ -80,7 +81,7 @@ class CondensedSubproblem {
       if (!nlp.template stage_derivatives_at<false>(i, x, w, mu, stage_[i])) return false;
       stage_[i].hessian = kept;
     }
-    const Eigen::Matrix<double, kNx, kNx> kept = terminal_.hessian;
+    const Eigen::Matrix<Scalar, kNx, kNx> kept = terminal_.hessian;
     if (!(exact ? nlp.template terminal_derivatives_at<true>(x, terminal_)
                 : nlp.template terminal_derivatives_at<false>(x, terminal_)))
       return false;
@@ -109,7 +110,7 @@ class CondensedSubproblem {
   // so the condensed H needs no convexity test; where the exact blocks are
   // positive definite they are kept (up to the floor), and Newton's step with them.
   // False if an eigensolver fails (a non-finite block).
-  [[nodiscard]] bool convexify_blocks(double relative_floor, double absolute_floor) {
+  [[nodiscard]] bool convexify_blocks(Scalar relative_floor, Scalar absolute_floor) {
     bool ok = true;
     for (StageDerivatives<P>& s : stage_) ok = mirror(s.hessian, relative_floor, absolute_floor) && ok;
     return mirror(terminal_.hessian, relative_floor, absolute_floor) && ok;
@@ -127,11 +128,11 @@ class CondensedSubproblem {
     }
     Nlp::state(out, kN) += terminal_.gradient;
     for (const CouplingTerm& t : P::kCoupling) {
-      out[Nlp::state_index(t.at_end ? kN : 0, t.component)] += t.coefficient * y[Nlp::kContinuity + t.row];
+      out[Nlp::state_index(t.at_end ? kN : 0, t.component)] += Scalar(t.coefficient) * y[Nlp::kContinuity + t.row];
     }
   }
-  double objective_slope(const Vector& d) const {
-    double s = terminal_.gradient.dot(Nlp::state(d, kN));
+  Scalar objective_slope(const Vector& d) const {
+    Scalar s = terminal_.gradient.dot(Nlp::state(d, kN));
     for (int i = 0; i < kN; ++i) s += stage_[i].cost_gradient.dot(Nlp::stage_input(d, i));
     return s;
   }
@@ -143,13 +144,13 @@ class CondensedSubproblem {
     }
     out.template segment<kNc>(Nlp::kContinuity).setZero();
     for (const CouplingTerm& t : P::kCoupling) {
-      out[Nlp::kContinuity + t.row] += t.coefficient * d[Nlp::state_index(t.at_end ? kN : 0, t.component)];
+      out[Nlp::kContinuity + t.row] += Scalar(t.coefficient) * d[Nlp::state_index(t.at_end ? kN : 0, t.component)];
     }
   }
 
   // The condensed QP at x with constraint values c (see the header comment).
   void assemble(const Nlp& nlp, const Vector& x, const ConVector& c, const Vector& xl,
-                const Vector& xu, double elastic_weight, QpData& qp) const {
+                const Vector& xu, Scalar elastic_weight, QpData& qp) const {
     {
       [[maybe_unused]] const Scope probe(ProbePoint::kCondenseCurvature);
       qp.H.setZero();
@@ -169,7 +170,7 @@ class CondensedSubproblem {
         [[maybe_unused]] const Scope probe(ProbePoint::kCondenseSensitivity);
         wi.template topRows<kNx>().leftCols(active) = z.leftCols(active);
         wi.template topRows<kNx>().col(kXi) = z.col(kXi);
-        for (int k = 0; k < kNu; ++k) wi(kNx + k, kZ0 + kNu * i + k) = 1.0;
+        for (int k = 0; k < kNu; ++k) wi(kNx + k, kZ0 + kNu * i + k) = Scalar(1);
         ei.template head<kNx>() = e;
       }
       add_curvature(stage_[i].hessian, seeded_rows(wi), seeded_part(ei), active, qp);
@@ -196,7 +197,7 @@ class CondensedSubproblem {
     }
     set_coupling_rows(z, e, c, qp);
     qp.g[kXi] += elastic_weight;
-    qp.H(kXi, kXi) += elastic_weight > 0 ? elastic_weight : 1.0;
+    qp.H(kXi, kXi) += elastic_weight > 0 ? elastic_weight : Scalar(1);
     set_bounds(x, xl, xu, elastic_weight, qp);
   }
 
@@ -230,14 +231,14 @@ class CondensedSubproblem {
     }
     if constexpr (kNc > 0) {
       for (const CouplingTerm& t : P::kCoupling) {
-        if (t.at_end) qp.b[t.row] -= t.coefficient * de[kN][t.component];
+        if (t.at_end) qp.b[t.row] -= Scalar(t.coefficient) * de[kN][t.component];
       }
     }
   }
 
   // The full-space step and multipliers from the QP's solution.
   void recover(const ConVector& c, const QpOut& r, Vector& d, ConVector& y, Vector& y_bound,
-               double& xi) const {
+               Scalar& xi) const {
     xi = r.x[kXi];
     d.setZero();
     y.setZero();
@@ -250,7 +251,7 @@ class CondensedSubproblem {
       Nlp::control(d, i) = r.x.template segment<kNu>(kZ0 + kNu * i);
       Nlp::control(y_bound, i) = r.y_bound.template segment<kNu>(kZ0 + kNu * i);
       Nlp::state(d, i + 1) = stage_[i].jacobian * Nlp::stage_input(d, i) +
-                             (1.0 - xi) * c.template segment<kNx>(kNx * i);
+                             (Scalar(1) - xi) * c.template segment<kNx>(kNx * i);
       y.template segment<kNg>(kEq + kNg * i) = r.y_ineq.template segment<kNg>(kStateRows + kNg * i);
       int m = 0;
       for (int k = 0; k < kNx; ++k) {
@@ -266,37 +267,37 @@ class CondensedSubproblem {
   // The lower triangle of qp.H += W' H W, and qp.g += W' H E, where W is
   // zero outside its first `active` columns and the xi column.
   template <int kRows>
-  static void add_curvature(const Eigen::Matrix<double, kRows, kRows>& h,
-                            const Eigen::Matrix<double, kRows, kQpVars>& w,
-                            const Eigen::Matrix<double, kRows, 1>& e, int active, QpData& qp) {
+  static void add_curvature(const Eigen::Matrix<Scalar, kRows, kRows>& h,
+                            const Eigen::Matrix<Scalar, kRows, kQpVars>& w,
+                            const Eigen::Matrix<Scalar, kRows, 1>& e, int active, QpData& qp) {
     [[maybe_unused]] const Scope probe(ProbePoint::kCondenseCurvature);
     const auto column = [active](int m) { return m < active ? m : kXi; };
-    Eigen::Matrix<double, kRows, kQpVars> hw;
+    Eigen::Matrix<Scalar, kRows, kQpVars> hw;
     for (int m = 0; m <= active; ++m) hw.col(column(m)).noalias() = h * w.col(column(m));
     for (int mb = 0; mb <= active; ++mb) {
       const int b = column(mb);
       for (int ma = mb; ma <= active; ++ma) qp.H(column(ma), b) += w.col(column(ma)).dot(hw.col(b));
     }
-    const Eigen::Matrix<double, kRows, 1> he = h * e;
+    const Eigen::Matrix<Scalar, kRows, 1> he = h * e;
     for (int m = 0; m <= active; ++m) qp.g[column(m)] += w.col(column(m)).dot(he);
   }
   // convexify_blocks' projection of one symmetric block (a 6 x 6 here:
   // Eigen's fixed-size tridiagonal QR, no heap).
   template <int kRows>
-  static bool mirror(Eigen::Matrix<double, kRows, kRows>& h, double relative_floor, double absolute_floor) {
+  static bool mirror(Eigen::Matrix<Scalar, kRows, kRows>& h, Scalar relative_floor, Scalar absolute_floor) {
     if (!h.allFinite()) return false;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kRows, kRows>> eig(h);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, kRows, kRows>> eig(h);
     if (eig.info() != Eigen::Success) return false;
-    const Eigen::Matrix<double, kRows, 1> lambda = eig.eigenvalues().cwiseAbs();
-    const double floor = relative_floor * lambda.maxCoeff() + absolute_floor;
-    const Eigen::Matrix<double, kRows, kRows>& v = eig.eigenvectors();
+    const Eigen::Matrix<Scalar, kRows, 1> lambda = eig.eigenvalues().cwiseAbs();
+    const Scalar floor = relative_floor * lambda.maxCoeff() + absolute_floor;
+    const Eigen::Matrix<Scalar, kRows, kRows>& v = eig.eigenvectors();
     h.noalias() = v.lazyProduct(lambda.cwiseMax(floor).asDiagonal() * v.transpose());
     return true;
   }
   // The seeded inputs' rows of a stage-input vector or matrix.
   template <class M>
-  static Eigen::Matrix<double, kSeeds, M::ColsAtCompileTime> seeded_rows(const M& m) {
-    Eigen::Matrix<double, kSeeds, M::ColsAtCompileTime> r;
+  static Eigen::Matrix<Scalar, kSeeds, M::ColsAtCompileTime> seeded_rows(const M& m) {
+    Eigen::Matrix<Scalar, kSeeds, M::ColsAtCompileTime> r;
     const auto seeded = StageLayout<P>::seeded();
     for (int a = 0; a < kSeeds; ++a) r.row(a) = m.row(seeded[a]);
     return r;
@@ -327,12 +328,12 @@ class CondensedSubproblem {
     [[maybe_unused]] const Scope probe(ProbePoint::kCondenseRows);
     if constexpr (kNg > 0) {
       const auto& s = stage_[i];
-      const Eigen::Matrix<double, kNg, 1> offset = s.g_jacobian * ei;
+      const Eigen::Matrix<Scalar, kNg, 1> offset = s.g_jacobian * ei;
       const auto& lo = nlp.data().g_lower[i];
       const auto& up = nlp.data().g_upper[i];
       for (int j = 0; j < kNg; ++j) {
         const int row = kStateRows + kNg * i + j;
-        const double gj = c[kEq + kNg * i + j];
+        const Scalar gj = c[kEq + kNg * i + j];
         qp.C.row(row).setZero();  // whole: zeroing only the rest put the MPC image over its flash budget
         qp.C.row(row).leftCols(active) = s.g_jacobian.row(j).lazyProduct(wi.leftCols(active));
         qp.C(row, kXi) = s.g_jacobian.row(j).dot(wi.col(kXi)) + violation_shift(gj, lo[j], up[j]);
@@ -353,7 +354,7 @@ class CondensedSubproblem {
       ++row;
     }
     if constexpr (kNg > 0) {
-      const Eigen::Matrix<double, kNg, 1> shift = stage_[i].g_jacobian.template leftCols<kNx>() * de[i];
+      const Eigen::Matrix<Scalar, kNg, 1> shift = stage_[i].g_jacobian.template leftCols<kNx>() * de[i];
       for (int j = 0; j < kNg; ++j) {
         qp.cl[kStateRows + kNg * i + j] -= shift[j];
         qp.cu[kStateRows + kNg * i + j] -= shift[j];
@@ -369,29 +370,29 @@ class CondensedSubproblem {
     [[maybe_unused]] const Scope probe(ProbePoint::kCondenseRows);
     if constexpr (kNc > 0) {
       qp.A.setZero();
-      Eigen::Matrix<double, kNc, 1> offset = Eigen::Matrix<double, kNc, 1>::Zero();
+      Eigen::Matrix<Scalar, kNc, 1> offset = Eigen::Matrix<Scalar, kNc, 1>::Zero();
       std::array<int, kNc> terms{}, start_component{};
       for (const CouplingTerm& t : P::kCoupling) {
         ++terms[t.row];
         if (t.at_end) {
-          qp.A.row(t.row) += t.coefficient * zn.row(t.component);
-          offset[t.row] += t.coefficient * en[t.component];
+          qp.A.row(t.row) += Scalar(t.coefficient) * zn.row(t.component);
+          offset[t.row] += Scalar(t.coefficient) * en[t.component];
           start_component[t.row] = -1;
         } else if constexpr (kFreeStart) {
-          qp.A(t.row, t.component) += t.coefficient;
+          qp.A(t.row, t.component) += Scalar(t.coefficient);
           if (start_component[t.row] == 0) start_component[t.row] = t.component + 1;
         }
       }
       for (int r = 0; r < kNc; ++r) {
-        const double cr = c[Nlp::kContinuity + r];
+        const Scalar cr = c[Nlp::kContinuity + r];
         qp.A(r, kXi) -= cr;
         qp.b[r] = -cr - offset[r];
-        if (terms[r] == 1 && start_component[r] > 0) qp.H(start_component[r] - 1, start_component[r] - 1) += 1.0;
+        if (terms[r] == 1 && start_component[r] > 0) qp.H(start_component[r] - 1, start_component[r] - 1) += Scalar(1);
       }
     }
   }
 
-  static void set_bounds(const Vector& x, const Vector& xl, const Vector& xu, double elastic_weight,
+  static void set_bounds(const Vector& x, const Vector& xl, const Vector& xu, Scalar elastic_weight,
                          QpData& qp) {
     [[maybe_unused]] const Scope probe(ProbePoint::kCondenseRows);
     if constexpr (kFreeStart) {
@@ -402,8 +403,8 @@ class CondensedSubproblem {
       qp.xl.template segment<kNu>(kZ0 + kNu * i) = Nlp::control(xl, i) - Nlp::control(x, i);
       qp.xu.template segment<kNu>(kZ0 + kNu * i) = Nlp::control(xu, i) - Nlp::control(x, i);
     }
-    qp.xl[kXi] = 0.0;
-    qp.xu[kXi] = elastic_weight > 0 ? 1.0 : 0.0;
+    qp.xl[kXi] = Scalar(0);
+    qp.xu[kXi] = elastic_weight > 0 ? Scalar(1) : Scalar(0);
   }
 
   // Stationarity in x_{i+1} of the full-space QP gives, from i = N-1 down,
@@ -413,7 +414,7 @@ class CondensedSubproblem {
   void recover_continuity_multipliers(const Vector& d, ConVector& y, Vector& y_bound) const {
     Vector rest = y_bound;
     for (const CouplingTerm& t : P::kCoupling) {
-      rest[Nlp::state_index(t.at_end ? kN : 0, t.component)] += t.coefficient * y[Nlp::kContinuity + t.row];
+      rest[Nlp::state_index(t.at_end ? kN : 0, t.component)] += Scalar(t.coefficient) * y[Nlp::kContinuity + t.row];
     }
     StateVec lambda = Nlp::state(rest, kN) + terminal_.hessian * Nlp::state(d, kN) + terminal_.gradient;
     y.template segment<kNx>(kNx * (kN - 1)) = lambda;

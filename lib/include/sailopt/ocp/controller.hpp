@@ -85,7 +85,10 @@ inline constexpr int kControlStatusCount = 6;
 
 enum class ControllerMode : unsigned char { kSqp, kRti };
 
-struct ControllerSettings {
+// In the problem's scalar (ControllerSettingsOf<P>); each tolerance says how
+// it follows the scalar (settings.hpp, "Precision").
+template <std::floating_point Scalar = double>
+struct BasicControllerSettings {
   // SQP iterations per call (kSqp). 10: a warm start needs 1-3 in steady
   // sailing; the cap bounds the worst case of a period (a tack).
   int max_iterations = 10;
@@ -93,16 +96,21 @@ struct ControllerSettings {
   // solver's 1e-8..1e-9: the first control then agrees with the exact
   // solution's to ~1e-6 (rad, rad/s), far below any actuator's resolution,
   // and a warm step needs one Newton iteration less on about 40% of the
-  // channel beat's steady steps, on the same track.
+  // channel beat's steady steps, on the same track. Never below the SQP's
+  // own defaults, the accuracy its steps reach in the scalar (float: those,
+  // 2.3e-4 and 2.3e-5, settings.hpp).
   // The start is the shifted plan, a point near a solution whose active
   // bounds are information, and a call has a few iterations: it is neither
   // pushed off its bounds nor held to short steps (sqp.hpp, "Starts in
   // the interior"), which serve far starts.
-  SqpSettings sqp = [] {
-    SqpSettings q;
-    q.stationarity_tol = q.feasibility_tol = q.complementarity_tol = 1e-6;
-    q.bound_push = 0.0;
-    q.step_limit = 1.0;
+  BasicSqpSettings<Scalar> sqp = [] {
+    BasicSqpSettings<Scalar> q;
+    const auto loosen = [](Scalar& tol) { tol = tol > Scalar(1e-6) ? tol : Scalar(1e-6); };
+    loosen(q.stationarity_tol);
+    loosen(q.feasibility_tol);
+    loosen(q.complementarity_tol);
+    q.bound_push = 0;
+    q.step_limit = 1;
     return q;
   }();
   // RTI's Hessian, convex by construction in the preparation phase
@@ -113,10 +121,13 @@ struct ControllerSettings {
   // slack). The feedback's QP is then positive definite: one factorisation,
   // no retries. Full steps on the indefinite exact Hessian instead steer
   // the boat out of the channel. The floor's value hardly matters (1e-5 to
-  // 1e-2 sail alike).
-  double rti_relative_floor = 1e-3;
-  double rti_absolute_floor = 1e-6;
-  double rti_regularisation = 1e-8;
+  // 1e-2 sail alike): p = 0 for both floors (float's rounding of a block's
+  // eigenvalues, ~10 eps |lambda|max = 1e-6, stays below the relative one).
+  // The regularisation must pass the QP's pivot test: 100x the SQP's
+  // convexity_pivot_tol, p = 3/4 (float 3.5e-2).
+  Scalar rti_relative_floor = 1e-3;
+  Scalar rti_absolute_floor = 1e-6;
+  Scalar rti_regularisation = carried<Scalar>(1e-8, 3);
   // RTI's preparation: SQP iterations at the predicted state before the
   // feedback (acados' advanced-step RTI; 0: plain RTI). 2 is the fewest
   // that keep the channel beat in its channel (about 98% of the
@@ -137,23 +148,29 @@ struct ControllerSettings {
   // step (9 iterations) at 96.6-99.4% of the VMG over four wind seeds
   // (`sailopt mpc --wind-seed N --tack-iterations CAP`, docs/controller.md).
   int alternative_max_iterations = 4;
-  double alternative_margin = 0.0;
-  // A plan's state bounds count as holding within this (same unit as the bounds).
-  double safety_tol = 1e-7;
+  Scalar alternative_margin = 0;
+  // A plan's state bounds count as holding within this (same unit as the
+  // bounds): 100x the SQP's feasibility_tol, which the plan's rows meet,
+  // p = 1/2 (float 2.3e-3).
+  Scalar safety_tol = carried<Scalar>(1e-7, 2);
 };
+using ControllerSettings = BasicControllerSettings<double>;
+template <class P>
+using ControllerSettingsOf = BasicControllerSettings<ProblemScalar<P>>;
 
 template <class Nlp>
 struct [[nodiscard]] ControlResult {
   using EvalStatus = typename Nlp::EvalStatus;
+  using Scalar = typename Nlp::Scalar;
   ControlStatus status = ControlStatus::kSolverFailure;
   EvalStatus eval_status = EvalStatus::kOk;  // cause of kBadMeasurement / kModelFailure
   SqpStatus sqp_status = SqpStatus::kSolved;  // cause of kSolverFailure (kSqp)
   QpStatus qp_status = QpStatus::kOptimal;   // cause of a QP failure
-  Eigen::Matrix<double, Nlp::kNu, 1> u = Eigen::Matrix<double, Nlp::kNu, 1>::Zero();  // apply this
+  typename Nlp::ControlVec u = Nlp::ControlVec::Zero();  // apply this
   bool safe = false;      // u finite and within its bounds, the plan within the state bounds
   bool fallback = false;  // u is the shifted previous plan's
   int iterations = 0;     // SQP iterations of this call, both starts (RTI: 1 + those of its preparation)
-  KktResiduals kkt{};     // SQP: of the accepted solve's last iterate; RTI: not computed (infinite)
+  BasicKktResiduals<Scalar> kkt{};  // SQP: of the accepted solve's last iterate; RTI: not computed (infinite)
   int warm_iterations = 0;   // of the warm start from the shifted plan (RTI: 1)
   bool alternative = false;  // the plan is the problem's alternative start's (kSqp)
 };
@@ -177,7 +194,7 @@ struct Plan {
     constexpr int kN = Nlp::kN, kNx = Nlp::kNx, kNg = Nlp::kNg, kStride = Nlp::kStride;
     // Each group moves down by one node: [first + step, first + step + n)
     // to [first, first + n), overlapping, in increasing order.
-    const auto move_down = [](double* first, int step, int n) { std::copy(first + step, first + step + n, first); };
+    const auto move_down = [](auto* first, int step, int n) { std::copy(first + step, first + step + n, first); };
     move_down(x.data(), kStride, kStride * (kN - 1) + kNx);  // (x_i, u_i), i < N-1, and x_{N-1}
     move_down(y_bound.data(), kStride, kStride * (kN - 1) + kNx);
     move_down(y.data(), kNx, kNx * (kN - 1));                   // continuity
@@ -190,8 +207,8 @@ struct Plan {
  private:
   void extend(const Nlp& nlp) {
     using P = typename Nlp::Problem;
-    Values<double, P::kNx> xi, next;
-    Values<double, P::kNu> ui;
+    Values<typename Nlp::Scalar, P::kNx> xi, next;
+    Values<typename Nlp::Scalar, P::kNu> ui;
     for (int k = 0; k < P::kNx; ++k) xi[k] = x[Nlp::state_index(Nlp::kN - 1, k)];
     for (int k = 0; k < P::kNu; ++k) ui[k] = x[Nlp::control_index(Nlp::kN - 1, k)];
     if (step(nlp.problem(), nlp.stage(Nlp::kN - 1), xi, ui, next) != P::Status::kOk) return;
@@ -222,11 +239,11 @@ struct Plan {
       if (term.at_end) y_last[term.component] += term.coefficient * y[Nlp::kContinuity + term.row];
     y.template segment<kNx>(kNx * (kN - 1)) = y_last;
     if constexpr (kN > 1) {
-      const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(Nlp::kEq + kNg * (kN - 1));
+      const typename Nlp::PathVec mu = y.template segment<kNg>(Nlp::kEq + kNg * (kN - 1));
       StageDerivatives<P> d;
       if (!nlp.template stage_derivatives_at<false>(kN - 1, x, y_last, mu, d)) return;
       for (int k = 0; k < kNx; ++k) {  // y_{N-2}, component k
-        double sum = d.cost_gradient[k] + y_bound[Nlp::state_index(kN - 1, k)];
+        typename Nlp::Scalar sum = d.cost_gradient[k] + y_bound[Nlp::state_index(kN - 1, k)];
         for (int j = 0; j < kNx; ++j) sum += d.jacobian(j, k) * y_last[j];
         for (int j = 0; j < kNg; ++j) sum += d.g_jacobian(j, k) * mu[j];
         y[kNx * (kN - 2) + k] = sum;
@@ -252,13 +269,13 @@ namespace detail {
 // Optional: a second start at the measured x0 that the problem proposes
 // (true) or not (false), as controls; the controller simulates the states.
 template <class P, class StateVec, class Controls>
-concept ProposesAlternative = requires(const P& p, const StateVec& x0, const Values<double, P::kNp>& par,
+concept ProposesAlternative = requires(const P& p, const StateVec& x0, const Values<ProblemScalar<P>, P::kNp>& par,
                                        Controls& u) {
   { p.alternative_guess(x0, par, u) } -> std::same_as<bool>;
 };
 
 template <class P, class StateVec>
-concept ChecksMeasurement = requires(const P& p, const StateVec& x0, const Values<double, P::kNp>& par) {
+concept ChecksMeasurement = requires(const P& p, const StateVec& x0, const Values<ProblemScalar<P>, P::kNp>& par) {
   { p.check_measurement(x0, par) } -> std::same_as<typename P::Status>;
 };
 
@@ -268,28 +285,30 @@ template <class Nlp, class Sub = CondensedSubproblem<Nlp>>
 class RtiIteration {
  public:
   using Sqp_ = Sqp<Nlp, Sub>;
+  using Scalar = typename Nlp::Scalar;
   using Vector = typename Nlp::Vector;
   using ConVector = typename Nlp::ConVector;
+  using Settings = BasicControllerSettings<Scalar>;
 
-  RtiIteration(const SqpSettings& s, const ControllerSettings& c) : sqp_(s), settings_(c) {}
+  RtiIteration(const BasicSqpSettings<Scalar>& s, const Settings& c) : sqp_(s), settings_(c) {}
   Sqp_& sqp() { return sqp_; }
 
   // Before the measurement: evaluate, linearise (the AD) and condense at
   // the plan, whose x_0 is the predicted state.
   [[nodiscard]] bool prepare(Nlp& nlp, const Plan<Nlp>& plan) {
     prepared_ = false;
-    double f;
+    Scalar f;
     if (!nlp.evaluate(plan.x, f, c_) || !c_.allFinite()) return false;
     Sub& sub = sqp_.subproblem();
     if (!sub.linearise(nlp, plan.x, plan.y, HessianMode::kExact)) return false;
     if (!sub.convexify_blocks(settings_.rti_relative_floor, settings_.rti_absolute_floor)) return false;
     nlp.bounds(xl_, xu_);
     auto& qp = sqp_.qp_data();
-    sub.assemble(nlp, plan.x, c_, xl_, xu_, 0.0, qp);
+    sub.assemble(nlp, plan.x, c_, xl_, xu_, Scalar(0), qp);
     if constexpr (requires { qp.regularise_controls(1.0); }) {  // a structured QP (structured_subproblem.hpp)
       qp.regularise_controls(settings_.rti_regularisation * (1.0 + qp.hessian_scale()));
     } else {
-      const double delta = settings_.rti_regularisation * (1.0 + qp.H.cwiseAbs().maxCoeff());
+      const Scalar delta = settings_.rti_regularisation * (Scalar(1) + qp.H.cwiseAbs().maxCoeff());
       qp.H.diagonal().template head<Sub::kXi>().array() += delta;
     }
     x0_predicted_ = Nlp::state(plan.x, 0);
@@ -314,14 +333,14 @@ class RtiIteration {
     sub.move_initial_state(dx0, sqp_.qp_data());
     Nlp::state(plan.x, 0) = Nlp::state(xl_, 0) = Nlp::state(xu_, 0) = nlp.data().x0;
     const auto* warm = plan.has_working_set ? &plan.working_set : nullptr;
-    QpSettings qs = settings_.sqp.qp;
+    BasicQpSettings<Scalar> qs = settings_.sqp.qp;
     qs.definite_only = true;  // positive definite by construction: one factorisation
     typename Sub::Qp qp_solver;  // its workspace lives in this frame only, as in the SQP's QPs
     const auto& out = qp_solver.solve(sqp_.qp_data(), qs, warm);
     if (out.status != QpStatus::kOptimal) return out.status;
     Vector d, y_bound;
     ConVector y;
-    double xi;
+    Scalar xi;
     sub.recover(c, out, d, y, y_bound, xi);
     plan.x = (plan.x + d).cwiseMax(xl_).cwiseMin(xu_);
     plan.y = y;
@@ -333,7 +352,7 @@ class RtiIteration {
 
  private:
   Sqp_ sqp_;
-  ControllerSettings settings_;
+  Settings settings_;
   ConVector c_ = ConVector::Zero();
   Vector xl_ = Vector::Zero(), xu_ = Vector::Zero();
   typename Nlp::StateVec x0_predicted_ = Nlp::StateVec::Zero();
@@ -349,20 +368,22 @@ class Controller {
   static_assert(P::kInitialState == InitialState::kFixed, "a controller needs a problem with a fixed x0");
 
  public:
+  using Scalar = typename Nlp::Scalar;
+  using Settings = BasicControllerSettings<Scalar>;
   using Result = ControlResult<Nlp>;
   using StateVec = typename Nlp::StateVec;
-  using ControlVec = Eigen::Matrix<double, Nlp::kNu, 1>;
-  using Params = Values<double, P::kNp>;
+  using ControlVec = typename Nlp::ControlVec;
+  using Params = Values<Scalar, P::kNp>;
   using Controls = std::array<ControlVec, Nlp::kN>;
   using Sqp_ = Sqp<Nlp, Sub>;
   static constexpr ControllerMode kModeValue = kMode;
 
-  explicit Controller(const P& problem = P{}, const ControllerSettings& s = {})
+  explicit Controller(const P& problem = P{}, const Settings& s = {})
       : settings_(s), nlp_(problem), engine_(make_engine(s)) {}
 
   Nlp& nlp() { return nlp_; }
   const Plan<Nlp>& plan() const { return plan_; }
-  const ControllerSettings& settings() const { return settings_; }
+  const Settings& settings() const { return settings_; }
 
   // A cold plan: the problem's initial guess from x0 (controls at their
   // bounds' projection of zero if even that cannot be simulated).
@@ -391,7 +412,7 @@ class Controller {
     nlp_.data().x0 = Nlp::state(plan_.x, 0);
     prepared_iterations_ = 0;
     prepared_alternative_ = false;
-    const double objective = advance_plan();
+    const Scalar objective = advance_plan();
     if constexpr (detail::ProposesAlternative<P, StateVec, Controls>) {
       const auto* a = try_alternative(Nlp::state(plan_.x, 0), p, objective, prepared_iterations_);
       if (a != nullptr) take_plan(*a);
@@ -471,7 +492,7 @@ class Controller {
   // line search) from the plan at the predicted state, whose result the
   // feedback's QP then corrects for the measured one. The plan's objective
   // after them, for the alternative's comparison (NaN: none).
-  double advance_plan()
+  Scalar advance_plan()
     requires(kMode == ControllerMode::kRti)
   {
     if (settings_.rti_preparation_iterations > 0) {
@@ -483,8 +504,8 @@ class Controller {
         return s.objective;
       }
     }
-    double f;
-    if (!nlp_.evaluate(plan_.x, f, scratch_c_) || !std::isfinite(f)) return std::numeric_limits<double>::quiet_NaN();
+    Scalar f;
+    if (!nlp_.evaluate(plan_.x, f, scratch_c_) || !std::isfinite(f)) return std::numeric_limits<Scalar>::quiet_NaN();
     return f;
   }
 
@@ -507,7 +528,7 @@ class Controller {
   // alternative_margin, it is returned for the caller to take as the plan
   // (valid until the next solve), else nullptr. Its iterations are added to
   // `iterations`.
-  const typename Sqp_::Result* try_alternative(const StateVec& x0, const Params& p, double objective,
+  const typename Sqp_::Result* try_alternative(const StateVec& x0, const Params& p, Scalar objective,
                                                int& iterations) {
     Controls u{};
     const bool offered = nlp_.problem().alternative_guess(x0, p, u);
@@ -538,7 +559,7 @@ class Controller {
   // (the SQP's settings are restored after it).
   const typename Sqp_::Result& capped_solve(const typename Nlp::Vector& x, int cap, const Plan<Nlp>& start) {
     Sqp_& engine = sqp();
-    SqpSettings q = engine.settings();
+    BasicSqpSettings<Scalar> q = engine.settings();
     const int own_cap = q.max_iterations;
     q.max_iterations = cap;
     engine.set_settings(q);
@@ -578,13 +599,13 @@ class Controller {
     return false;
   }
 
-  static Engine make_engine(const ControllerSettings& s) {
+  static Engine make_engine(const Settings& s) {
     if constexpr (kMode == ControllerMode::kSqp) return Engine(sqp_settings(s));
     else return Engine(sqp_settings(s), s);
   }
   // kSqp: the per-call cap; kRti: the SQP's own limit, for the cold start.
-  static SqpSettings sqp_settings(const ControllerSettings& s) {
-    SqpSettings q = s.sqp;
+  static BasicSqpSettings<Scalar> sqp_settings(const Settings& s) {
+    BasicSqpSettings<Scalar> q = s.sqp;
     if (kMode == ControllerMode::kSqp) q.max_iterations = s.max_iterations;
     return q;
   }
@@ -595,7 +616,7 @@ class Controller {
   // not the optimum's control. Kept unless it fails.
   void cold_start() {
     Sqp_& sqp = this->sqp();
-    const SqpSettings per_call = sqp.settings();
+    const BasicSqpSettings<Scalar> per_call = sqp.settings();
     sqp.set_settings(settings_.sqp);  // kSqp: its own limit, not the per-call cap
     const auto& r = sqp.solve(nlp_, plan_.x);
     sqp.set_settings(per_call);
@@ -606,12 +627,12 @@ class Controller {
   // the plan); then x0 and p go to the NLP's data. False: r says why.
   bool accept_measurement(const StateVec& x0, const Params& p, Result& r) {
     if (!plausible(x0, p, r)) return false;
-    Values<double, P::kNx> xs;
-    Values<double, P::kNu> us;
+    Values<Scalar, P::kNx> xs;
+    Values<Scalar, P::kNu> us;
     for (int k = 0; k < P::kNx; ++k) xs[k] = x0[k];
     for (int k = 0; k < P::kNu; ++k) us[k] = plan_.x[Nlp::control_index(0, k)];
-    StageValues<P, double> out;
-    r.eval_status = evaluate_stage(nlp_.problem(), Stage<P::kNp>{0, nlp_.dt(), p}, xs, us, out);
+    StageValues<P, Scalar> out;
+    r.eval_status = evaluate_stage(nlp_.problem(), StageOf<P>{0, nlp_.dt(), p}, xs, us, out);
     if (r.eval_status != P::Status::kOk) {
       r.status = ControlStatus::kModelFailure;
       return false;
@@ -625,7 +646,7 @@ class Controller {
     r.status = ControlStatus::kBadMeasurement;
     r.eval_status = P::Status::kNonFinite;
     if (!x0.allFinite()) return false;
-    for (double v : p)
+    for (const Scalar v : p)
       if (!std::isfinite(v)) return false;
     if constexpr (detail::ChecksMeasurement<P, StateVec>) {
       r.eval_status = nlp_.problem().check_measurement(x0, p);
@@ -656,7 +677,7 @@ class Controller {
     const ControlVec u = Nlp::control(plan_.x, 0);
     if (!u.allFinite() || (u.array() < d.u_lower[0].array()).any() || (u.array() > d.u_upper[0].array()).any())
       return false;
-    const double tol = settings_.safety_tol;
+    const Scalar tol = settings_.safety_tol;
     for (int i = 1; i <= Nlp::kN; ++i) {
       const StateVec xi = Nlp::state(plan_.x, i);
       if (!xi.allFinite() || (xi.array() < d.x_lower[i].array() - tol).any() ||
@@ -666,7 +687,7 @@ class Controller {
     return true;
   }
 
-  ControllerSettings settings_;
+  Settings settings_;
   Nlp nlp_;
   Engine engine_;
   Plan<Nlp> plan_;

@@ -14,6 +14,10 @@
 // the result names that input. The truncation error of both differences is
 // O(h^2 f'''), the rounding error O(eps f / h): h = 1e-6 (1 + |v_k|) keeps
 // both near 1e-8 relative on smooth models, well inside the tolerance.
+// In the problem's scalar: step and tolerance p = 1/4 (settings.hpp; float
+// h = 1.5e-4, tolerance 1.5e-3), the rounding allowance in its epsilon. A
+// float difference of O(10) values resolves no better than ~1e-2 of a unit
+// slope: check a model generic in its scalar on its double instance too.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,18 +26,21 @@
 #include <cstdint>
 #include <limits>
 
+#include "sailopt/core/settings.hpp"
 #include "sailopt/ocp/shooting_nlp.hpp"
 #include "sailopt/ocp/stage.hpp"
 
 namespace sailopt {
 
-struct DerivativeCheckSettings {
+template <std::floating_point Scalar = double>
+struct BasicDerivativeCheckSettings {
   int points = 3;               // seeded random points (the overload without a point)
   std::uint64_t seed = 1;       // of those points and of the weights
-  double spread = 0.1;          // a random point: v + spread (1 + |v|) U(-1, 1) around the guess
-  double step = 1e-6;           // h = step (1 + |v_k|)
-  double tolerance = 1e-5;      // |ad - fd| <= tolerance (1 + max |fd| of that block)
+  Scalar spread = Scalar(0.1);  // a random point: v + spread (1 + |v|) U(-1, 1) around the guess
+  Scalar step = carried<Scalar>(1e-6, 1);       // h = step (1 + |v_k|)
+  Scalar tolerance = carried<Scalar>(1e-5, 1);  // |ad - fd| <= tolerance (1 + max |fd| of that block)
 };
+using DerivativeCheckSettings = BasicDerivativeCheckSettings<double>;
 
 enum class [[nodiscard]] DerivativeCheckStatus : unsigned char {
   kOk,
@@ -54,21 +61,23 @@ constexpr const char* to_string(DerivativeCheckStatus s) {
   return "unknown";
 }
 
-struct [[nodiscard]] DerivativeCheckResult {
+template <std::floating_point Scalar = double>
+struct [[nodiscard]] BasicDerivativeCheckResult {
   DerivativeCheckStatus status = DerivativeCheckStatus::kOk;
   int stage = -1;  // the first failing stage (kN: the terminal cost), -1 if none
   int input = -1;  // its input: k < kNx is x[k], otherwise u[k - kNx]; -1 if none
   int points = 0;  // points checked
-  double jacobian_error = 0.0;  // largest |ad - fd| / (1 + max |fd|) seen
-  double hessian_error = 0.0;
+  Scalar jacobian_error = 0;  // largest |ad - fd| / (1 + max |fd|) seen
+  Scalar hessian_error = 0;
   bool ok() const { return status == DerivativeCheckStatus::kOk; }
 };
+using DerivativeCheckResult = BasicDerivativeCheckResult<double>;
 
 namespace detail {
 // splitmix64: the same sequence on every platform, no state beyond 64 bits.
 struct CheckRandom {
   std::uint64_t state;
-  double uniform() {  // in [-1, 1)
+  double uniform() {  // in [-1, 1), rounded once to the caller's scalar
     std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
@@ -83,29 +92,32 @@ struct CheckRandom {
 // divided by h, is allowed on top (steep models, such as the sailboat's
 // stall exponentials far from its guess, reach values of 1e7).
 inline constexpr double kRoundingUlps = 1e3;
-template <class Fd, class Ad>
-bool agrees(const Fd& fd, const Ad& ad, double differenced, double h, double tolerance, double& worst) {
-  const double size = 1.0 + fd.cwiseAbs().maxCoeff();
-  const double error = (ad - fd).cwiseAbs().maxCoeff() / size;
+template <class Fd, class Ad, class S>
+bool agrees(const Fd& fd, const Ad& ad, S differenced, std::type_identity_t<S> h, std::type_identity_t<S> tolerance,
+            S& worst) {
+  const S size = S(1) + fd.cwiseAbs().maxCoeff();
+  const S error = (ad - fd).cwiseAbs().maxCoeff() / size;
   worst = std::max(worst, error);
-  const double rounding = kRoundingUlps * std::numeric_limits<double>::epsilon() * differenced / h;
+  const S rounding = S(kRoundingUlps) * std::numeric_limits<S>::epsilon() * differenced / h;
   return error <= tolerance + rounding / size;
 }
 
 template <class Nlp>
 class DerivativeChecker {
   using P = typename Nlp::Problem;
+  using S = typename Nlp::Scalar;
   static constexpr int kNx = P::kNx, kNg = P::kNg, kIn = StageLayout<P>::kIn;
-  using Input = Eigen::Matrix<double, kIn, 1>;
+  using Input = Eigen::Matrix<S, kIn, 1>;
   // One block of a stage's outputs: F (kNx rows), l (1), g (kNg).
-  using Outputs = Eigen::Matrix<double, kNx + 1 + kNg, 1>;
+  using Outputs = Eigen::Matrix<S, kNx + 1 + kNg, 1>;
   using Status = typename P::Status;
+  using Result = BasicDerivativeCheckResult<S>;
 
  public:
-  DerivativeChecker(Nlp& nlp, const DerivativeCheckSettings& s) : nlp_(nlp), s_(s), random_{s.seed} {}
+  DerivativeChecker(Nlp& nlp, const BasicDerivativeCheckSettings<S>& s) : nlp_(nlp), s_(s), random_{s.seed} {}
 
   // Every stage and the terminal cost at the trajectory x.
-  void at(const typename Nlp::Vector& x, DerivativeCheckResult& r) {
+  void at(const typename Nlp::Vector& x, Result& r) {
     for (int i = 0; i < Nlp::kN && r.ok(); ++i) stage(i, Nlp::stage_input(x, i), r);
     if (r.ok()) terminal(Nlp::state(x, Nlp::kN), r);
     ++r.points;
@@ -113,23 +125,23 @@ class DerivativeChecker {
   // A random point around x: each input moved by spread (1 + |v|) U(-1, 1).
   typename Nlp::Vector perturbed(const typename Nlp::Vector& x) {
     typename Nlp::Vector y = x;
-    for (int k = 0; k < y.size(); ++k) y[k] += s_.spread * (1.0 + std::abs(y[k])) * random_.uniform();
+    for (int k = 0; k < y.size(); ++k) y[k] += s_.spread * (S(1) + std::abs(y[k])) * S(random_.uniform());
     return y;
   }
 
  private:
-  bool fail(DerivativeCheckResult& r, DerivativeCheckStatus status, int stage, int input) {
+  bool fail(Result& r, DerivativeCheckStatus status, int stage, int input) {
     r.status = status;
     r.stage = stage;
     r.input = input;
     return false;
   }
   bool values(int i, const Input& v, Outputs& out) {
-    Values<double, P::kNx> x;
-    Values<double, P::kNu> u;
+    Values<S, P::kNx> x;
+    Values<S, P::kNu> u;
     for (int k = 0; k < kNx; ++k) x[k] = v[k];
     for (int k = 0; k < P::kNu; ++k) u[k] = v[kNx + k];
-    StageValues<P, double> s;
+    StageValues<P, S> s;
     if (evaluate_stage(nlp_.problem(), nlp_.stage(i), x, u, s) != Status::kOk) return false;
     for (int k = 0; k < kNx; ++k) out[k] = s.next[k];
     out[kNx] = s.cost;
@@ -137,9 +149,9 @@ class DerivativeChecker {
     return true;
   }
   // The AD's Jacobian of (F, l, g) and the gradient of the weighted sum.
-  bool gradients(int i, const Input& v, Eigen::Matrix<double, kNx + 1 + kNg, kIn>& jac, Input& weighted_gradient) {
+  bool gradients(int i, const Input& v, Eigen::Matrix<S, kNx + 1 + kNg, kIn>& jac, Input& weighted_gradient) {
     StageDerivatives<P> d;
-    if (stage_derivatives<false>(nlp_.problem(), nlp_.stage(i), v, 1.0, w_, mu_, d) != Status::kOk) return false;
+    if (stage_derivatives<false>(nlp_.problem(), nlp_.stage(i), v, S(1), w_, mu_, d) != Status::kOk) return false;
     jac.template topRows<kNx>() = d.jacobian;
     jac.row(kNx) = d.cost_gradient.transpose();
     if constexpr (kNg > 0) jac.template bottomRows<kNg>() = d.g_jacobian;
@@ -147,26 +159,26 @@ class DerivativeChecker {
     if constexpr (kNg > 0) weighted_gradient += d.g_jacobian.transpose() * mu_;
     return true;
   }
-  double step(double v) const { return s_.step * (1.0 + std::abs(v)); }
+  S step(S v) const { return s_.step * (S(1) + std::abs(v)); }
 
-  void stage(int i, const Input& v, DerivativeCheckResult& r) {
-    for (int k = 0; k < kNx; ++k) w_[k] = random_.uniform();
-    for (int j = 0; j < kNg; ++j) mu_[j] = random_.uniform();
-    cost_weight_ = 1.0 + 0.5 * random_.uniform();
+  void stage(int i, const Input& v, Result& r) {
+    for (int k = 0; k < kNx; ++k) w_[k] = S(random_.uniform());
+    for (int j = 0; j < kNg; ++j) mu_[j] = S(random_.uniform());
+    cost_weight_ = S(1.0 + 0.5 * random_.uniform());
     StageDerivatives<P> d;
     if (stage_derivatives<true>(nlp_.problem(), nlp_.stage(i), v, cost_weight_, w_, mu_, d) != Status::kOk) {
       (void)fail(r, DerivativeCheckStatus::kEvaluationFailure, i, -1);
       return;
     }
     const auto hessian = dense_hessian(d);
-    Eigen::Matrix<double, kNx + 1 + kNg, kIn> jac, scratch;
+    Eigen::Matrix<S, kNx + 1 + kNg, kIn> jac, scratch;
     Input g_plus, g_minus;
     if (!gradients(i, v, jac, g_plus)) {
       (void)fail(r, DerivativeCheckStatus::kEvaluationFailure, i, -1);
       return;
     }
     for (int k = 0; k < kIn; ++k) {
-      const double h = step(v[k]);
+      const S h = step(v[k]);
       Input plus = v, minus = v;
       plus[k] += h;
       minus[k] -= h;
@@ -176,14 +188,14 @@ class DerivativeChecker {
         (void)fail(r, DerivativeCheckStatus::kEvaluationFailure, i, k);
         return;
       }
-      const Outputs fd_column = (fp - fm) / (2.0 * h);
-      const double outputs = std::max(fp.cwiseAbs().maxCoeff(), fm.cwiseAbs().maxCoeff());
+      const Outputs fd_column = (fp - fm) / (S(2) * h);
+      const S outputs = std::max(fp.cwiseAbs().maxCoeff(), fm.cwiseAbs().maxCoeff());
       if (!agrees(fd_column, jac.col(k), outputs, h, s_.tolerance, r.jacobian_error)) {
         (void)fail(r, DerivativeCheckStatus::kWrongJacobian, i, k);
         return;
       }
-      const Input fd_hessian = (g_plus - g_minus) / (2.0 * h);
-      const double slopes = std::max(g_plus.cwiseAbs().maxCoeff(), g_minus.cwiseAbs().maxCoeff());
+      const Input fd_hessian = (g_plus - g_minus) / (S(2) * h);
+      const S slopes = std::max(g_plus.cwiseAbs().maxCoeff(), g_minus.cwiseAbs().maxCoeff());
       if (!agrees(fd_hessian, hessian.col(k), slopes, h, s_.tolerance, r.hessian_error)) {
         const bool seeded = P::kSeeded[k];
         (void)fail(r, seeded ? DerivativeCheckStatus::kWrongHessian : DerivativeCheckStatus::kMaskHidesDependence,
@@ -193,13 +205,13 @@ class DerivativeChecker {
     }
   }
 
-  void terminal(const Eigen::Matrix<double, kNx, 1>& x, DerivativeCheckResult& r) {
+  void terminal(const Eigen::Matrix<S, kNx, 1>& x, Result& r) {
     const auto stage = nlp_.stage(Nlp::kN);
-    const auto derivatives = [&](const Eigen::Matrix<double, kNx, 1>& at, TerminalDerivatives<P>& t) {
-      return terminal_derivatives<true>(nlp_.problem(), stage, at, 1.0, t) == Status::kOk;
+    const auto derivatives = [&](const Eigen::Matrix<S, kNx, 1>& at, TerminalDerivatives<P>& t) {
+      return terminal_derivatives<true>(nlp_.problem(), stage, at, S(1), t) == Status::kOk;
     };
-    const auto value = [&](const Eigen::Matrix<double, kNx, 1>& at, double& l) {
-      Values<double, kNx> xa;
+    const auto value = [&](const Eigen::Matrix<S, kNx, 1>& at, S& l) {
+      Values<S, kNx> xa;
       for (int k = 0; k < kNx; ++k) xa[k] = at[k];
       l = nlp_.problem().terminal_cost(stage, xa);
       return std::isfinite(l);
@@ -210,22 +222,22 @@ class DerivativeChecker {
       return;
     }
     for (int k = 0; k < kNx; ++k) {
-      const double h = step(x[k]);
-      Eigen::Matrix<double, kNx, 1> plus = x, minus = x;
+      const S h = step(x[k]);
+      Eigen::Matrix<S, kNx, 1> plus = x, minus = x;
       plus[k] += h;
       minus[k] -= h;
-      double lp, lm;
+      S lp, lm;
       if (!value(plus, lp) || !value(minus, lm) || !derivatives(plus, tp) || !derivatives(minus, tm)) {
         (void)fail(r, DerivativeCheckStatus::kEvaluationFailure, Nlp::kN, k);
         return;
       }
-      const Eigen::Matrix<double, 1, 1> fd{(lp - lm) / (2.0 * h)}, ad{t.gradient[k]};
+      const Eigen::Matrix<S, 1, 1> fd{(lp - lm) / (S(2) * h)}, ad{t.gradient[k]};
       if (!agrees(fd, ad, std::max(std::abs(lp), std::abs(lm)), h, s_.tolerance, r.jacobian_error)) {
         (void)fail(r, DerivativeCheckStatus::kWrongJacobian, Nlp::kN, k);
         return;
       }
-      const Eigen::Matrix<double, kNx, 1> fd_hessian = (tp.gradient - tm.gradient) / (2.0 * h);
-      const double slopes = std::max(tp.gradient.cwiseAbs().maxCoeff(), tm.gradient.cwiseAbs().maxCoeff());
+      const Eigen::Matrix<S, kNx, 1> fd_hessian = (tp.gradient - tm.gradient) / (S(2) * h);
+      const S slopes = std::max(tp.gradient.cwiseAbs().maxCoeff(), tm.gradient.cwiseAbs().maxCoeff());
       if (!agrees(fd_hessian, t.hessian.col(k), slopes, h, s_.tolerance, r.hessian_error)) {
         (void)fail(r, P::kSeeded[k] ? DerivativeCheckStatus::kWrongHessian : DerivativeCheckStatus::kMaskHidesDependence,
                    Nlp::kN, k);
@@ -235,19 +247,20 @@ class DerivativeChecker {
   }
 
   Nlp& nlp_;
-  DerivativeCheckSettings s_;
+  BasicDerivativeCheckSettings<S> s_;
   CheckRandom random_;
-  Eigen::Matrix<double, kNx, 1> w_ = Eigen::Matrix<double, kNx, 1>::Zero();
-  Eigen::Matrix<double, kNg, 1> mu_ = Eigen::Matrix<double, kNg, 1>::Zero();
-  double cost_weight_ = 1.0;
+  Eigen::Matrix<S, kNx, 1> w_ = Eigen::Matrix<S, kNx, 1>::Zero();
+  Eigen::Matrix<S, kNg, 1> mu_ = Eigen::Matrix<S, kNg, 1>::Zero();
+  S cost_weight_ = 1;
 };
 }  // namespace detail
 
 // At the trajectory x (x_0, u_0, ..., x_N as ShootingNlp orders it).
 template <class P>
-DerivativeCheckResult check_derivatives(ShootingNlp<P>& nlp, const typename ShootingNlp<P>::Vector& x,
-                                        const DerivativeCheckSettings& s = {}) {
-  DerivativeCheckResult r;
+BasicDerivativeCheckResult<ProblemScalar<P>> check_derivatives(
+    ShootingNlp<P>& nlp, const typename ShootingNlp<P>::Vector& x,
+    const BasicDerivativeCheckSettings<ProblemScalar<P>>& s = {}) {
+  BasicDerivativeCheckResult<ProblemScalar<P>> r;
   detail::DerivativeChecker<ShootingNlp<P>>(nlp, s).at(x, r);
   return r;
 }
@@ -255,8 +268,9 @@ DerivativeCheckResult check_derivatives(ShootingNlp<P>& nlp, const typename Shoo
 // At s.points seeded random points around the problem's guess (its
 // controls simulated from x_0), each input moved by up to spread (1 + |v|).
 template <class P>
-DerivativeCheckResult check_derivatives(ShootingNlp<P>& nlp, const DerivativeCheckSettings& s = {}) {
-  DerivativeCheckResult r;
+BasicDerivativeCheckResult<ProblemScalar<P>> check_derivatives(
+    ShootingNlp<P>& nlp, const BasicDerivativeCheckSettings<ProblemScalar<P>>& s = {}) {
+  BasicDerivativeCheckResult<ProblemScalar<P>> r;
   typename ShootingNlp<P>::Vector guess;
   if (!nlp.initial_guess(guess)) {
     r.status = DerivativeCheckStatus::kEvaluationFailure;

@@ -49,15 +49,34 @@ struct CouplingTerm {
 template <class T, int kSize>
 using Values = std::array<T, static_cast<std::size_t>(kSize)>;
 
+// The scalar a problem computes in: its member type Scalar (OcpDefaults'
+// fourth parameter), double if it has none. The whole OCP layer (data,
+// derivatives, QP, SQP, controller) runs in it: on a single-precision FPU
+// one double operand anywhere is a call into software double.
+template <class P>
+struct ProblemScalarOf {
+  using type = double;
+};
+template <class P>
+  requires requires { typename P::Scalar; }
+struct ProblemScalarOf<P> {
+  using type = typename P::Scalar;
+};
+template <class P>
+using ProblemScalar = typename ProblemScalarOf<P>::type;
+
 // Where a stage function is evaluated: the one home of the grid and the
 // parameters (OcpData), so that a run-time change of data().dt or of the
-// parameters reaches the dynamics, the costs and the rows alike.
-template <int kNp>
+// parameters reaches the dynamics, the costs and the rows alike. Both are in
+// the problem's scalar, so a float model computes in float.
+template <int kNp, std::floating_point Scalar = double>
 struct Stage {
   int index;                     // i = 0..N-1, or N for the terminal cost
-  double dt;                     // the interval length, s (OcpData::dt)
-  const Values<double, kNp>& p;  // the runtime parameters (OcpData::parameters)
+  Scalar dt;                     // the interval length, s (OcpData::dt)
+  const Values<Scalar, kNp>& p;  // the runtime parameters (OcpData::parameters)
 };
+template <class P>
+using StageOf = Stage<P::kNp, ProblemScalar<P>>;
 
 // The default model status: evaluation succeeded, or produced a non-finite value.
 enum class DefaultStatus : unsigned char { kOk, kNonFinite };
@@ -66,14 +85,16 @@ constexpr const char* to_string(DefaultStatus s) { return s == DefaultStatus::kO
 
 // The members most problems leave trivial, as a base a model derives from:
 //   struct Cart : sailopt::OcpDefaults<2, 1, 20> { ... };
-// declares kNx = 2 states, kNu = 1 control and kN = 20 intervals, and
+// declares kNx = 2 states, kNu = 1 control and kN = 20 intervals (and the
+// scalar, double unless a fourth argument says float), and
 // defaults to no parameters, no path rows, no coupling rows, one RK4 substep,
 // a fixed (measured) x_0, every input seeded, no bounded states and the
 // status DefaultStatus. A model redeclares any of them (its own hides the
 // base's) and writes dynamics (or discrete_step), stage_cost,
 // terminal_cost, defaults and initial_guess; path_constraints when kNg > 0.
-template <int kStates, int kControls, int kIntervals>
+template <int kStates, int kControls, int kIntervals, std::floating_point ScalarType = double>
 struct OcpDefaults {
+  using Scalar = ScalarType;
   static constexpr int kNx = kStates, kNu = kControls, kN = kIntervals;
   static constexpr int kNp = 0, kNg = 0, kNc = 0, kSubsteps = 1;
   static constexpr InitialState kInitialState = InitialState::kFixed;
@@ -94,19 +115,20 @@ struct OcpDefaults {
 };
 
 // A jet type to check the concepts with: models must be generic in T.
-using ConceptJet = Jet<2, true>;
+template <class P>
+using ConceptJet = Jet<2, true, 2, ProblemScalar<P>>;
 
 namespace detail {
 template <class P, class T>
 concept StageFunctionsFor =
-    requires(const P& p, const Stage<P::kNp>& s, const Values<T, P::kNx>& x, const Values<T, P::kNu>& u,
+    requires(const P& p, const StageOf<P>& s, const Values<T, P::kNx>& x, const Values<T, P::kNu>& u,
              Values<T, P::kNg>& g) {
       { p.stage_cost(s, x, u) } -> std::convertible_to<T>;
       { p.terminal_cost(s, x) } -> std::convertible_to<T>;
       { p.path_constraints(s, x, u, g) } -> std::same_as<void>;
     };
 template <class P, class T>
-concept StepFor = requires(const P& p, const Stage<P::kNp>& s, const Values<T, P::kNx>& x,
+concept StepFor = requires(const P& p, const StageOf<P>& s, const Values<T, P::kNx>& x,
                            const Values<T, P::kNu>& u, Values<T, P::kNx>& out) {
   requires(P::kIntegrator == Integrator::kRk4 && requires {
             { p.dynamics(s, x, u, out) } -> std::same_as<typename P::Status>;
@@ -136,16 +158,15 @@ concept HasStatus = requires {
   { P::Status::kNonFinite };
 };
 template <class P>
-concept GuessesTrajectory = requires(const P& p, std::array<Eigen::Matrix<double, P::kNx, 1>, P::kN + 1>& x,
-                                     std::array<Eigen::Matrix<double, P::kNu, 1>, P::kN>& u) {
+concept GuessesTrajectory = requires(const P& p, std::array<Eigen::Matrix<ProblemScalar<P>, P::kNx, 1>, P::kN + 1>& x,
+                                     std::array<Eigen::Matrix<ProblemScalar<P>, P::kNu, 1>, P::kN>& u) {
   p.initial_trajectory(x, u);
 };
 template <class P>
-concept HasGuesses = requires(const P& p, OcpData<P>& d, Eigen::Matrix<double, P::kNx, 1>& x0,
-                              std::array<Eigen::Matrix<double, P::kNu, 1>, P::kN>& u) {
+concept HasGuesses = requires(const P& p, OcpData<P>& d) {
   p.defaults(d);
-} && (GuessesTrajectory<P> || requires(const P& p, Eigen::Matrix<double, P::kNx, 1>& x0,
-                                       std::array<Eigen::Matrix<double, P::kNu, 1>, P::kN>& u) {
+} && (GuessesTrajectory<P> || requires(const P& p, Eigen::Matrix<ProblemScalar<P>, P::kNx, 1>& x0,
+                                       std::array<Eigen::Matrix<ProblemScalar<P>, P::kNu, 1>, P::kN>& u) {
   p.initial_guess(x0, u);
 });
 }  // namespace detail
@@ -177,8 +198,8 @@ concept HasGuesses = requires(const P& p, OcpData<P>& d, Eigen::Matrix<double, P
 //   what is not, and ShootingNlp::check() then returns kBadModel.
 template <class P>
 concept OcpProblem = detail::HasSizes<P> && detail::HasChoices<P> && detail::HasMasks<P> &&
-                     detail::HasStatus<P> && detail::StepFor<P, double> && detail::StepFor<P, ConceptJet> &&
-                     detail::StageFunctionsFor<P, double> && detail::StageFunctionsFor<P, ConceptJet> &&
+                     detail::HasStatus<P> && detail::StepFor<P, ProblemScalar<P>> && detail::StepFor<P, ConceptJet<P>> &&
+                     detail::StageFunctionsFor<P, ProblemScalar<P>> && detail::StageFunctionsFor<P, ConceptJet<P>> &&
                      detail::HasGuesses<P>;
 
 // The same requirements one by one, each with a message that names it:
@@ -193,12 +214,12 @@ constexpr bool check_problem() {
                 "OcpProblem: needs std::array<bool, kNx + kNu> kSeeded, std::array<bool, kNx> kBoundedStates "
                 "and std::array<CouplingTerm, K> kCoupling");
   static_assert(detail::HasStatus<P>, "OcpProblem: needs an enum Status with kOk and kNonFinite");
-  static_assert(detail::StepFor<P, double> && detail::StepFor<P, ConceptJet>,
-                "OcpProblem: needs template <class T> Status dynamics(const Stage<kNp>&, const Values<T, kNx>& x, "
+  static_assert(detail::StepFor<P, ProblemScalar<P>> && detail::StepFor<P, ConceptJet<P>>,
+                "OcpProblem: needs template <class T> Status dynamics(const Stage<kNp, Scalar>&, const Values<T, kNx>& x, "
                 "const Values<T, kNu>& u, Values<T, kNx>& xdot) const (kRk4), or discrete_step with the same "
                 "arguments (kDiscrete), for any scalar T");
-  static_assert(detail::StageFunctionsFor<P, double> && detail::StageFunctionsFor<P, ConceptJet>,
-                "OcpProblem: needs template <class T> T stage_cost(const Stage<kNp>&, x, u) const, "
+  static_assert(detail::StageFunctionsFor<P, ProblemScalar<P>> && detail::StageFunctionsFor<P, ConceptJet<P>>,
+                "OcpProblem: needs template <class T> T stage_cost(const Stage<kNp, Scalar>&, x, u) const, "
                 "T terminal_cost(const Stage<kNp>&, x) const and void path_constraints(const Stage<kNp>&, x, u, "
                 "Values<T, kNg>& g) const, for any scalar T");
   static_assert(detail::HasGuesses<P>,
@@ -208,22 +229,23 @@ constexpr bool check_problem() {
   return OcpProblem<P>;
 }
 
-// The runtime data of a problem instance: the grid, the bounds, the
-// parameters and the boundary values. Infinite bounds mean "none".
+// The runtime data of a problem instance, in its scalar: the grid, the
+// bounds, the parameters and the boundary values. Infinite bounds mean "none".
 template <class P>
 struct OcpData {
-  using StateVec = Eigen::Matrix<double, P::kNx, 1>;
-  using ControlVec = Eigen::Matrix<double, P::kNu, 1>;
-  using PathVec = Eigen::Matrix<double, P::kNg, 1>;
-  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  using Scalar = ProblemScalar<P>;
+  using StateVec = Eigen::Matrix<Scalar, P::kNx, 1>;
+  using ControlVec = Eigen::Matrix<Scalar, P::kNu, 1>;
+  using PathVec = Eigen::Matrix<Scalar, P::kNg, 1>;
+  static constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
 
-  double dt = 0.0;                             // interval length, s
-  Values<double, P::kNp> parameters{};          // p
+  Scalar dt = 0;                                // interval length, s
+  Values<Scalar, P::kNp> parameters{};          // p
   StateVec x0 = StateVec::Zero();               // the fixed initial state (kFixed)
   std::array<StateVec, P::kN + 1> x_lower, x_upper;
   std::array<ControlVec, P::kN> u_lower, u_upper;
   std::array<PathVec, P::kN> g_lower, g_upper;
-  Eigen::Matrix<double, P::kNc, 1> coupling_rhs = Eigen::Matrix<double, P::kNc, 1>::Zero();
+  Eigen::Matrix<Scalar, P::kNc, 1> coupling_rhs = Eigen::Matrix<Scalar, P::kNc, 1>::Zero();
 
   OcpData() {
     x_lower.fill(StateVec::Constant(-kInf));

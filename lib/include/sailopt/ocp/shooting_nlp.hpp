@@ -9,6 +9,8 @@
 //   inequalities  gl_i <= g_i(x_i, u_i) <= gu_i            (kNg N rows)
 //   bounds        the state and control bounds; a fixed x_0 is x0 <= x_0 <= x0
 //   objective     sum_i l_i(x_i, u_i) + l_N(x_N)
+// in the problem's scalar (ProblemScalar<P>: the SQP, its QP and the
+// controller follow it through NlpScalar).
 #pragma once
 
 #include <Eigen/Core>
@@ -26,6 +28,7 @@ class ShootingNlp {
 
  public:
   using Problem = P;
+  using Scalar = ProblemScalar<P>;
   using EvalStatus = typename P::Status;
   static constexpr int kN = P::kN, kNx = P::kNx, kNu = P::kNu, kNg = P::kNg, kNc = P::kNc;
   static constexpr int kStride = kNx + kNu;  // one (x_i, u_i) block
@@ -35,13 +38,15 @@ class ShootingNlp {
   static constexpr int kIneq = kNg * kN;
   static constexpr int kCons = kEq + kIneq;
 
-  using Vector = Eigen::Matrix<double, kVars, 1>;
-  using ConVector = Eigen::Matrix<double, kCons, 1>;
-  using IneqVector = Eigen::Matrix<double, kIneq, 1>;
-  using Jacobian = Eigen::Matrix<double, kCons, kVars>;
-  using Hessian = Eigen::Matrix<double, kVars, kVars>;
-  using StateVec = Eigen::Matrix<double, kNx, 1>;
-  using StageInput = Eigen::Matrix<double, kStride, 1>;
+  using Vector = Eigen::Matrix<Scalar, kVars, 1>;
+  using ConVector = Eigen::Matrix<Scalar, kCons, 1>;
+  using IneqVector = Eigen::Matrix<Scalar, kIneq, 1>;
+  using Jacobian = Eigen::Matrix<Scalar, kCons, kVars>;
+  using Hessian = Eigen::Matrix<Scalar, kVars, kVars>;
+  using StateVec = Eigen::Matrix<Scalar, kNx, 1>;
+  using ControlVec = Eigen::Matrix<Scalar, kNu, 1>;
+  using PathVec = Eigen::Matrix<Scalar, kNg, 1>;
+  using StageInput = Eigen::Matrix<Scalar, kStride, 1>;
   using Data = OcpData<P>;
 
   static constexpr int state_index(int i, int k) { return kStride * i + k; }
@@ -59,9 +64,9 @@ class ShootingNlp {
   const P& problem() const { return problem_; }
   const Data& data() const { return data_; }
   Data& data() { return data_; }  // the controller's measured x0 and parameters go here
-  double dt() const { return data_.dt; }
+  Scalar dt() const { return data_.dt; }
   // Stage i's evaluation point: data().dt and data().parameters (i = N: the terminal cost).
-  Stage<P::kNp> stage(int i) const { return {i, data_.dt, data_.parameters}; }
+  StageOf<P> stage(int i) const { return {i, data_.dt, data_.parameters}; }
   EvalStatus last_eval_status() const { return eval_status_; }
 
   [[nodiscard]] OcpDataStatus check() const;
@@ -87,18 +92,18 @@ class ShootingNlp {
     }
   }
 
-  [[nodiscard]] bool evaluate(const Vector& x, double& objective, ConVector& c) {
-    objective = 0.0;
+  [[nodiscard]] bool evaluate(const Vector& x, Scalar& objective, ConVector& c) {
+    objective = 0;
     for (int i = 0; i < kN; ++i) {
-      StageValues<P, double> s;
+      StageValues<P, Scalar> s;
       if (!evaluate_stage_at(x, i, s)) return false;
       objective += s.cost;
       for (int k = 0; k < kNx; ++k) c[kNx * i + k] = s.next[k] - x[state_index(i + 1, k)];
       for (int j = 0; j < kNg; ++j) c[kEq + kNg * i + j] = s.g[j];
     }
-    Values<double, kNx> xn;
+    Values<Scalar, kNx> xn;
     for (int k = 0; k < kNx; ++k) xn[k] = x[state_index(kN, k)];
-    const double terminal = problem_.terminal_cost(stage(kN), xn);
+    const Scalar terminal = problem_.terminal_cost(stage(kN), xn);
     if (!record(std::isfinite(terminal) ? EvalStatus::kOk : EvalStatus::kNonFinite)) return false;
     objective += terminal;
     coupling_residual(x, c);
@@ -108,16 +113,15 @@ class ShootingNlp {
   // Stage i < N at x: F, l_i, g_i, their Jacobians, and with kHessian the
   // Hessian of l_i + w'F + mu'g (the stage's part of the Lagrangian).
   template <bool kHessian>
-  [[nodiscard]] bool stage_derivatives_at(int i, const Vector& x, const StateVec& w,
-                                          const Eigen::Matrix<double, kNg, 1>& mu,
+  [[nodiscard]] bool stage_derivatives_at(int i, const Vector& x, const StateVec& w, const PathVec& mu,
                                           StageDerivatives<P>& d) {
     const StageInput v = stage_input(x, i);
-    return record(stage_derivatives<kHessian>(problem_, stage(i), v, 1.0, w, mu, d));
+    return record(stage_derivatives<kHessian>(problem_, stage(i), v, Scalar(1), w, mu, d));
   }
   template <bool kHessian>
   [[nodiscard]] bool terminal_derivatives_at(const Vector& x, TerminalDerivatives<P>& d) {
     const StateVec xn = state(x, kN);
-    return record(terminal_derivatives<kHessian>(problem_, stage(kN), xn, 1.0, d));
+    return record(terminal_derivatives<kHessian>(problem_, stage(kN), xn, Scalar(1), d));
   }
 
   // Dense derivatives, for generic algorithms, Ipopt and tests.
@@ -127,28 +131,28 @@ class ShootingNlp {
     StageDerivatives<P> d;
     const StateVec none = StateVec::Zero();
     for (int i = 0; i < kN; ++i) {
-      if (!stage_derivatives_at<false>(i, x, none, Eigen::Matrix<double, kNg, 1>::Zero(), d)) return false;
+      if (!stage_derivatives_at<false>(i, x, none, PathVec::Zero(), d)) return false;
       stage_input(grad, i) += d.cost_gradient;
       jac.template block<kNx, kStride>(kNx * i, kStride * i) = d.jacobian;
-      jac.template block<kNx, kNx>(kNx * i, kStride * (i + 1)).diagonal().array() -= 1.0;
+      jac.template block<kNx, kNx>(kNx * i, kStride * (i + 1)).diagonal().array() -= Scalar(1);
       if constexpr (kNg > 0) jac.template block<kNg, kStride>(kEq + kNg * i, kStride * i) = d.g_jacobian;
     }
     TerminalDerivatives<P> t;
     if (!terminal_derivatives_at<false>(x, t)) return false;
     state(grad, kN) += t.gradient;
     for (const CouplingTerm& term : P::kCoupling) {
-      jac(kContinuity + term.row, state_index(term.at_end ? kN : 0, term.component)) += term.coefficient;
+      jac(kContinuity + term.row, state_index(term.at_end ? kN : 0, term.component)) += Scalar(term.coefficient);
     }
     return true;
   }
 
   // obj_factor Hess(f) + sum_j y_j Hess(c_j); the coupling rows are linear.
-  [[nodiscard]] bool lagrangian_hessian(const Vector& x, double obj_factor, const ConVector& y, Hessian& hess) {
+  [[nodiscard]] bool lagrangian_hessian(const Vector& x, Scalar obj_factor, const ConVector& y, Hessian& hess) {
     hess.setZero();
     StageDerivatives<P> d;
     for (int i = 0; i < kN; ++i) {
       const StateVec w = y.template segment<kNx>(kNx * i);
-      const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(kEq + kNg * i);
+      const PathVec mu = y.template segment<kNg>(kEq + kNg * i);
       const StageInput v = stage_input(x, i);
       if (!record(stage_derivatives<true>(problem_, stage(i), v, obj_factor, w, mu, d)))
         return false;
@@ -166,7 +170,7 @@ class ShootingNlp {
   // (initial_trajectory), checked to evaluate at every stage.
   [[nodiscard]] bool initial_guess(Vector& x) {
     x.setZero();
-    std::array<Eigen::Matrix<double, kNu, 1>, kN> u{};
+    std::array<ControlVec, kN> u{};
     if constexpr (detail::GuessesTrajectory<P>) {
       std::array<StateVec, kN + 1> states;
       states.fill(data_.x0);
@@ -174,7 +178,7 @@ class ShootingNlp {
       if constexpr (P::kInitialState == InitialState::kFixed) states[0] = data_.x0;
       for (int i = 0; i <= kN; ++i) state(x, i) = states[i];
       for (int i = 0; i < kN; ++i) control(x, i) = u[i];
-      StageValues<P, double> s;
+      StageValues<P, Scalar> s;
       for (int i = 0; i < kN; ++i)
         if (!evaluate_stage_at(x, i, s)) return false;
       return true;
@@ -190,7 +194,7 @@ class ShootingNlp {
   // x_{i+1} = F(x_i, u_i) from x_0 and the controls in x.
   [[nodiscard]] bool simulate(Vector& x) {
     for (int i = 0; i < kN; ++i) {
-      StageValues<P, double> s;
+      StageValues<P, Scalar> s;
       if (!evaluate_stage_at(x, i, s)) return false;
       for (int k = 0; k < kNx; ++k) x[state_index(i + 1, k)] = s.next[k];
     }
@@ -215,13 +219,13 @@ class ShootingNlp {
   // in the order of jacobian_structure() and hessian_structure(): what a
   // sparse solver needs, without the dense matrices (whose size grows with
   // N^2 and soon exceeds any stack).
-  [[nodiscard]] bool sparse_gradients(const Vector& x, Vector& grad, double* jacobian_values);
-  [[nodiscard]] bool sparse_hessian(const Vector& x, double obj_factor, const ConVector& y, double* hessian_values);
+  [[nodiscard]] bool sparse_gradients(const Vector& x, Vector& grad, Scalar* jacobian_values);
+  [[nodiscard]] bool sparse_hessian(const Vector& x, Scalar obj_factor, const ConVector& y, Scalar* hessian_values);
 
  private:
-  bool evaluate_stage_at(const Vector& x, int i, StageValues<P, double>& s) {
-    Values<double, kNx> xi;
-    Values<double, kNu> ui;
+  bool evaluate_stage_at(const Vector& x, int i, StageValues<P, Scalar>& s) {
+    Values<Scalar, kNx> xi;
+    Values<Scalar, kNu> ui;
     for (int k = 0; k < kNx; ++k) xi[k] = x[state_index(i, k)];
     for (int k = 0; k < kNu; ++k) ui[k] = x[control_index(i, k)];
     return record(evaluate_stage(problem_, stage(i), xi, ui, s));
@@ -229,7 +233,7 @@ class ShootingNlp {
   void coupling_residual(const Vector& x, ConVector& c) const {
     c.template segment<kNc>(kContinuity) = -data_.coupling_rhs;
     for (const CouplingTerm& t : P::kCoupling) {
-      c[kContinuity + t.row] += t.coefficient * x[state_index(t.at_end ? kN : 0, t.component)];
+      c[kContinuity + t.row] += Scalar(t.coefficient) * x[state_index(t.at_end ? kN : 0, t.component)];
     }
   }
   bool record(EvalStatus s) {
@@ -248,14 +252,14 @@ OcpDataStatus ShootingNlp<P>::check() const {
     if (problem_.check() != decltype(problem_.check()){}) return OcpDataStatus::kBadModel;
   }
   const Data& d = data_;
-  if (!(std::isfinite(d.dt) && d.dt > 0.0)) return OcpDataStatus::kBadStep;
-  for (double p : d.parameters)
+  if (!(std::isfinite(d.dt) && d.dt > 0)) return OcpDataStatus::kBadStep;
+  for (const Scalar p : d.parameters)
     if (!std::isfinite(p)) return OcpDataStatus::kBadParameter;
   if (!d.x0.allFinite()) return OcpDataStatus::kBadParameter;
   if (!d.coupling_rhs.allFinite()) return OcpDataStatus::kBadCoupling;
   const auto bad = [](const auto& lo, const auto& up) {
     for (int k = 0; k < lo.size(); ++k) {
-      const double l = lo[k], u = up[k];
+      const Scalar l = lo[k], u = up[k];
       if (std::isnan(l) || std::isnan(u) || l > u || l == Data::kInf || u == -Data::kInf) return true;
     }
     return false;
@@ -308,17 +312,17 @@ void ShootingNlp<P>::hessian_structure(int* rows, int* cols) {
 }
 
 template <class P>
-bool ShootingNlp<P>::sparse_gradients(const Vector& x, Vector& grad, double* values) {
+bool ShootingNlp<P>::sparse_gradients(const Vector& x, Vector& grad, Scalar* values) {
   grad.setZero();
   StageDerivatives<P> d;
   const StateVec none = StateVec::Zero();
   int n = 0;
   for (int i = 0; i < kN; ++i) {  // jacobian_structure's order
-    if (!stage_derivatives_at<false>(i, x, none, Eigen::Matrix<double, kNg, 1>::Zero(), d)) return false;
+    if (!stage_derivatives_at<false>(i, x, none, PathVec::Zero(), d)) return false;
     stage_input(grad, i) += d.cost_gradient;
     for (int k = 0; k < kNx; ++k) {
       for (int j = 0; j < kStride; ++j) values[n++] = d.jacobian(k, j);
-      values[n++] = -1.0;
+      values[n++] = Scalar(-1);
     }
     for (int g = 0; g < kNg; ++g)
       for (int j = 0; j < kStride; ++j) values[n++] = d.g_jacobian(g, j);
@@ -326,17 +330,17 @@ bool ShootingNlp<P>::sparse_gradients(const Vector& x, Vector& grad, double* val
   TerminalDerivatives<P> t;
   if (!terminal_derivatives_at<false>(x, t)) return false;
   state(grad, kN) += t.gradient;
-  for (const CouplingTerm& term : P::kCoupling) values[n++] = term.coefficient;
+  for (const CouplingTerm& term : P::kCoupling) values[n++] = Scalar(term.coefficient);
   return true;
 }
 
 template <class P>
-bool ShootingNlp<P>::sparse_hessian(const Vector& x, double obj_factor, const ConVector& y, double* values) {
+bool ShootingNlp<P>::sparse_hessian(const Vector& x, Scalar obj_factor, const ConVector& y, Scalar* values) {
   StageDerivatives<P> d;
   int n = 0;
   for (int i = 0; i < kN; ++i) {  // hessian_structure's order
     const StateVec w = y.template segment<kNx>(kNx * i);
-    const Eigen::Matrix<double, kNg, 1> mu = y.template segment<kNg>(kEq + kNg * i);
+    const PathVec mu = y.template segment<kNg>(kEq + kNg * i);
     const StageInput v = stage_input(x, i);
     if (!record(stage_derivatives<true>(problem_, stage(i), v, obj_factor, w, mu, d))) return false;
     const auto h = dense_hessian(d);

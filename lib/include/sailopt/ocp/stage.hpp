@@ -7,12 +7,14 @@
 // inputs (P::kSeeded) are curved; the others enter every stage function
 // affinely with constant coefficients, so their Hessian rows are zero. One
 // jet pass covers all inputs: gradients over every input, Hessians over the
-// seeded ones only (Jet's kCurved), which come first in the jet.
+// seeded ones only (Jet's kCurved), which come first in the jet. Values,
+// derivatives and jets are in the problem's scalar (ProblemScalar<P>).
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "sailopt/core/jet.hpp"
 #include "sailopt/ocp/integrator.hpp"
@@ -72,7 +74,7 @@ bool all_finite(const T* v, int n) {
 
 // x_next = F(x, u): RK4 on the problem's dynamics, or its discrete map.
 template <OcpProblem P, class T>
-[[nodiscard]] typename P::Status step(const P& problem, const Stage<P::kNp>& stage, const Values<T, P::kNx>& x,
+[[nodiscard]] typename P::Status step(const P& problem, const StageOf<P>& stage, const Values<T, P::kNx>& x,
                                       const Values<T, P::kNu>& u, Values<T, P::kNx>& x_next) {
   using Status = typename P::Status;
   Status s;
@@ -97,7 +99,7 @@ struct StageValues {
 };
 
 template <OcpProblem P, class T>
-[[nodiscard]] typename P::Status evaluate_stage(const P& problem, const Stage<P::kNp>& stage,
+[[nodiscard]] typename P::Status evaluate_stage(const P& problem, const StageOf<P>& stage,
                                                 const Values<T, P::kNx>& x, const Values<T, P::kNu>& u,
                                                 StageValues<P, T>& out) {
   using Status = typename P::Status;
@@ -112,24 +114,26 @@ template <OcpProblem P, class T>
 // Values and exact derivatives of a stage i < N over its inputs v = (x, u).
 template <OcpProblem P>
 struct StageDerivatives {
+  using Scalar = ProblemScalar<P>;
   static constexpr int kIn = StageLayout<P>::kIn;
-  Eigen::Matrix<double, P::kNx, 1> next;          // F(v)
-  Eigen::Matrix<double, P::kNx, kIn> jacobian;    // dF/dv = [A B]
-  double cost;                                    // l_i(v)
-  Eigen::Matrix<double, kIn, 1> cost_gradient;    // dl_i/dv
-  Eigen::Matrix<double, P::kNg, 1> g;             // g_i(v)
-  Eigen::Matrix<double, P::kNg, kIn> g_jacobian;  // dg_i/dv
+  Eigen::Matrix<Scalar, P::kNx, 1> next;          // F(v)
+  Eigen::Matrix<Scalar, P::kNx, kIn> jacobian;    // dF/dv = [A B]
+  Scalar cost;                                    // l_i(v)
+  Eigen::Matrix<Scalar, kIn, 1> cost_gradient;    // dl_i/dv
+  Eigen::Matrix<Scalar, P::kNg, 1> g;             // g_i(v)
+  Eigen::Matrix<Scalar, P::kNg, kIn> g_jacobian;  // dg_i/dv
   // cost_weight l_i'' + sum_k w_k F_k'' + sum_j mu_j g_j'' over the seeded
   // inputs (StageLayout::seeded(); the other rows and columns are zero), zero
   // unless requested
-  Eigen::Matrix<double, StageLayout<P>::kSeeds, StageLayout<P>::kSeeds> hessian;
+  Eigen::Matrix<Scalar, StageLayout<P>::kSeeds, StageLayout<P>::kSeeds> hessian;
 };
 
 // The Hessian of a stage over all its inputs (zero outside the seeded ones).
 template <OcpProblem P>
-Eigen::Matrix<double, StageLayout<P>::kIn, StageLayout<P>::kIn> dense_hessian(const StageDerivatives<P>& d) {
+Eigen::Matrix<ProblemScalar<P>, StageLayout<P>::kIn, StageLayout<P>::kIn> dense_hessian(const StageDerivatives<P>& d) {
   constexpr int kIn = StageLayout<P>::kIn;
-  Eigen::Matrix<double, kIn, kIn> h = Eigen::Matrix<double, kIn, kIn>::Zero();
+  using M = Eigen::Matrix<ProblemScalar<P>, kIn, kIn>;
+  M h = M::Zero();
   const auto seeded = StageLayout<P>::seeded();
   for (int a = 0; a < StageLayout<P>::kSeeds; ++a)
     for (int b = 0; b < StageLayout<P>::kSeeds; ++b) h(seeded[a], seeded[b]) = d.hessian(a, b);
@@ -139,32 +143,35 @@ Eigen::Matrix<double, StageLayout<P>::kIn, StageLayout<P>::kIn> dense_hessian(co
 // The terminal stage: l_N over x_N.
 template <OcpProblem P>
 struct TerminalDerivatives {
-  double cost;
-  Eigen::Matrix<double, P::kNx, 1> gradient;
-  Eigen::Matrix<double, P::kNx, P::kNx> hessian;  // cost_weight l_N''
+  using Scalar = ProblemScalar<P>;
+  Scalar cost;
+  Eigen::Matrix<Scalar, P::kNx, 1> gradient;
+  Eigen::Matrix<Scalar, P::kNx, P::kNx> hessian;  // cost_weight l_N''
 };
 
 namespace detail {
 // Jets over kDim of the inputs `which`, the other inputs held as constants.
 template <class J, std::size_t kIn, std::size_t kDim>
-void seed(const double* v, const std::array<int, kDim>& which, std::array<J, kIn>& out) {
+void seed(const typename J::Value* v, const std::array<int, kDim>& which, std::array<J, kIn>& out) {
   for (std::size_t k = 0; k < kIn; ++k) out[k].set_constant(v[k]);
-  for (std::size_t a = 0; a < kDim; ++a) out[which[a]].g[static_cast<int>(a)] = 1.0;  // J::variable in place
+  for (std::size_t a = 0; a < kDim; ++a) out[which[a]].g[static_cast<int>(a)] = 1;  // J::variable in place
 }
 // The same for a stage's inputs v = (x, u), written straight into x and u.
 template <class J, std::size_t kDim, std::size_t kNx, std::size_t kNu>
-void seed(const double* v, const std::array<int, kDim>& which, std::array<J, kNx>& x, std::array<J, kNu>& u) {
+void seed(const typename J::Value* v, const std::array<int, kDim>& which, std::array<J, kNx>& x,
+          std::array<J, kNu>& u) {
   const auto input = [&x, &u](std::size_t k) -> J& { return k < kNx ? x[k] : u[k - kNx]; };
   for (std::size_t k = 0; k < kNx + kNu; ++k) input(k).set_constant(v[k]);
-  for (std::size_t a = 0; a < kDim; ++a) input(static_cast<std::size_t>(which[a])).g[static_cast<int>(a)] = 1.0;
+  for (std::size_t a = 0; a < kDim; ++a) input(static_cast<std::size_t>(which[a])).g[static_cast<int>(a)] = 1;
 }
 // m = cost_weight l'' + sum_k w_k F_k'' + sum_j mu_j g_j'', summed in that
 // order over the jets' packed upper triangles, then written to both triangles.
 template <class J, class Values, class W, class Mu, class Matrix>
-void weighted_hessian(const Values& s, double cost_weight, const W& w, const Mu& mu, Matrix& m) {
-  std::array<double, J::kPacked> sum{};
-  const auto add = [&sum](const J& jet, double weight) {
-    if (weight == 0.0) return;
+void weighted_hessian(const Values& s, typename J::Value cost_weight, const W& w, const Mu& mu, Matrix& m) {
+  using S = typename J::Value;
+  std::array<S, J::kPacked> sum{};
+  const auto add = [&sum](const J& jet, S weight) {
+    if (weight == S(0)) return;
     for (int k = 0; k < J::kPacked; ++k) sum[k] += weight * jet.hp[k];
   };
   add(s.cost, cost_weight);
@@ -184,7 +191,7 @@ namespace detail {
 // One jet pass over the inputs `which`: the values of F, l_i and g_i, and
 // their derivative columns for those inputs; the jets stay in `s`.
 template <class J, std::size_t kDim, OcpProblem P>
-[[nodiscard]] typename P::Status jet_pass(const P& problem, const Stage<P::kNp>& stage, const double* v,
+[[nodiscard]] typename P::Status jet_pass(const P& problem, const StageOf<P>& stage, const typename J::Value* v,
                                           const std::array<int, kDim>& which, StageValues<P, J>& s,
                                           StageDerivatives<P>& out) {
   Values<J, P::kNx> x;
@@ -210,19 +217,20 @@ template <class J, std::size_t kDim, OcpProblem P>
 // F, l_i, g_i and their Jacobians at v; with kHessian also the Hessian of
 // cost_weight l_i + w'F + mu'g (over the seeded inputs: zero elsewhere).
 template <bool kHessian, OcpProblem P>
-[[nodiscard]] typename P::Status stage_derivatives(const P& problem, const Stage<P::kNp>& stage,
-                                                   const Eigen::Matrix<double, StageLayout<P>::kIn, 1>& v,
-                                                   double cost_weight,
-                                                   const Eigen::Matrix<double, P::kNx, 1>& w,
-                                                   const Eigen::Matrix<double, P::kNg, 1>& mu,
+[[nodiscard]] typename P::Status stage_derivatives(const P& problem, const StageOf<P>& stage,
+                                                   const Eigen::Matrix<ProblemScalar<P>, StageLayout<P>::kIn, 1>& v,
+                                                   std::type_identity_t<ProblemScalar<P>> cost_weight,
+                                                   const Eigen::Matrix<ProblemScalar<P>, P::kNx, 1>& w,
+                                                   const Eigen::Matrix<ProblemScalar<P>, P::kNg, 1>& mu,
                                                    StageDerivatives<P>& out) {
   using L = StageLayout<P>;
   using Status = typename P::Status;
+  using S = ProblemScalar<P>;
   // One jet pass over all inputs, the seeded ones first: the jets' Hessians
   // cover those (the others enter affinely), their gradients every input,
   // so the pass writes every derivative column.
   constexpr bool kCurved = kHessian && L::kSeeds > 0;
-  using J = Jet<L::kIn, kCurved, kCurved ? L::kSeeds : L::kIn>;
+  using J = Jet<L::kIn, kCurved, kCurved ? L::kSeeds : L::kIn, S>;
   if constexpr (!kCurved) out.hessian.setZero();
   StageValues<P, J> s;
   const Status st = detail::jet_pass(problem, stage, v.data(), L::ordered(), s, out);
@@ -233,9 +241,10 @@ template <bool kHessian, OcpProblem P>
 
 // l_N, its gradient and (kHessian) cost_weight times its Hessian at x_N.
 template <bool kHessian, OcpProblem P>
-[[nodiscard]] typename P::Status terminal_derivatives(const P& problem, const Stage<P::kNp>& stage,
-                                                      const Eigen::Matrix<double, P::kNx, 1>& x,
-                                                      double cost_weight, TerminalDerivatives<P>& out) {
+[[nodiscard]] typename P::Status terminal_derivatives(const P& problem, const StageOf<P>& stage,
+                                                      const Eigen::Matrix<ProblemScalar<P>, P::kNx, 1>& x,
+                                                      std::type_identity_t<ProblemScalar<P>> cost_weight,
+                                                      TerminalDerivatives<P>& out) {
   using L = StageLayout<P>;
   using Status = typename P::Status;
   out.gradient.setZero();
@@ -250,7 +259,7 @@ template <bool kHessian, OcpProblem P>
   const auto pass = [&]<int kDim, bool kSo>(const std::array<int, P::kNx>& all) {
     std::array<int, kDim> which{};
     for (int a = 0; a < kDim; ++a) which[a] = all[a];
-    using J = Jet<kDim, kSo>;
+    using J = Jet<kDim, kSo, kDim, ProblemScalar<P>>;
     Values<J, P::kNx> xj;
     detail::seed(x.data(), which, xj);
     const J l = problem.terminal_cost(stage, xj);

@@ -34,6 +34,9 @@
 // rides the channel's side (measured). Near a side the problem offers a
 // tack start (alternative_guess); the controller solves both and keeps the
 // lower cost, so the optimiser decides when to tack and how.
+//
+// BasicChannelBeat<Scalar>: the task in the scalar it computes in (its
+// weights and sizes too); ChannelBeat is the double one.
 #pragma once
 
 #include <array>
@@ -82,19 +85,20 @@ constexpr BeatStatus to_beat_status(ModelStatus s) {
 }
 
 // The documented weights and sizes of the task.
-struct ChannelBeatSettings {
-  double dt = 0.3;           // s, the tack10 grid (50)
-  double width = 40.0;       // m, channel width W: |py| <= W/2
+template <std::floating_point S = double>
+struct BasicChannelBeatSettings {
+  S dt = S(0.3);             // s, the tack10 grid (50)
+  S width = 40;              // m, channel width W: |py| <= W/2
   // m / (rad/s)^2: a full-rate turn (2 deg/s) over the 10 intervals costs
   // 10 * 10 * 0.0349^2 = 0.12 m of progress, ~1% of the 13 m a horizon makes.
-  double w_omega = 10.0;
+  S w_omega = 10;
   // m / rad^2: flipping the sail in one interval (19.2 deg, a tack) costs
   // 0.11 m; spread over the horizon much less: a damping, not a veto.
-  double w_dalpha = 1.0;
+  S w_dalpha = 1;
   // m of progress per m of slack and interval: 50x the ~2 m of progress one
   // metre of lateral room buys at the close-hauled course (vx / vy = 1.22,
   // counted on two boards), so the l1 penalty is exact in practice.
-  double rho = 100.0;
+  S rho = 100;
   // s^2/m: the value of the kinetic energy the boat carries past the
   // horizon, kappa |v_N|^2 / 2 metres of progress. Without it the 3 s horizon
   // trades speed for height at its end (pinches: measured 64% of the
@@ -105,19 +109,25 @@ struct ChannelBeatSettings {
   // step), is (0.0002, 0.5568 v_x*, 0.5542 v_y*) in (gamma, v_x, v_y), and
   // kappa |v|^2 / 2 has that gradient on either board (test "mpc: the
   // terminal weight is the close-hauled costate").
-  double kappa = 0.555;
+  S kappa = S(0.555);
   // The tack start the controller compares with its plan (alternative_guess):
   // offered within tack_room (m) of a side, unless sailing away from it
   // faster than board_speed (m/s). 8 m is 2 s of v_y* = 3.8 m/s: over four
   // seeded winds it offers the tack at about a fifth of the steps, and a
   // smaller room tacks late enough to leave the channel.
-  double tack_room = 8.0;
-  double board_speed = 1.0;
+  S tack_room = 8;
+  S board_speed = 1;
   // m/s: below this the upwind direction -w/|w| of the cost is not used.
-  double min_wind = 0.5;
+  S min_wind = S(0.5);
 };
+using ChannelBeatSettings = BasicChannelBeatSettings<double>;
 
-struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
+template <std::floating_point ScalarType = double>
+struct BasicChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10, ScalarType> {
+  using Scalar = ScalarType;
+  using OcpDefaults<kBeatStateDim, kBeatControlDim, 10, ScalarType>::kNx;
+  using OcpDefaults<kBeatStateDim, kBeatControlDim, 10, ScalarType>::kNu;
+  using OcpDefaults<kBeatStateDim, kBeatControlDim, 10, ScalarType>::kN;
   static constexpr int kNp = 2, kNg = 2;
   static constexpr Integrator kIntegrator = Integrator::kDiscrete;
   // Positions and the slack enter every function affinely (p' = v, the cost
@@ -127,8 +137,8 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
   static constexpr std::array<bool, kNx> kBoundedStates = {true, false, false, false, false, false};
   using Status = BeatStatus;
 
-  ChannelBeatSettings task{};
-  ModelParams params = kPaperParams;
+  BasicChannelBeatSettings<Scalar> task{};
+  BasicModelParams<Scalar> params = kPaperParamsIn<Scalar>;
 
   // The model's constants (ShootingNlp::check() calls it first).
   ParamsStatus check() const { return check_params(params); }
@@ -136,12 +146,12 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
   // One interval: RK4 (one step, as the paper's NLP) of the paper's model in
   // the wind p, and the sail angle remembered.
   template <class T>
-  Status discrete_step(const Stage<kNp>& s, const Values<T, kNx>& x, const Values<T, kNu>& u,
+  Status discrete_step(const Stage<kNp, Scalar>& s, const Values<T, kNx>& x, const Values<T, kNu>& u,
                        Values<T, kNx>& next) const {
     State<T> boat, boat_next;
     for (int k = 0; k < kStateDim; ++k) boat[k] = x[k];
     const Control<T> c = {u[kOmega], u[kAlpha]};
-    const Wind w{s.p[0], s.p[1]};
+    const BasicWind<Scalar> w{s.p[0], s.p[1]};
     const auto f = [&](const State<T>& xs, State<T>& xdot) { return dynamics(xs, c, params, w, xdot); };
     const ModelStatus st = rk4<1>(f, boat, s.dt, boat_next);
     if (st != ModelStatus::kOk) return to_beat_status(st);
@@ -150,7 +160,7 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
     return Status::kOk;
   }
   template <class T>
-  T stage_cost(const Stage<kNp>&, const Values<T, kNx>& x, const Values<T, kNu>& u) const {
+  T stage_cost(const Stage<kNp, Scalar>&, const Values<T, kNx>& x, const Values<T, kNu>& u) const {
     const T change = u[kAlpha] - x[kAlphaPrev];
     T cost = task.w_omega * square(u[kOmega]);
     cost += task.w_dalpha * square(change);
@@ -160,25 +170,25 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
   // -(e_up' p_N + kappa |v_N|^2 / 2): minus the distance made good against
   // the measured wind and the value of the speed the boat ends with.
   template <class T>
-  T terminal_cost(const Stage<kNp>& s, const Values<T, kNx>& x) const {
-    const double speed = std::hypot(s.p[0], s.p[1]);
-    const double ux = -s.p[0] / speed, uy = -s.p[1] / speed;
+  T terminal_cost(const Stage<kNp, Scalar>& s, const Values<T, kNx>& x) const {
+    const Scalar speed = std::hypot(s.p[0], s.p[1]);
+    const Scalar ux = -s.p[0] / speed, uy = -s.p[1] / speed;
     T upwind = ux * x[kPx];
     upwind += uy * x[kPy];
     T energy = square(x[kVx]);
     energy += square(x[kVy]);
-    upwind += (0.5 * task.kappa) * energy;
+    upwind += (Scalar(0.5) * task.kappa) * energy;
     return -upwind;
   }
   template <class T>
-  void path_constraints(const Stage<kNp>&, const Values<T, kNx>& x, const Values<T, kNu>& u,
+  void path_constraints(const Stage<kNp, Scalar>&, const Values<T, kNx>& x, const Values<T, kNu>& u,
                         Values<T, kNg>& g) const {
     g[0] = x[kPy] - u[kSlack];     // <= W/2
     g[1] = -x[kPy] - u[kSlack];    // <= W/2
   }
   // The measurement check the controller calls before it uses x0 and p.
   template <class StateVec>
-  Status check_measurement(const StateVec&, const Values<double, kNp>& wind) const {
+  Status check_measurement(const StateVec&, const Values<Scalar, kNp>& wind) const {
     if (!std::isfinite(wind[0]) || !std::isfinite(wind[1])) return Status::kNonFinite;
     return std::hypot(wind[0], wind[1]) >= task.min_wind ? Status::kOk : Status::kNoWind;
   }
@@ -192,22 +202,23 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
       d.x_lower[i][kGamma] = -params.angle_limit;  // (47), E3
       d.x_upper[i][kGamma] = params.angle_limit;
       if (i == kN) break;
-      d.u_lower[i] << -params.turn_rate_limit, -params.angle_limit, 0.0;
+      d.u_lower[i] << -params.turn_rate_limit, -params.angle_limit, Scalar(0);
       d.u_upper[i] << params.turn_rate_limit, params.angle_limit, Data::kInf;
-      d.g_upper[i].setConstant(0.5 * task.width);
+      d.g_upper[i].setConstant(Scalar(0.5) * task.width);
     }
   }
   // The close-hauled optimum (37)-(39) on the starboard board, at the centre line.
   template <class StateVec>
   static StateVec initial_state() {
+    using V = typename StateVec::Scalar;
     StateVec x0;
-    x0 << deg_to_rad(-0.3922), 0.0, 0.0, 4.6432, 3.8115, deg_to_rad(9.6073);
+    x0 << V(deg_to_rad(-0.3922)), V(0), V(0), V(4.6432), V(3.8115), V(deg_to_rad(9.6073));
     return x0;
   }
   // Hold the course: the sail at the close-hauled angle on the current board.
   template <class StateVec, class Controls>
   void initial_guess(const StateVec& x0, Controls& u) const {
-    hold_board(x0[kVy] >= 0.0 ? 1.0 : -1.0, u);
+    hold_board(x0[kVy] >= 0 ? Scalar(1) : Scalar(-1), u);
   }
   // The controller's second start (ocp/controller.hpp): tack now, away from
   // the nearer side of the channel, whenever the boat is within tack_room of
@@ -215,9 +226,10 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
   // optimiser compares it with the plan and keeps the better: this decides
   // when to tack, not how.
   template <class StateVec, class Controls>
-  bool alternative_guess(const StateVec& x0, const Values<double, kNp>&, Controls& u) const {
-    const double side = x0[kPy] > 0.0 ? 1.0 : -1.0;
-    if (0.5 * task.width - side * x0[kPy] > task.tack_room || side * x0[kVy] < -task.board_speed) return false;
+  bool alternative_guess(const StateVec& x0, const Values<Scalar, kNp>&, Controls& u) const {
+    const Scalar side = x0[kPy] > 0 ? Scalar(1) : Scalar(-1);
+    if (Scalar(0.5) * task.width - side * x0[kPy] > task.tack_room || side * x0[kVy] < -task.board_speed)
+      return false;
     tack(side, u);
     return true;
   }
@@ -226,21 +238,24 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
   // The turn of the paper's tack10 optimum from its third interval on (head
   // up at the full rate, flip the sail, bear away), mirrored for the board.
   template <class Controls>
-  void tack(double side, Controls& u) const {
-    constexpr double kTurn[kN] = {-1.0, -1.0, 0.06, 1.0, 1.0, 1.0, 0.43, -0.52, 0.0, 0.0};
+  void tack(Scalar side, Controls& u) const {
+    constexpr Scalar kTurn[kN] = {-1.0, -1.0, 0.06, 1.0, 1.0, 1.0, 0.43, -0.52, 0.0, 0.0};
+    constexpr Scalar kSail = deg_to_rad(9.6073);
     for (int i = 0; i < kN; ++i) {
-      const double sail = i < 3 ? side : -side;
-      u[i] << side * kTurn[i] * params.turn_rate_limit, sail * deg_to_rad(9.6073), 0.0;
+      const Scalar sail = i < 3 ? side : -side;
+      u[i] << side * kTurn[i] * params.turn_rate_limit, sail * kSail, Scalar(0);
     }
   }
   template <class Controls>
-  static void hold_board(double side, Controls& u) {
-    for (auto& ui : u) ui << 0.0, side * deg_to_rad(9.6073), 0.0;
+  static void hold_board(Scalar side, Controls& u) {
+    constexpr Scalar kSail = deg_to_rad(9.6073);
+    for (auto& ui : u) ui << Scalar(0), side * kSail, Scalar(0);
   }
 
  public:
 };
 
+using ChannelBeat = BasicChannelBeat<double>;
 using ChannelBeatNlp = ShootingNlp<ChannelBeat>;
 
 }  // namespace sailopt

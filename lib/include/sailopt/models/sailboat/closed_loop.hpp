@@ -4,7 +4,8 @@
 // model integrated finely), the controller of ocp/controller.hpp, and the
 // run's summary. No heap, no I/O: the caller passes a clock (any monotonic
 // counter: nanoseconds on the host, instructions on the target) and a sink
-// that sees every step.
+// that sees every step. The plant is the real boat, in double; the
+// controller (and its measurements) in its problem's scalar.
 #pragma once
 
 #include <algorithm>
@@ -202,9 +203,11 @@ struct WarmStartCounts {
 };
 
 // The measured state of the controller: the plant's state, the alpha
-// applied last, the optional noise and the injected faults.
-inline ChannelBeatNlp::StateVec measure(const State<double>& x, double alpha_prev, int step,
-                                        const ClosedLoopSettings& s, SplitMix64& noise) {
+// applied last, the optional noise and the injected faults; rounded to the
+// controller's StateVec at the end, as a sensor in that precision would.
+template <class StateVec = ChannelBeatNlp::StateVec>
+StateVec measure(const State<double>& x, double alpha_prev, int step, const ClosedLoopSettings& s,
+                 SplitMix64& noise) {
   ChannelBeatNlp::StateVec m;
   for (int k = 0; k < kStateDim; ++k) m[k] = x[k];
   m[kAlphaPrev] = alpha_prev;
@@ -216,7 +219,7 @@ inline ChannelBeatNlp::StateVec measure(const State<double>& x, double alpha_pre
   }
   if (step == s.fault_nan_step) m[kVx] = std::numeric_limits<double>::quiet_NaN();
   if (step == s.fault_zero_speed_step) m[kVx] = m[kVy] = 0.0;
-  return m;
+  return m.template cast<typename StateVec::Scalar>();
 }
 
 // Runs the closed loop; clock() -> std::uint64_t, sink(const StepRecord&).
@@ -229,14 +232,17 @@ ClosedLoopSummary run_channel_beat(Controller& controller, const ClosedLoopSetti
   Plant plant;
   plant.substeps = s.plant_substeps;
   plant.wind = &wind;
-  const ChannelBeat& task = controller.nlp().problem();
+  using S = typename Controller::Scalar;
+  using Params = typename Controller::Params;
+  const auto measured_wind = [](const Wind& w) { return Params{S(w.x), S(w.y)}; };
+  const auto& task = controller.nlp().problem();
   const double dt = task.task.dt, half_width = 0.5 * task.task.width;
   const ChannelBeatNlp::StateVec start = ChannelBeat::initial_state<ChannelBeatNlp::StateVec>();
   State<double> x;
   for (int k = 0; k < kStateDim; ++k) x[k] = start[k];
   double alpha_prev = start[kAlphaPrev];
   Wind last_wind = wind.at(0.0);
-  controller.reset(start, {last_wind.x, last_wind.y});
+  controller.reset(start.cast<S>(), measured_wind(last_wind));
 
   SplitMix64 noise(s.noise_seed);
   detail::TackCounter tacks;
@@ -254,17 +260,17 @@ ClosedLoopSummary run_channel_beat(Controller& controller, const ClosedLoopSetti
     const double t = k * dt;
     const std::uint64_t t0 = clock();
     if constexpr (Controller::kModeValue == ControllerMode::kRti) {
-      controller.prepare({last_wind.x, last_wind.y});
+      controller.prepare(measured_wind(last_wind));
     }
     const std::uint64_t t1 = Controller::kModeValue == ControllerMode::kRti ? clock() : t0;
     Wind w = wind.at(t);
     last_wind = w;
     if (k == s.fault_zero_wind_step) w = {0.0, 0.0};
-    const auto m = measure(x, alpha_prev, k, s, noise);
+    const auto m = measure<typename Controller::StateVec>(x, alpha_prev, k, s, noise);
     const std::uint64_t t2 = clock();
     const auto r = [&] {
-      if constexpr (Controller::kModeValue == ControllerMode::kRti) return controller.feedback(m, {w.x, w.y});
-      else return controller.step(m, {w.x, w.y});
+      if constexpr (Controller::kModeValue == ControllerMode::kRti) return controller.feedback(m, measured_wind(w));
+      else return controller.step(m, measured_wind(w));
     }();
     const std::uint64_t t3 = clock();
 

@@ -4,6 +4,8 @@
 //
 // Every function is templated on the scalar type T, so the same code runs in
 // double, in float and in the automatic-differentiation jets of jet.hpp.
+// Constants and parameters are converted to T's scalar (ScalarOf<T>) before
+// they meet T, so that a float model computes in float throughout.
 #pragma once
 
 #include <array>
@@ -45,7 +47,8 @@ constexpr const char* to_string(ModelStatus s) {
 // (13): thin-aerofoil lift coefficient, 2 pi phi 10/12.
 template <typename T>
 T lift_coefficient_linear(const T& phi) {
-  return (2.0 * std::numbers::pi * 10.0 / 12.0) * phi;
+  constexpr ScalarOf<T> kSlope = 2.0 * std::numbers::pi * 10.0 / 12.0;
+  return kSlope * phi;
 }
 
 // (14): (13) with the stall terms; the exponent is in degrees.
@@ -53,30 +56,34 @@ T lift_coefficient_linear(const T& phi) {
 //   C' = 2 pi 10/12 - k (e+ + e-),  C'' = k^2 (e- - e+),
 // with k = 360/(2 pi), e+ = exp(k (phi - phi_t)), e- = exp(k (-phi - phi_t)),
 // and the value computed exactly as for a plain scalar.
-template <typename T>
-T lift_coefficient(const T& phi, const ModelParams& p) {
+template <typename T, class S>
+T lift_coefficient(const T& phi, const BasicModelParams<S>& p) {
   using std::exp;
-  constexpr double kPerDegree = 360.0 / (2.0 * std::numbers::pi);
+  using R = ScalarOf<T>;
+  constexpr R kPerDegree = 360.0 / (2.0 * std::numbers::pi);
+  const R threshold = R(p.lift_threshold);
   if constexpr (kIsJet<T>) {
-    const double up = exp((phi.v - p.lift_threshold) * kPerDegree);
-    const double down = exp((-phi.v - p.lift_threshold) * kPerDegree);
+    const R up = exp((phi.v - threshold) * kPerDegree);
+    const R down = exp((-phi.v - threshold) * kPerDegree);
     return chain(phi, lift_coefficient_linear(phi.v) - up + down,
-                 lift_coefficient_linear(1.0) - kPerDegree * (up + down),
+                 lift_coefficient_linear(R(1)) - kPerDegree * (up + down),
                  kPerDegree * kPerDegree * (down - up));
   } else {
-    return lift_coefficient_linear(phi) - exp((phi - p.lift_threshold) * kPerDegree) +
-           exp((-phi - p.lift_threshold) * kPerDegree);
+    return lift_coefficient_linear(phi) - exp((phi - threshold) * kPerDegree) +
+           exp((-phi - threshold) * kPerDegree);
   }
 }
 
 // (20): drag coefficient from the lift coefficient (for a jet, one chain rule).
 template <typename T>
 T drag_coefficient(const T& lift) {
-  constexpr double kFactor = 1.0 / (10.0 * std::numbers::pi);
+  using R = ScalarOf<T>;
+  constexpr R kFactor = 1.0 / (10.0 * std::numbers::pi);
+  constexpr R kBase = 0.01;
   if constexpr (kIsJet<T>) {
-    return chain(lift, 0.01 + lift.v * lift.v * kFactor, 2.0 * kFactor * lift.v, 2.0 * kFactor);
+    return chain(lift, kBase + lift.v * lift.v * kFactor, R(2) * kFactor * lift.v, R(2) * kFactor);
   } else {
-    return 0.01 + lift * lift * kFactor;
+    return kBase + lift * lift * kFactor;
   }
 }
 
@@ -86,10 +93,13 @@ struct Vec2 {
 };
 
 // The true wind w (26), m/s.
-struct Wind {
-  double x, y;
+template <std::floating_point S>
+struct BasicWind {
+  S x, y;
 };
-inline Wind paper_wind(const ModelParams& p) { return {p.wind_x, p.wind_y}; }
+using Wind = BasicWind<double>;
+template <class S>
+BasicWind<S> paper_wind(const BasicModelParams<S>& p) { return {p.wind_x, p.wind_y}; }
 
 // The four forces of (8), in N.
 template <typename T>
@@ -103,8 +113,8 @@ struct Forces {
 namespace detail {
 inline bool finite(double x) { return std::isfinite(x); }
 inline bool finite(float x) { return std::isfinite(x); }
-template <int kDim, bool kSo, int kC>
-bool finite(const Jet<kDim, kSo, kC>& x) { return std::isfinite(x.v); }
+template <int kDim, bool kSo, int kC, class S>
+bool finite(const Jet<kDim, kSo, kC, S>& x) { return std::isfinite(x.v); }
 
 // 1/2 rho |s|^2 C A e with e = (rotated) s/|s| is (1/2 rho A C |s|) (rotated s),
 // likewise for v: the four bracketed scalars, and s = w - v (2).
@@ -114,10 +124,11 @@ struct ForceFactors {
   T sail_lift, sail_drag, keel_lift, keel_drag;
 };
 
-template <typename T>
-[[nodiscard]] ModelStatus force_factors(const State<T>& x, const Control<T>& u, const ModelParams& p,
-                                        const Wind& wind, ForceFactors<T>& f) {
+template <typename T, class S, class W>
+[[nodiscard]] ModelStatus force_factors(const State<T>& x, const Control<T>& u, const BasicModelParams<S>& p,
+                                        const BasicWind<W>& wind, ForceFactors<T>& f) {
   using std::sqrt;
+  using R = ScalarOf<T>;
   const T& gamma = x[kGamma];
   const T& alpha = u[kAlpha];
   const T& vx = x[kVx];
@@ -126,8 +137,8 @@ template <typename T>
     if (!finite(*t)) return ModelStatus::kNonFinite;
   }
   if (!std::isfinite(wind.x) || !std::isfinite(wind.y)) return ModelStatus::kNonFinite;
-  f.sx = wind.x - vx;
-  f.sy = wind.y - vy;
+  f.sx = R(wind.x) - vx;
+  f.sy = R(wind.y) - vy;
   // The scopes end each jet's life early, so that its stack slot is reused.
   T air, water;
   {
@@ -135,12 +146,11 @@ template <typename T>
     v_sq += square(vy);
     T s_sq = square(f.sx);
     s_sq += square(f.sy);
-    if (!(value_of(v_sq) >= p.min_boat_speed * p.min_boat_speed)) return ModelStatus::kZeroBoatSpeed;
-    if (!(value_of(s_sq) >= p.min_apparent_wind * p.min_apparent_wind)) {
-      return ModelStatus::kZeroApparentWind;
-    }
-    air = (0.5 * p.rho_air * p.sail_area) * sqrt(s_sq);
-    water = (0.5 * p.rho_water * p.lateral_area) * sqrt(v_sq);
+    const R min_v = R(p.min_boat_speed), min_s = R(p.min_apparent_wind);
+    if (!(value_of(v_sq) >= min_v * min_v)) return ModelStatus::kZeroBoatSpeed;
+    if (!(value_of(s_sq) >= min_s * min_s)) return ModelStatus::kZeroApparentWind;
+    air = (R(0.5) * R(p.rho_air) * R(p.sail_area)) * sqrt(s_sq);
+    water = (R(0.5) * R(p.rho_water) * R(p.lateral_area)) * sqrt(v_sq);
   }
   {
     const T cl = lift_coefficient(alpha, p);
@@ -156,8 +166,8 @@ template <typename T>
 }
 }  // namespace detail
 
-template <typename T>
-[[nodiscard]] ModelStatus forces(const State<T>& x, const Control<T>& u, const ModelParams& p,
+template <typename T, class S>
+[[nodiscard]] ModelStatus forces(const State<T>& x, const Control<T>& u, const BasicModelParams<S>& p,
                                  Forces<T>& f) {
   detail::ForceFactors<T> a;
   if (const ModelStatus s = detail::force_factors(x, u, p, paper_wind(p), a); s != ModelStatus::kOk) return s;
@@ -172,9 +182,9 @@ template <typename T>
 
 // (4)-(7): time derivative of the state in the true wind `wind` (xdot must
 // not alias x).
-template <typename T>
-[[nodiscard]] ModelStatus dynamics(const State<T>& x, const Control<T>& u, const ModelParams& p,
-                                   const Wind& wind, State<T>& xdot) {
+template <typename T, class S, class W>
+[[nodiscard]] ModelStatus dynamics(const State<T>& x, const Control<T>& u, const BasicModelParams<S>& p,
+                                   const BasicWind<W>& wind, State<T>& xdot) {
   {
     detail::ForceFactors<T> a;
     if (const ModelStatus s = detail::force_factors(x, u, p, wind, a); s != ModelStatus::kOk) return s;
@@ -183,7 +193,7 @@ template <typename T>
     const T& vx = x[kVx];
     const T& vy = x[kVy];
     // Accumulated in place, without temporary products.
-    const double inv_mass = 1.0 / p.mass;
+    const ScalarOf<T> inv_mass = ScalarOf<T>(1) / ScalarOf<T>(p.mass);
     T& ax = xdot[kVx];
     assign_product(ax, a.sail_lift, a.sy);
     add_product(ax, a.sail_drag, a.sx);
@@ -208,16 +218,16 @@ template <typename T>
 }
 
 // The same in the wind of p, (26) by default.
-template <typename T>
-[[nodiscard]] ModelStatus dynamics(const State<T>& x, const Control<T>& u, const ModelParams& p,
+template <typename T, class S>
+[[nodiscard]] ModelStatus dynamics(const State<T>& x, const Control<T>& u, const BasicModelParams<S>& p,
                                    State<T>& xdot) {
   return dynamics(x, u, p, paper_wind(p), xdot);
 }
 
 // One RK4 step of length dt with the control held (section III-A), in the wind of p.
-template <typename T>
-[[nodiscard]] ModelStatus rk4_step(const State<T>& x, const Control<T>& u, double dt,
-                                   const ModelParams& p, State<T>& x_next) {
+template <typename T, class S>
+[[nodiscard]] ModelStatus rk4_step(const State<T>& x, const Control<T>& u, ScalarOf<T> dt,
+                                   const BasicModelParams<S>& p, State<T>& x_next) {
   return rk4<1>([&](const State<T>& xs, State<T>& xdot) { return dynamics(xs, u, p, xdot); }, x, dt, x_next);
 }
 

@@ -7,7 +7,8 @@
 //                 constraints (40)-(44), (47) (erratum E3: |gamma_i| <= phi_l)
 // State (gamma, px, py, vx, vy), controls (omega, alpha), parameters the true
 // wind (wind_x, wind_y). Every path constraint is a bound; the boundary
-// conditions are coupling rows between x_0 and x_N.
+// conditions are coupling rows between x_0 and x_N. Scalar: the type the
+// problem computes in (float: the whole solve in single precision).
 #pragma once
 
 #include <array>
@@ -47,8 +48,9 @@ constexpr auto paper_coupling() {
 }
 }  // namespace detail
 
-template <int kIntervals, Manoeuvre kManoeuvre>
-struct PaperProblem : OcpDefaults<kStateDim, kControlDim, kIntervals> {
+template <int kIntervals, Manoeuvre kManoeuvre, std::floating_point ScalarType = double>
+struct PaperProblem : OcpDefaults<kStateDim, kControlDim, kIntervals, ScalarType> {
+  using Scalar = ScalarType;
   static constexpr int kNx = kStateDim, kNu = kControlDim, kNp = 2, kN = kIntervals;
   static constexpr Manoeuvre kKind = kManoeuvre;
   static constexpr InitialState kInitialState = InitialState::kFree;
@@ -59,28 +61,28 @@ struct PaperProblem : OcpDefaults<kStateDim, kControlDim, kIntervals> {
   static constexpr int kNc = kManoeuvre == Manoeuvre::kCloseHauled ? 5 : 6;
   using Status = ModelStatus;
 
-  double dt;  // s
-  ModelParams params;
+  Scalar dt;  // s
+  BasicModelParams<Scalar> params;
 
   // The paper's step (36), (50) and parameters (21)-(28) by default.
-  PaperProblem(double step = kManoeuvre == Manoeuvre::kCloseHauled ? 0.1 : 0.3,  // NOLINT: Tack10 ocp(0.3)
-               const ModelParams& p = kPaperParams)
+  PaperProblem(Scalar step = Scalar(kManoeuvre == Manoeuvre::kCloseHauled ? 0.1 : 0.3),  // NOLINT: Tack10 ocp(0.3)
+               const BasicModelParams<Scalar>& p = kPaperParamsIn<Scalar>)
       : dt(step), params(p) {}
 
   // The model's constants (ShootingNlp::check() calls it first).
   ParamsStatus check() const { return check_params(params); }
 
   template <class T>
-  Status dynamics(const Stage<kNp>& s, const State<T>& x, const Control<T>& u, State<T>& xdot) const {
-    return sailopt::dynamics(x, u, params, Wind{s.p[0], s.p[1]}, xdot);
+  Status dynamics(const Stage<kNp, Scalar>& s, const State<T>& x, const Control<T>& u, State<T>& xdot) const {
+    return sailopt::dynamics(x, u, params, BasicWind<Scalar>{s.p[0], s.p[1]}, xdot);
   }
   template <class T>
-  T stage_cost(const Stage<kNp>&, const State<T>&, const Control<T>&) const {
-    return T(0.0);
+  T stage_cost(const Stage<kNp, Scalar>&, const State<T>&, const Control<T>&) const {
+    return T(Scalar(0));
   }
   // -v_{z,x,N} (32), or -p_{z,x,N} (45) with erratum E2.
   template <class T>
-  T terminal_cost(const Stage<kNp>&, const State<T>& x) const {
+  T terminal_cost(const Stage<kNp, Scalar>&, const State<T>& x) const {
     return -x[kManoeuvre == Manoeuvre::kCloseHauled ? kVx : kPx];
   }
 
@@ -105,34 +107,41 @@ struct PaperProblem : OcpDefaults<kStateDim, kControlDim, kIntervals> {
   // so that the tack guesses do not depend on another solve.
   template <class StateVec, class Controls>
   void initial_guess(StateVec& x0, Controls& u) const {
+    // Computed in double and rounded once: the guess is set up once per solve.
     x0.setZero();
     if constexpr (kManoeuvre == Manoeuvre::kCloseHauled) {
-      x0[kGamma] = deg_to_rad(-0.75);  // (53)
-      x0[kVx] = 2.0;                   // (55)
-      x0[kVy] = 2.0;
-      for (auto& ui : u) ui << 0.0, deg_to_rad(5.0);  // (56), (57)
+      x0[kGamma] = Scalar(deg_to_rad(-0.75));  // (53)
+      x0[kVx] = Scalar(2.0);                   // (55)
+      x0[kVy] = Scalar(2.0);
+      for (auto& ui : u) ui << Scalar(0.0), Scalar(deg_to_rad(5.0));  // (56), (57)
     } else {
-      x0[kGamma] = deg_to_rad(-0.3922);  // (59) with (39)
-      x0[kVx] = 4.6432;                  // (61) with (37)
-      x0[kVy] = 3.8115;
+      x0[kGamma] = Scalar(deg_to_rad(-0.3922));  // (59) with (39)
+      x0[kVx] = Scalar(4.6432);                  // (61) with (37)
+      x0[kVy] = Scalar(3.8115);
       for (int i = 0; i < kN; ++i) {
         const double phase = (i + 1) * std::numbers::pi / kN;
-        u[i] << -deg_to_rad(0.6) * std::cos(phase),  // (62)
-            deg_to_rad(9.6073) * std::sin(phase);    // (63) with (38)
+        u[i] << Scalar(-deg_to_rad(0.6) * std::cos(phase)),  // (62)
+            Scalar(deg_to_rad(9.6073) * std::sin(phase));    // (63) with (38)
       }
     }
   }
 };
 
-template <int kIntervals, Manoeuvre kManoeuvre>
-using PaperNlp = ShootingNlp<PaperProblem<kIntervals, kManoeuvre>>;
-using CloseHauled = PaperNlp<1, Manoeuvre::kCloseHauled>;
-using Tack7 = PaperNlp<7, Manoeuvre::kTack>;
-using Tack10 = PaperNlp<10, Manoeuvre::kTack>;
+template <int kIntervals, Manoeuvre kManoeuvre, class Scalar = double>
+using PaperNlp = ShootingNlp<PaperProblem<kIntervals, kManoeuvre, Scalar>>;
+template <class Scalar = double>
+using CloseHauledIn = PaperNlp<1, Manoeuvre::kCloseHauled, Scalar>;
+template <class Scalar = double>
+using Tack7In = PaperNlp<7, Manoeuvre::kTack, Scalar>;
+template <class Scalar = double>
+using Tack10In = PaperNlp<10, Manoeuvre::kTack, Scalar>;
+using CloseHauled = CloseHauledIn<>;
+using Tack7 = Tack7In<>;
+using Tack10 = Tack10In<>;
 
 // The paper's reported figure: v_{z,x,N}, or p_{z,x,N} / (N dt) for a tack (51)-(52).
 template <class Nlp>
-double vmg(const Nlp& nlp, const typename Nlp::Vector& x) {
+typename Nlp::Scalar vmg(const Nlp& nlp, const typename Nlp::Vector& x) {
   constexpr int n = Nlp::kN;
   if constexpr (Nlp::Problem::kKind == Manoeuvre::kCloseHauled) return x[Nlp::state_index(n, kVx)];
   return x[Nlp::state_index(n, kPx)] / (n * nlp.dt());
@@ -151,11 +160,11 @@ inline constexpr Scenario kTack7Scenario{"tack7", 7, 0.3, 4.2553, 49};
 inline constexpr Scenario kTack10Scenario{"tack10", 10, 0.3, 4.4115, 64};
 
 // Calls visit.template operator()<Nlp>(scenario) for each problem, in order.
-template <class Visitor>
+template <class Scalar = double, class Visitor>
 void for_each_scenario(Visitor&& visit) {
-  visit.template operator()<CloseHauled>(kCloseHauledScenario);
-  visit.template operator()<Tack7>(kTack7Scenario);
-  visit.template operator()<Tack10>(kTack10Scenario);
+  visit.template operator()<CloseHauledIn<Scalar>>(kCloseHauledScenario);
+  visit.template operator()<Tack7In<Scalar>>(kTack7Scenario);
+  visit.template operator()<Tack10In<Scalar>>(kTack10Scenario);
 }
 
 }  // namespace sailopt

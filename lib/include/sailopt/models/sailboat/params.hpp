@@ -1,32 +1,39 @@
 // SPDX-License-Identifier: BSD-2-Clause
-// Model parameters of paper section II-D, eqs. (21)-(28), SI units.
+// Model parameters of paper section II-D, eqs. (21)-(28), SI units, in the
+// scalar the model computes in (float for a single-precision FPU: the
+// constants are rounded once, here, not converted at every use).
 #pragma once
 
 #include <cmath>
+#include <concepts>
 #include <numbers>
 
 namespace sailopt {
 
 constexpr double deg_to_rad(double deg) { return deg * std::numbers::pi / 180.0; }
 
-struct ModelParams {
-  double rho_air = 1.2;                      // (21) kg/m^3
-  double rho_water = 1000.0;                 // (22) kg/m^3
-  double mass = 160.0 + 80.0;                // (23) boat and crew, kg
-  double sail_area = 16.0;                   // (24) m^2
-  double lateral_area = 0.2 * 5.0 + 0.3 * 0.7;  // (25) hull + fin, m^2 (1.21)
-  double wind_x = -5.0;                      // (26) true wind w, m/s: "against the wind" is +x
-  double wind_y = 0.0;
-  double lift_threshold = deg_to_rad(12.0);  // (27) phi_t, rad
-  double angle_limit = deg_to_rad(12.0);     // (27) phi_l, rad: bound on alpha and gamma
-  double turn_rate_limit = deg_to_rad(2.0);  // (28) omega_l, rad/s
+template <std::floating_point S = double>
+struct BasicModelParams {
+  S rho_air = S(1.2);                           // (21) kg/m^3
+  S rho_water = S(1000.0);                      // (22) kg/m^3
+  S mass = S(160.0 + 80.0);                     // (23) boat and crew, kg
+  S sail_area = S(16.0);                        // (24) m^2
+  S lateral_area = S(0.2 * 5.0 + 0.3 * 0.7);    // (25) hull + fin, m^2 (1.21)
+  S wind_x = S(-5.0);                           // (26) true wind w, m/s: "against the wind" is +x
+  S wind_y = S(0.0);
+  S lift_threshold = S(deg_to_rad(12.0));       // (27) phi_t, rad
+  S angle_limit = S(deg_to_rad(12.0));          // (27) phi_l, rad: bound on alpha and gamma
+  S turn_rate_limit = S(deg_to_rad(2.0));       // (28) omega_l, rad/s
   // Not in the paper: the lift and drag directions (11), (12), (18), (19) are
   // undefined at |v| = 0 and |s| = 0. Below these speeds (m/s) the model
   // reports a singularity instead of producing NaN or meaningless derivatives.
-  double min_boat_speed = 1e-6;
-  double min_apparent_wind = 1e-6;
+  S min_boat_speed = S(1e-6);
+  S min_apparent_wind = S(1e-6);
 };
+using ModelParams = BasicModelParams<double>;
 
+template <std::floating_point S = double>
+inline constexpr BasicModelParams<S> kPaperParamsIn{};
 inline constexpr ModelParams kPaperParams{};
 
 // The first ModelParams field out of its range (check_params), or kOk.
@@ -63,8 +70,9 @@ constexpr const char* to_string(ParamsStatus s) {
 // stall angle of (14); the limits are the bounds (33), (47), where +inf means
 // none and a negative one would cross them; the two speeds keep (11), (12),
 // (18), (19) away from their singularity, which 0 or NaN would not.
-inline ParamsStatus check_params(const ModelParams& p) {
-  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+template <class S>
+ParamsStatus check_params(const BasicModelParams<S>& p) {
+  const auto positive = [](S v) { return std::isfinite(v) && v > 0; };
   if (!positive(p.rho_air)) return ParamsStatus::kRhoAir;
   if (!positive(p.rho_water)) return ParamsStatus::kRhoWater;
   if (!positive(p.mass)) return ParamsStatus::kMass;
@@ -72,8 +80,8 @@ inline ParamsStatus check_params(const ModelParams& p) {
   if (!positive(p.lateral_area)) return ParamsStatus::kLateralArea;
   if (!std::isfinite(p.wind_x) || !std::isfinite(p.wind_y)) return ParamsStatus::kWind;
   if (!positive(p.lift_threshold)) return ParamsStatus::kLiftThreshold;
-  if (!(p.angle_limit >= 0.0)) return ParamsStatus::kAngleLimit;
-  if (!(p.turn_rate_limit >= 0.0)) return ParamsStatus::kTurnRateLimit;
+  if (!(p.angle_limit >= 0)) return ParamsStatus::kAngleLimit;
+  if (!(p.turn_rate_limit >= 0)) return ParamsStatus::kTurnRateLimit;
   if (!positive(p.min_boat_speed)) return ParamsStatus::kMinBoatSpeed;
   if (!positive(p.min_apparent_wind)) return ParamsStatus::kMinApparentWind;
   return ParamsStatus::kOk;
