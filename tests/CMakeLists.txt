@@ -123,9 +123,9 @@ target_link_libraries(sailopt_float_tests PRIVATE sailopt::sailopt Catch2::Catch
 catch_discover_tests(sailopt_float_tests)
 
 # The OCP layer, the models and the controller in float (test_ocp_float.cpp).
-add_executable(sailopt_ocp_float_tests test_ocp_float.cpp)
+add_executable(sailopt_ocp_float_tests test_ocp_float.cpp test_ocp_float_examples.cpp test_mpc_float.cpp)
 target_include_directories(sailopt_ocp_float_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(sailopt_ocp_float_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_compile_options(sailopt_ocp_float_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_ocp_float_tests PRIVATE sailopt::sailopt sailopt::host Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_ocp_float_tests)
 
@@ -201,6 +201,13 @@ target_compile_options(test_capi PRIVATE -Wall -Wextra -Wpedantic -Werror)
 target_link_libraries(test_capi PRIVATE sailopt::sailopt_c)
 add_test(NAME capi_c_test COMMAND test_capi)
 set_tests_properties(capi_c_test PROPERTIES PASS_REGULAR_EXPRESSION "all C API checks passed")
+# The float families (sailopt_f32_*) against the double ones.
+add_executable(test_capi_float capi/test_capi_float.c)
+set_target_properties(test_capi_float PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(test_capi_float PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(test_capi_float PRIVATE sailopt::sailopt_c)
+add_test(NAME capi_c_float_test COMMAND test_capi_float)
+set_tests_properties(capi_c_float_test PROPERTIES PASS_REGULAR_EXPRESSION "all C API float checks passed")
 
 # The README's controller example (C11, for _Alignas): it runs, warm
 # periods converge, no fallback; and it is the text the README shows.

@@ -4,7 +4,8 @@
 # library: no heap, no exceptions, no RTTI, no I/O, in the host and the
 # firmware builds alike. It needs no C++ runtime, so a C compiler can link it
 # (with -lm): tests/consumer builds a C program with pkg-config and cc.
-add_library(sailopt_c STATIC status.cpp close_hauled.cpp tack7.cpp tack10.cpp controller.cpp)
+add_library(sailopt_c STATIC status.cpp close_hauled.cpp tack7.cpp tack10.cpp controller.cpp
+  f32_close_hauled.cpp f32_tack7.cpp f32_tack10.cpp)
 add_library(sailopt::sailopt_c ALIAS sailopt_c)
 target_link_libraries(sailopt_c PRIVATE sailopt)
 target_include_directories(sailopt_c PUBLIC

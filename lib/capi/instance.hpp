@@ -2,7 +2,9 @@
 // The C API's implementation for one instantiation (sailopt.h): the object
 // that lives in the caller's storage, and the checked operations on it. Each
 // <name>.cpp defines its handle type from Instance<Nlp> and the extern "C"
-// functions with SAILOPT_CAPI_DEFINE. No heap, no exceptions, no I/O.
+// functions with SAILOPT_CAPI_DEFINE. No heap, no exceptions, no I/O. The
+// float families (sailopt_f32_*) are the same code on a float Nlp: their
+// arrays, arguments and results are float, as the solve's arithmetic.
 #pragma once
 
 #include <cmath>
@@ -36,16 +38,31 @@ static_assert(SAILOPT_MODEL_ZERO_APPARENT_WIND == static_cast<int>(ModelStatus::
 static_assert(SAILOPT_MODEL_NON_FINITE == static_cast<int>(ModelStatus::kNonFinite));
 static_assert(SAILOPT_NX == kStateDim && SAILOPT_NU == kControlDim);
 
+// The C result struct of a scalar: sailopt_result (double), sailopt_f32_result.
+template <class Real>
+struct CResultOf;
+template <>
+struct CResultOf<double> {
+  using type = sailopt_result;
+};
+template <>
+struct CResultOf<float> {
+  using type = sailopt_f32_result;
+};
+
 template <class Nlp>
 struct Instance {
   using Solver = OcpSqp<Nlp>;
   using Vector = typename Nlp::Vector;
+  using Real = typename Nlp::Scalar;
+  using CResult = typename CResultOf<Real>::type;
   static constexpr int kN = Nlp::kN, kNx = Nlp::kNx, kNu = Nlp::kNu;
   static constexpr std::size_t kStateValues = static_cast<std::size_t>((kN + 1) * kNx);
   static constexpr std::size_t kControlValues = static_cast<std::size_t>(kN * kNu);
   // Distinct per instantiation, so that a handle of another family is refused.
-  static constexpr std::uint32_t kMagic =
-      0x5A110000u | (static_cast<std::uint32_t>(Nlp::Problem::kKind) << 8) | static_cast<std::uint32_t>(kN);
+  static constexpr std::uint32_t kMagic = 0x5A110000u | (sizeof(Real) == 4 ? 0x8000u : 0u) |
+                                          (static_cast<std::uint32_t>(Nlp::Problem::kKind) << 8) |
+                                          static_cast<std::uint32_t>(kN);
 
   std::uint32_t magic = kMagic;
   Nlp nlp;
@@ -53,7 +70,7 @@ struct Instance {
   Vector guess = Vector::Zero();  // the caller's guess, if has_guess
   bool has_guess = false;
   bool has_result = false;
-  sailopt_result result{};
+  CResult result{};
   const typename Solver::Result* last = nullptr;  // the trajectory of the last solve, in sqp
 };
 
@@ -80,7 +97,7 @@ sailopt_status init(void* storage, std::size_t bytes, Handle** handle) {
 }
 
 template <class Handle>
-sailopt_status set_wind(Handle* h, double wind_x, double wind_y) {
+sailopt_status set_wind(Handle* h, typename Handle::Real wind_x, typename Handle::Real wind_y) {
   if (const sailopt_status s = check(h); s != SAILOPT_OK) return s;
   if (!std::isfinite(wind_x) || !std::isfinite(wind_y)) return SAILOPT_ERROR_BAD_VALUE;
   h->nlp.data().parameters = {wind_x, wind_y};
@@ -96,8 +113,8 @@ inline sailopt_status check_count(std::size_t given, std::size_t needed) {
 }
 
 template <class Handle>
-sailopt_status set_guess(Handle* h, const double* states, std::size_t n_states, const double* controls,
-                         std::size_t n_controls) {
+sailopt_status set_guess(Handle* h, const typename Handle::Real* states, std::size_t n_states,
+                         const typename Handle::Real* controls, std::size_t n_controls) {
   using Nlp = decltype(h->nlp);
   if (const sailopt_status s = check(h); s != SAILOPT_OK) return s;
   if (states == nullptr || controls == nullptr) return SAILOPT_ERROR_NULL;
@@ -129,7 +146,7 @@ template <class Handle>
 sailopt_status set_max_iterations(Handle* h, int max_iterations) {
   if (const sailopt_status s = check(h); s != SAILOPT_OK) return s;
   if (max_iterations < 1) return SAILOPT_ERROR_BAD_VALUE;
-  SqpSettings settings = h->sqp.settings();
+  auto settings = h->sqp.settings();
   settings.max_iterations = max_iterations;
   h->sqp.set_settings(settings);
   h->has_result = false;
@@ -139,7 +156,7 @@ sailopt_status set_max_iterations(Handle* h, int max_iterations) {
 
 template <class Handle, class Result>
 void record(Handle* h, const Result& r) {
-  sailopt_result& out = h->result;
+  typename Handle::CResult& out = h->result;
   out.status = static_cast<sailopt_status>(r.status);
   out.qp_status = static_cast<sailopt_qp_status>(r.qp_status);
   out.model_status = static_cast<sailopt_model_status>(h->nlp.last_eval_status());
@@ -158,7 +175,7 @@ void record(Handle* h, const Result& r) {
 // simulation fails there is no iterate, only the model's cause.
 template <class Handle>
 void record_guess_failure(Handle* h) {
-  h->result = sailopt_result{};
+  h->result = typename Handle::CResult{};
   h->result.status = SAILOPT_EVALUATION_FAILURE;
   h->result.model_status = static_cast<sailopt_model_status>(h->nlp.last_eval_status());
   h->result.objective = h->result.vmg = NAN;
@@ -180,7 +197,7 @@ sailopt_status solve(Handle* h) {
 }
 
 template <class Handle>
-sailopt_status result(const Handle* h, sailopt_result* out) {
+sailopt_status result(const Handle* h, typename Handle::CResult* out) {
   if (const sailopt_status s = check(h); s != SAILOPT_OK) return s;
   if (out == nullptr) return SAILOPT_ERROR_NULL;
   if (!h->has_result) return SAILOPT_ERROR_NO_RESULT;
@@ -190,7 +207,7 @@ sailopt_status result(const Handle* h, sailopt_result* out) {
 
 // Copies node i's state (kStates) or interval i's control of the last iterate.
 template <bool kStates, class Handle>
-sailopt_status trajectory(const Handle* h, double* out, std::size_t capacity) {
+sailopt_status trajectory(const Handle* h, typename Handle::Real* out, std::size_t capacity) {
   using Nlp = decltype(h->nlp);
   if (const sailopt_status s = check(h); s != SAILOPT_OK) return s;
   if (out == nullptr) return SAILOPT_ERROR_NULL;
@@ -210,8 +227,9 @@ sailopt_status trajectory(const Handle* h, double* out, std::size_t capacity) {
 
 // The handle type sailopt_<name> and its extern "C" family, for one Nlp,
 // with the compile-time checks of the header's storage constants: enough,
-// and within 512 bytes (the header rounds sizeof up to 256 bytes).
-#define SAILOPT_CAPI_DEFINE(name, NLP, STORAGE_BYTES)                                                       \
+// and within 512 bytes (the header rounds sizeof up to 256 bytes). REAL and
+// RESULT: double and sailopt_result, or float and sailopt_f32_result.
+#define SAILOPT_CAPI_DEFINE(name, NLP, STORAGE_BYTES, REAL, RESULT)                                         \
   struct sailopt_##name : sailopt::capi::Instance<NLP> {};                                                  \
   static_assert(sizeof(sailopt_##name) <= (STORAGE_BYTES), "raise " #STORAGE_BYTES " in sailopt.h");        \
   static_assert((STORAGE_BYTES) - sizeof(sailopt_##name) < 512, "lower " #STORAGE_BYTES " in sailopt.h");    \
@@ -220,11 +238,11 @@ sailopt_status trajectory(const Handle* h, double* out, std::size_t capacity) {
   sailopt_status sailopt_##name##_init(void* storage, size_t bytes, sailopt_##name** h) {                   \
     return sailopt::capi::init(storage, bytes, h);                                                          \
   }                                                                                                         \
-  sailopt_status sailopt_##name##_set_wind(sailopt_##name* h, double wind_x, double wind_y) {               \
+  sailopt_status sailopt_##name##_set_wind(sailopt_##name* h, REAL wind_x, REAL wind_y) {                   \
     return sailopt::capi::set_wind(h, wind_x, wind_y);                                                      \
   }                                                                                                         \
-  sailopt_status sailopt_##name##_set_guess(sailopt_##name* h, const double* states, size_t n_states,       \
-                                            const double* controls, size_t n_controls) {                    \
+  sailopt_status sailopt_##name##_set_guess(sailopt_##name* h, const REAL* states, size_t n_states,         \
+                                            const REAL* controls, size_t n_controls) {                      \
     return sailopt::capi::set_guess(h, states, n_states, controls, n_controls);                             \
   }                                                                                                         \
   sailopt_status sailopt_##name##_clear_guess(sailopt_##name* h) { return sailopt::capi::clear_guess(h); } \
@@ -232,13 +250,13 @@ sailopt_status trajectory(const Handle* h, double* out, std::size_t capacity) {
     return sailopt::capi::set_max_iterations(h, max_iterations);                                            \
   }                                                                                                         \
   sailopt_status sailopt_##name##_solve(sailopt_##name* h) { return sailopt::capi::solve(h); }              \
-  sailopt_status sailopt_##name##_result(const sailopt_##name* h, sailopt_result* result) {                 \
+  sailopt_status sailopt_##name##_result(const sailopt_##name* h, RESULT* result) {                         \
     return sailopt::capi::result(h, result);                                                                \
   }                                                                                                         \
-  sailopt_status sailopt_##name##_states(const sailopt_##name* h, double* states, size_t capacity) {        \
+  sailopt_status sailopt_##name##_states(const sailopt_##name* h, REAL* states, size_t capacity) {          \
     return sailopt::capi::trajectory<true>(h, states, capacity);                                            \
   }                                                                                                         \
-  sailopt_status sailopt_##name##_controls(const sailopt_##name* h, double* controls, size_t capacity) {    \
+  sailopt_status sailopt_##name##_controls(const sailopt_##name* h, REAL* controls, size_t capacity) {      \
     return sailopt::capi::trajectory<false>(h, controls, capacity);                                         \
   }                                                                                                         \
   }

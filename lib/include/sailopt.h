@@ -65,6 +65,9 @@ extern "C" {
 #define SAILOPT_TACK7_STORAGE_BYTES 14848
 #define SAILOPT_TACK10_STORAGE_BYTES 21760
 #define SAILOPT_CONTROLLER_STORAGE_BYTES 42496
+#define SAILOPT_F32_CLOSE_HAULED_STORAGE_BYTES 2048
+#define SAILOPT_F32_TACK7_STORAGE_BYTES 7936
+#define SAILOPT_F32_TACK10_STORAGE_BYTES 11264
 
 typedef enum sailopt_status {
   /* The call succeeded; after solve: a KKT point within the tolerances. */
@@ -169,6 +172,67 @@ sailopt_status sailopt_tack10_solve(sailopt_tack10* h);
 sailopt_status sailopt_tack10_result(const sailopt_tack10* h, sailopt_result* result);
 sailopt_status sailopt_tack10_states(const sailopt_tack10* h, double* states, size_t capacity);
 sailopt_status sailopt_tack10_controls(const sailopt_tack10* h, double* controls, size_t capacity);
+
+/* The same three families in single precision, sailopt_f32_<name>_*: the
+ * model, the derivatives, the QP and the SQP compute in float with the float
+ * tolerances of sailopt's settings.hpp (stationarity 2.3e-4, feasibility and
+ * complementarity 2.3e-5), for an FPU without double (Cortex-M4F, M33), where
+ * each double operation is a library call. Arrays, arguments and results are
+ * float; statuses, layouts and errors as above. Why a second set of
+ * functions and not a configure option: one library and one header serve
+ * both precisions (the host tests one against the other), a caller cannot
+ * pair a float library with a double header by mistake, and each family is
+ * an object file of its own, so an image that calls only these links no
+ * double solver. docs/c-api.md. */
+typedef struct sailopt_f32_result {
+  sailopt_status status;
+  sailopt_qp_status qp_status;
+  sailopt_model_status model_status;
+  int iterations;
+  int qp_iterations;
+  float objective;
+  float vmg;
+  float stationarity;
+  float feasibility;
+  float complementarity;
+} sailopt_f32_result;
+
+typedef struct sailopt_f32_close_hauled sailopt_f32_close_hauled;
+typedef struct sailopt_f32_tack7 sailopt_f32_tack7;
+typedef struct sailopt_f32_tack10 sailopt_f32_tack10;
+
+sailopt_status sailopt_f32_close_hauled_init(void* storage, size_t storage_bytes, sailopt_f32_close_hauled** handle);
+sailopt_status sailopt_f32_close_hauled_set_wind(sailopt_f32_close_hauled* h, float wind_x, float wind_y);
+sailopt_status sailopt_f32_close_hauled_set_guess(sailopt_f32_close_hauled* h, const float* states, size_t n_states,
+                                                  const float* controls, size_t n_controls);
+sailopt_status sailopt_f32_close_hauled_clear_guess(sailopt_f32_close_hauled* h);
+sailopt_status sailopt_f32_close_hauled_set_max_iterations(sailopt_f32_close_hauled* h, int max_iterations);
+sailopt_status sailopt_f32_close_hauled_solve(sailopt_f32_close_hauled* h);
+sailopt_status sailopt_f32_close_hauled_result(const sailopt_f32_close_hauled* h, sailopt_f32_result* result);
+sailopt_status sailopt_f32_close_hauled_states(const sailopt_f32_close_hauled* h, float* states, size_t capacity);
+sailopt_status sailopt_f32_close_hauled_controls(const sailopt_f32_close_hauled* h, float* controls, size_t capacity);
+
+sailopt_status sailopt_f32_tack7_init(void* storage, size_t storage_bytes, sailopt_f32_tack7** handle);
+sailopt_status sailopt_f32_tack7_set_wind(sailopt_f32_tack7* h, float wind_x, float wind_y);
+sailopt_status sailopt_f32_tack7_set_guess(sailopt_f32_tack7* h, const float* states, size_t n_states,
+                                           const float* controls, size_t n_controls);
+sailopt_status sailopt_f32_tack7_clear_guess(sailopt_f32_tack7* h);
+sailopt_status sailopt_f32_tack7_set_max_iterations(sailopt_f32_tack7* h, int max_iterations);
+sailopt_status sailopt_f32_tack7_solve(sailopt_f32_tack7* h);
+sailopt_status sailopt_f32_tack7_result(const sailopt_f32_tack7* h, sailopt_f32_result* result);
+sailopt_status sailopt_f32_tack7_states(const sailopt_f32_tack7* h, float* states, size_t capacity);
+sailopt_status sailopt_f32_tack7_controls(const sailopt_f32_tack7* h, float* controls, size_t capacity);
+
+sailopt_status sailopt_f32_tack10_init(void* storage, size_t storage_bytes, sailopt_f32_tack10** handle);
+sailopt_status sailopt_f32_tack10_set_wind(sailopt_f32_tack10* h, float wind_x, float wind_y);
+sailopt_status sailopt_f32_tack10_set_guess(sailopt_f32_tack10* h, const float* states, size_t n_states,
+                                            const float* controls, size_t n_controls);
+sailopt_status sailopt_f32_tack10_clear_guess(sailopt_f32_tack10* h);
+sailopt_status sailopt_f32_tack10_set_max_iterations(sailopt_f32_tack10* h, int max_iterations);
+sailopt_status sailopt_f32_tack10_solve(sailopt_f32_tack10* h);
+sailopt_status sailopt_f32_tack10_result(const sailopt_f32_tack10* h, sailopt_f32_result* result);
+sailopt_status sailopt_f32_tack10_states(const sailopt_f32_tack10* h, float* states, size_t capacity);
+sailopt_status sailopt_f32_tack10_controls(const sailopt_f32_tack10* h, float* controls, size_t capacity);
 
 /* The channel beat's receding-horizon controller (the C++ class
  * sailopt::Controller of ocp/controller.hpp on models/sailboat/channel_beat.hpp):

@@ -9,17 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "check.h"
 #include "sailopt.h"
 
-static int failures = 0;
-
-#define CHECK(cond, reason)                                                    \
-  do {                                                                         \
-    if (!(cond)) {                                                             \
-      ++failures;                                                              \
-      printf("%s:%d: FAILED %s\n  because %s\n", __FILE__, __LINE__, #cond, reason); \
-    }                                                                          \
-  } while (0)
 
 /* Heap storage is fine in a host test: aligned up by hand, since C99 has no
  * aligned allocation; `offset` bytes past the aligned start to misalign it. */

@@ -18,6 +18,12 @@
 // Every tolerance is relative to the data's scale where its comment says so
 // (distances in x-space, terms of the sum it tests); the SQP's residuals
 // are unscaled (sqp.hpp: the models are O(1..10) in every unit).
+// The OCP layer's settings follow the same rule in the problem's scalar
+// (ProblemScalar, ocp/problem.hpp), each naming its p: the controller's
+// (BasicControllerSettings, ocp/controller.hpp) and the derivative check's
+// (ocp/derivative_check.hpp). A solved float result meets the float SQP
+// tolerances below when its KKT residuals are recomputed in double at its
+// point (tests/test_ocp_float.cpp).
 #pragma once
 
 #include <concepts>

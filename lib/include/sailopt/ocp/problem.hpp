@@ -21,6 +21,7 @@
 #include <tuple>
 
 #include "sailopt/core/jet.hpp"
+#include "sailopt/core/nlp.hpp"
 
 namespace sailopt {
 
@@ -50,20 +51,11 @@ template <class T, int kSize>
 using Values = std::array<T, static_cast<std::size_t>(kSize)>;
 
 // The scalar a problem computes in: its member type Scalar (OcpDefaults'
-// fourth parameter), double if it has none. The whole OCP layer (data,
-// derivatives, QP, SQP, controller) runs in it: on a single-precision FPU
-// one double operand anywhere is a call into software double.
+// fourth parameter), double if it has none, as for an NLP. The whole OCP
+// layer (data, derivatives, QP, SQP, controller) runs in it: on a
+// single-precision FPU one double operand anywhere is a library call.
 template <class P>
-struct ProblemScalarOf {
-  using type = double;
-};
-template <class P>
-  requires requires { typename P::Scalar; }
-struct ProblemScalarOf<P> {
-  using type = typename P::Scalar;
-};
-template <class P>
-using ProblemScalar = typename ProblemScalarOf<P>::type;
+using ProblemScalar = NlpScalar<P>;
 
 // Where a stage function is evaluated: the one home of the grid and the
 // parameters (OcpData), so that a run-time change of data().dt or of the
