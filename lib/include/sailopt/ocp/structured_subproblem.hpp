@@ -639,21 +639,26 @@ class RiccatiQp {
 template <class P, class S>
 void RiccatiQp<P, S>::border_column(int j, Trajectory& t) {
   if (j == kBorderXi) return solve_lq(cross_, cross_n_, qp_->f, StateVec::Zero(), t);
-  std::array<StageVec, kN> grad;
-  for (StageVec& g : grad) g.setZero();
-  std::array<StateVec, kN> e;
-  for (StateVec& o : e) o.setZero();
-  StateVec x0 = StateVec::Zero(), grad_n = StateVec::Zero();
-  if (j < kZ0) {  // a unit dx_0, seen at x_N through the cross term
-    x0[j] = 1;
-    grad_n = qp_->QN_x0.col(j);
-  } else {  // a unit nu_r: C0' e_r at dx_0 (its value gradient), CN' e_r at dx_N
-    if constexpr (kNc > 0) {
-      grad_n = qp_->CN.row(j - kBorderNu).transpose();
-      if constexpr (kFreeStart) grad[0].template head<kNx>() = qp_->C0.row(j - kBorderNu).transpose();
+  if constexpr (kBorder > 1) {
+    std::array<StageVec, kN> grad;
+    for (StageVec& g : grad) g.setZero();
+    std::array<StateVec, kN> e;
+    for (StateVec& o : e) o.setZero();
+    StateVec x0 = StateVec::Zero(), grad_n = StateVec::Zero();
+    if constexpr (kFreeStart) {
+      if (j < kZ0) {  // a unit dx_0, seen at x_N through the cross term
+        x0[j] = 1;
+        grad_n = qp_->QN_x0.col(j);
+      }
     }
+    if constexpr (kNc > 0) {
+      if (j >= kBorderNu) {  // a unit nu_r: C0' e_r at dx_0 (its value gradient), CN' e_r at dx_N
+        grad_n = qp_->CN.row(j - kBorderNu).transpose();
+        if constexpr (kFreeStart) grad[0].template head<kNx>() = qp_->C0.row(j - kBorderNu).transpose();
+      }
+    }
+    solve_lq(grad, grad_n, e, x0, t);
   }
-  solve_lq(grad, grad_n, e, x0, t);
 }
 
 template <class P, class S>
