@@ -2,8 +2,8 @@
 // Host time per SQP iteration on the cart-pole (examples/cart_pole)
 // at N = 20 .. 320, the condensed path (dense active-set QP) beside the
 // structured one (Riccati interior point), in one run; each solver's
-// sizeof; and each path's growth from N = 80 to N = 320. A benchmark: it
-// prints figures, it asserts nothing.
+// sizeof (at N = 80 also the structured controller's); each path's growth
+// from N = 80 to N = 320. A benchmark: it prints figures, it asserts nothing.
 //   cmake --build build/host --target bench_structured && build/host/host/bench_structured
 #include <algorithm>
 #include <chrono>
@@ -13,6 +13,7 @@
 
 #include "cart_pole/cart_pole.hpp"
 #include "sailopt/core/sqp.hpp"
+#include "sailopt/ocp/controller.hpp"
 #include "sailopt/ocp/condensing.hpp"
 #include "sailopt/ocp/structured_subproblem.hpp"
 
@@ -75,6 +76,10 @@ int main() {
   row<20>(20);
   row<40>(10);
   const Row r80 = row<80>(6);
+  using P80 = cart_pole::CartPole<80>;
+  using Sub80 = StructuredSubproblem<ShootingNlp<P80>>;
+  std::printf("  N = 80 structured: sizeof(Controller) %zu, sizeof(QpData) %zu, sizeof(RiccatiQp) %zu (its stack frame)\n",
+              sizeof(Controller<P80, ControllerMode::kSqp, Sub80>), sizeof(Sub80::QpData), sizeof(Sub80::Qp));
   row<160>(3);
   const Row r320 = row<320>(2);
   std::printf("growth N = 80 -> 320 per iteration: dense %.1fx, structured %.1fx\n",
