@@ -287,3 +287,10 @@ target_include_directories(sailopt_structured_tests PRIVATE ${CMAKE_CURRENT_SOUR
 target_compile_options(sailopt_structured_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_structured_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main sailopt::host)
 catch_discover_tests(sailopt_structured_tests)
+
+# Constraints a measured state breaks: stage-0 rows, soft constraints (ocp/soft.hpp).
+add_executable(sailopt_soft_tests test_soft.cpp)
+target_include_directories(sailopt_soft_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples/unicycle)
+target_compile_options(sailopt_soft_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_soft_tests PRIVATE sailopt::sailopt sailopt::host Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_soft_tests)

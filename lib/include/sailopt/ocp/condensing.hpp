@@ -23,6 +23,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include "sailopt/core/bfgs.hpp"
 #include "sailopt/core/nlp.hpp"
@@ -338,8 +339,24 @@ class CondensedSubproblem {
         qp.C(row, kXi) = s.g_jacobian.row(j).dot(wi.col(kXi)) + violation_shift(gj, lo[j], up[j]);
         qp.cl[row] = lo[j] - gj - offset[j];
         qp.cu[row] = up[j] - gj - offset[j];
+        if (constant_row(i, qp.C.row(row).leftCols(active))) leave_out(row, qp);
       }
     }
+  }
+
+  // With x_0 fixed, a stage-0 row with no coefficient on du_0 depends on the
+  // measured x_0 alone: no step changes it, and a measurement that violates
+  // it by any amount (1e-7 inside an obstacle) would make the QP infeasible.
+  // It is left out of the QP, as acados leaves such rows out at stage 0; its
+  // value stays in c, so the SQP's feasibility residual still reports it.
+  template <class Row>
+  static bool constant_row(int i, const Row& coefficients) {
+    return !kFreeStart && i == 0 && coefficients.isZero(0.0);
+  }
+  static void leave_out(int row, QpData& qp) {
+    qp.C(row, kXi) = 0.0;
+    qp.cl[row] = -std::numeric_limits<double>::infinity();
+    qp.cu[row] = std::numeric_limits<double>::infinity();
   }
 
   // move_initial_state's rows: the state bounds at node i + 1 and the path
