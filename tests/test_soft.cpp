@@ -238,3 +238,30 @@ TEST_CASE("soft constraints: a disturbance past a soft bound, slack in the plan,
     CHECK(r.sqp_status == SqpStatus::kLocallyInfeasible);
   }
 }
+
+namespace {
+// The unicycle's obstacle row soft on its lower side (|p - c|^2 >= r^2).
+struct ObstacleSoftly {
+  static constexpr std::array<SoftConstraint, 1> kSoft = {SoftConstraint{SoftKind::kPathRow, 0, SoftSide::kLower, 1e3}};
+};
+}  // namespace
+
+TEST_CASE("soft constraints: the unicycle's soft obstacle row reaches the hard optimum from the same guess", "[soft]") {
+  using Hard = ShootingNlp<unicycle::Problem>;
+  using Soft = ShootingNlp<Softened<unicycle::Problem, ObstacleSoftly>>;
+  auto hard_nlp = std::make_unique<Hard>();
+  auto hard_sqp = std::make_unique<OcpSqp<Hard>>();
+  const auto& hard = verified(*hard_sqp, *hard_nlp, "hard");
+  const double largest = hard.y.tail<Hard::kIneq>().cwiseAbs().maxCoeff();
+  INFO("the obstacle rows' largest multiplier " << largest);
+  REQUIRE(largest > 0.0);  // the obstacle binds
+  REQUIRE(largest < ObstacleSoftly::kSoft[0].l1);
+  auto soft_nlp = std::make_unique<Soft>();
+  auto soft_sqp = std::make_unique<OcpSqp<Soft>>();
+  const auto& soft = verified(*soft_sqp, *soft_nlp, "soft");
+  // A non-convex problem: the same local optimum (the guess's side of the
+  // obstacle), to the SQP's tolerances.
+  CHECK(distance<Hard, Soft>(hard.x, soft.x) <= 1e-7);
+  CHECK(slack_use<Soft>(soft.x, 1e-8).count == 0);
+  CHECK(soft.objective == Approx(hard.objective).margin(1e-8));
+}
