@@ -15,12 +15,14 @@ using namespace sailopt;
 
 namespace {
 
-// The unicycle measured on the obstacle's lowest point, 1e-7 inside it in
-// the row's value (|p - c|^2 = r^2 - 1e-7), driving along +x at 1 m/s:
-// tangent to the circle, so node 1 is outside it by ~0.06 m^2 whatever
-// the control. The stage-0 row depends on the measured x_0 alone.
+// The unicycle measured on the obstacle's lowest point, kScale * 1e-7
+// inside it in the row's value (|p - c|^2 = r^2 - kScale 1e-7), driving
+// along +x at 1 m/s: tangent to the circle, so node 1 is outside it by
+// ~0.06 m^2 whatever the control. The stage-0 row depends on the measured
+// x_0 alone.
+template <int kScale = 1>
 struct OnTheObstacle : unicycle::Problem {
-  static constexpr double kInside = 1e-7;  // m^2, the stage-0 row's violation
+  static constexpr double kInside = kScale * 1e-7;  // m^2, the stage-0 row's violation
   template <class Data>
   void defaults(Data& d) const {
     unicycle::Problem::defaults(d);
@@ -131,7 +133,7 @@ double distance(const typename HardNlp::Vector& hard, const typename SoftNlp::Ve
 }  // namespace
 
 TEST_CASE("soft constraints: a stage-0 row the measured state violates by 1e-7 is left out of the QP", "[soft]") {
-  using Nlp = ShootingNlp<OnTheObstacle>;
+  using Nlp = ShootingNlp<OnTheObstacle<>>;
   ControllerSettings settings;
   SECTION("one solve: the SQP converges, and its residual still reports the row") {
     auto nlp = std::make_unique<Nlp>();
@@ -143,11 +145,11 @@ TEST_CASE("soft constraints: a stage-0 row the measured state violates by 1e-7 i
     REQUIRE(r.solved());
     // The row's value is reported: the measured 1e-7 (up to rounding of
     // r^2 = 0.64 in the row, 1e-16), within the controller's 1e-6.
-    CHECK(r.kkt.feasibility >= 0.99 * OnTheObstacle::kInside);
+    CHECK(r.kkt.feasibility >= 0.99 * OnTheObstacle<>::kInside);
     CHECK(r.kkt.feasibility <= settings.sqp.feasibility_tol);
   }
   SECTION("closed loop: converged at every step, no fallback") {
-    auto controller = std::make_unique<Controller<OnTheObstacle>>(OnTheObstacle{}, settings);
+    auto controller = std::make_unique<Controller<OnTheObstacle<>>>(OnTheObstacle<>{}, settings);
     typename Nlp::StateVec x = controller->nlp().data().x0;
     controller->reset(x, {});
     for (int k = 0; k < 10; ++k) {
@@ -163,6 +165,19 @@ TEST_CASE("soft constraints: a stage-0 row the measured state violates by 1e-7 i
               DefaultStatus::kOk);
       for (int j = 0; j < 4; ++j) x[j] = next[j];
     }
+  }
+  SECTION("a violation above the feasibility tolerance: the iteration cap, the plan applied, no fallback") {
+    using Deep = OnTheObstacle<10000>;  // 1e-3 m^2 inside
+    auto controller = std::make_unique<Controller<Deep>>(Deep{}, settings);
+    const auto x0 = controller->nlp().data().x0;
+    controller->reset(x0, {});
+    const auto r = controller->step(x0, {});
+    CHECK(r.status == ControlStatus::kIterationCap);
+    CHECK_FALSE(r.fallback);
+    CHECK(r.safe);
+    // The rest of the problem is solved: only the row's own value is left.
+    CHECK(r.kkt.stationarity <= settings.sqp.stationarity_tol);
+    CHECK(r.kkt.feasibility == Approx(Deep::kInside).epsilon(1e-6));
   }
 }
 

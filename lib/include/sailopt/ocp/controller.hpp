@@ -38,6 +38,15 @@
 // max_iterations (then the alternative start, as in kSqp), in either mode.
 // A refused measurement alone keeps the plan, which still holds for the next.
 //
+// Constraints the measurement breaks (docs/soft-constraints.md): a stage-0
+// path row on x_0 alone is left out of the QP (condensing.hpp), so a
+// measured state slightly inside it is no failure; one violated beyond the
+// SQP's feasibility tolerance ends each solve at the iteration cap (the
+// plan applied). A measured state from which a hard state bound or row
+// cannot be met over the horizon makes the QP infeasible and the call fall
+// back (kSolverFailure, locally infeasible); softened (Softened, ocp/soft.hpp)
+// the plan uses its slacks and the call converges.
+//
 // Sizes are the problem's, at compile time; no heap. The object is large
 // (the SQP's or the QP's workspace): the caller places it (static storage
 // on a microcontroller, the heap in host tests outside the step).

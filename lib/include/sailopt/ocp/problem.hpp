@@ -165,7 +165,10 @@ concept HasGuesses = requires(const P& p, OcpData<P>& d, Eigen::Matrix<double, P
 // Every function takes the Stage s (its index, s.dt, the parameters s.p):
 //   Status dynamics(s, x, u, xdot) or Status discrete_step(s, x, u, next);
 //   T stage_cost(s, x, u); T terminal_cost(s, x)  (s.index = N);
-//   void path_constraints(s, x, u, g)  (g has kNg entries);
+//   void path_constraints(s, x, u, g)  (g has kNg entries; with x_0 fixed
+//     a stage-0 row with no derivative in u_0 is a constant of the QP and
+//     left out of it, its value still in the feasibility residual; rows
+//     and state bounds may be made soft, ocp/soft.hpp);
 //   void defaults(OcpData<P>&): dt, bounds, parameters, x0, coupling rhs;
 //   void initial_guess(x0, controls): the guess the NLP simulates forward,
 //     or void initial_trajectory(states, controls): a guess of every node's

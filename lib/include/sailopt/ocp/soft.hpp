@@ -14,8 +14,8 @@
 // Why a wrapper that adds slack controls and rows, and not slacks inside the
 // shooting NLP and the QP: a slack is then an input of the stage like any
 // control, so the NLP, the AD, the condensing, the SQP's KKT test, the
-// controller's plan shift and warm start, Ipopt's cross-check and the
-// independent check all see it with no code of their own, and the sizes
+// controller's plan shift and warm start and the independent check all
+// see it with no code of their own, and the sizes
 // stay compile-time (kNu grows by one per soft constraint, kNg by the rows
 // below). The cost is a slack per soft constraint and stage in the QP;
 // acados' slacks, QP variables beside the stage's, would be cheaper only in
