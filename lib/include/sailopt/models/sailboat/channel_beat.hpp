@@ -4,14 +4,14 @@
 //
 //   state    x = (gamma, px, py, vx, vy, alpha_prev)   (paper (1), plus the sail
 //            angle applied in the previous interval)
-//   controls u = (omega, alpha, s)                     (paper (3), plus the slack s)
+//   controls u = (omega, alpha, s)                     (paper (3), plus the channel's slack s)
 //   params   p = the true wind w (m/s), measured each control period (kNp = 2)
 //   step     (gamma .. vy)+ = RK4 of the paper's dynamics (4)-(20) in the wind p,
 //            alpha_prev+ = alpha                        (a discrete map, kDiscrete)
 //   cost     sum_i [ w_omega omega_i^2 + w_dalpha (alpha_i - alpha_prev_i)^2 + rho s_i ]
 //            - e_up' p_N - kappa |v_N|^2 / 2,   e_up = -w / |w|: the progress
 //            against the wind, and the terminal value of the boat's speed
-//   rows     py_i - s_i <= W/2,  -py_i - s_i <= W/2   (i < N; the channel, soft)
+//   rows     -W/2 - s_i <= py_i <= W/2 + s_i         (i < N; the channel, soft)
 //   bounds   |omega| <= omega_l, |alpha| <= phi_l, |gamma_i| <= phi_l (i = 1..N),
 //            s >= 0: the paper's (47) with erratum E3, and the slack's sign.
 //
@@ -26,7 +26,9 @@
 // state outside the channel (a gust, a late tack) makes the QP infeasible;
 // the slack keeps every problem feasible, and for rho above the rows'
 // multipliers the minimiser is that of the hard problem whenever it exists
-// (exact penalty, Nocedal & Wright theorem 17.3).
+// (exact penalty, Nocedal & Wright theorem 17.3). HardChannelBeat is the task
+// with the channel the hard row |py| <= W/2; ChannelBeat softens that row
+// (ocp/soft.hpp), which adds the slack s and its cost rho s.
 //
 // Why tacks need a second start: a tack flips the sail across the stall
 // peaks of (14) (alpha from +9.6 to -9.6 deg), which no local step from a
@@ -44,6 +46,7 @@
 #include "sailopt/ocp/integrator.hpp"
 #include "sailopt/ocp/problem.hpp"
 #include "sailopt/ocp/shooting_nlp.hpp"
+#include "sailopt/ocp/soft.hpp"
 
 namespace sailopt {
 
@@ -91,10 +94,6 @@ struct ChannelBeatSettings {
   // m / rad^2: flipping the sail in one interval (19.2 deg, a tack) costs
   // 0.11 m; spread over the horizon much less: a damping, not a veto.
   double w_dalpha = 1.0;
-  // m of progress per m of slack and interval: 50x the ~2 m of progress one
-  // metre of lateral room buys at the close-hauled course (vx / vy = 1.22,
-  // counted on two boards), so the l1 penalty is exact in practice.
-  double rho = 100.0;
   // s^2/m: the value of the kinetic energy the boat carries past the
   // horizon, kappa |v_N|^2 / 2 metres of progress. Without it the 3 s horizon
   // trades speed for height at its end (pinches: measured 64% of the
@@ -117,13 +116,12 @@ struct ChannelBeatSettings {
   double min_wind = 0.5;
 };
 
-struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
-  static constexpr int kNp = 2, kNg = 2;
+struct HardChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim - 1, 10> {
+  static constexpr int kNp = 2, kNg = 1;
   static constexpr Integrator kIntegrator = Integrator::kDiscrete;
-  // Positions and the slack enter every function affinely (p' = v, the cost
-  // -e_up' p_N, the channel rows): first derivatives only.
-  static constexpr std::array<bool, kNx + kNu> kSeeded = {true, false, false, true, true, true,
-                                                          true, true, false};
+  // Positions enter every function affinely (p' = v, the cost -e_up' p_N,
+  // the channel row): first derivatives only.
+  static constexpr std::array<bool, kNx + kNu> kSeeded = {true, false, false, true, true, true, true, true};
   static constexpr std::array<bool, kNx> kBoundedStates = {true, false, false, false, false, false};
   using Status = BeatStatus;
 
@@ -154,7 +152,6 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
     const T change = u[kAlpha] - x[kAlphaPrev];
     T cost = task.w_omega * square(u[kOmega]);
     cost += task.w_dalpha * square(change);
-    cost += task.rho * u[kSlack];
     return cost;
   }
   // -(e_up' p_N + kappa |v_N|^2 / 2): minus the distance made good against
@@ -171,10 +168,9 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
     return -upwind;
   }
   template <class T>
-  void path_constraints(const Stage<kNp>&, const Values<T, kNx>& x, const Values<T, kNu>& u,
+  void path_constraints(const Stage<kNp>&, const Values<T, kNx>& x, const Values<T, kNu>&,
                         Values<T, kNg>& g) const {
-    g[0] = x[kPy] - u[kSlack];     // <= W/2
-    g[1] = -x[kPy] - u[kSlack];    // <= W/2
+    g[0] = x[kPy];  // |py| <= W/2
   }
   // The measurement check the controller calls before it uses x0 and p.
   template <class StateVec>
@@ -192,9 +188,10 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
       d.x_lower[i][kGamma] = -params.angle_limit;  // (47), E3
       d.x_upper[i][kGamma] = params.angle_limit;
       if (i == kN) break;
-      d.u_lower[i] << -params.turn_rate_limit, -params.angle_limit, 0.0;
-      d.u_upper[i] << params.turn_rate_limit, params.angle_limit, Data::kInf;
-      d.g_upper[i].setConstant(0.5 * task.width);
+      d.u_lower[i] << -params.turn_rate_limit, -params.angle_limit;
+      d.u_upper[i] << params.turn_rate_limit, params.angle_limit;
+      d.g_lower[i][0] = -0.5 * task.width;
+      d.g_upper[i][0] = 0.5 * task.width;
     }
   }
   // The close-hauled optimum (37)-(39) on the starboard board, at the centre line.
@@ -230,16 +227,28 @@ struct ChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10> {
     constexpr double kTurn[kN] = {-1.0, -1.0, 0.06, 1.0, 1.0, 1.0, 0.43, -0.52, 0.0, 0.0};
     for (int i = 0; i < kN; ++i) {
       const double sail = i < 3 ? side : -side;
-      u[i] << side * kTurn[i] * params.turn_rate_limit, sail * deg_to_rad(9.6073), 0.0;
+      u[i] << side * kTurn[i] * params.turn_rate_limit, sail * deg_to_rad(9.6073);
     }
   }
   template <class Controls>
   static void hold_board(double side, Controls& u) {
-    for (auto& ui : u) ui << 0.0, side * deg_to_rad(9.6073), 0.0;
+    for (auto& ui : u) ui << 0.0, side * deg_to_rad(9.6073);
   }
 
  public:
 };
+
+// The channel soft on both sides, one slack: rho = 100 m of progress per m
+// of slack and interval, 50x the ~2 m of progress one metre of lateral room
+// buys at the close-hauled course (vx / vy = 1.22, counted on two boards),
+// so the l1 penalty is exact in practice.
+struct SoftChannel {
+  static constexpr std::array<SoftConstraint, 1> kSoft = {
+      SoftConstraint{SoftKind::kPathRow, 0, SoftSide::kBoth, 100.0}};
+};
+
+struct ChannelBeat : Softened<HardChannelBeat, SoftChannel> {};
+static_assert(ChannelBeat::kNu == kBeatControlDim && ChannelBeat::slack(0) == kSlack);
 
 using ChannelBeatNlp = ShootingNlp<ChannelBeat>;
 
