@@ -280,3 +280,56 @@ TEST_CASE("soft constraints: the unicycle's soft obstacle row reaches the hard o
   CHECK(slack_use<Soft>(soft.x, 1e-8).count == 0);
   CHECK(soft.objective == Approx(hard.objective).margin(1e-8));
 }
+
+namespace {
+// Every node's state on a path under the obstacle (its lowest point 0.1 m
+// below the obstacle's), the controls the differences along it: the
+// unicycle's own guess steers above it.
+void path_under(std::array<Eigen::Vector4d, unicycle::Problem::kN + 1>& x,
+                std::array<Eigen::Vector2d, unicycle::Problem::kN>& u) {
+  using U = unicycle::Problem;
+  constexpr double kPi = 3.141592653589793, kDepth = U::kRadius - U::kObstacleY + 0.1;
+  for (int i = 0; i <= U::kN; ++i) {
+    const double s = static_cast<double>(i) / U::kN;
+    const double slope = -kDepth * kPi / U::kTargetX * std::cos(kPi * s);
+    x[i] << U::kTargetX * s, -kDepth * std::sin(kPi * s), std::atan(slope), 1.4 * std::sin(kPi * s);
+  }
+  for (int i = 0; i < U::kN; ++i) {
+    const Eigen::Vector4d d = (x[i + 1] - x[i]) / U::kDt;
+    u[i] << std::clamp(d[3], -1.0, 1.0), std::clamp(d[2], -1.5, 1.5);
+  }
+}
+// The plan's side of the obstacle: the sign of py - c_y at the node nearest
+// its centre's x.
+template <class C>
+double side_of_obstacle(const C& controller) {
+  using Nlp = ShootingNlp<unicycle::Problem>;
+  int nearest = 0;
+  for (int i = 0; i <= Nlp::kN; ++i) {
+    const auto& x = controller.plan().x;
+    if (std::abs(x[Nlp::state_index(i, 0)] - unicycle::Problem::kObstacleX) <
+        std::abs(x[Nlp::state_index(nearest, 0)] - unicycle::Problem::kObstacleX))
+      nearest = i;
+  }
+  return controller.plan().x[Nlp::state_index(nearest, 1)] - unicycle::Problem::kObstacleY;
+}
+}  // namespace
+
+TEST_CASE("soft constraints: a controller's cold start from a state guess keeps the guess's side", "[soft]") {
+  using C = Controller<unicycle::Problem>;
+  const Eigen::Vector4d x0 = Eigen::Vector4d::Zero();
+  auto own = std::make_unique<C>();
+  own->reset(x0, {});
+  auto guided = std::make_unique<C>();
+  std::array<Eigen::Vector4d, unicycle::Problem::kN + 1> states;
+  std::array<Eigen::Vector2d, unicycle::Problem::kN> controls;
+  path_under(states, controls);
+  guided->reset(x0, {}, states, controls);
+  // Two local optima, one on each side: the problem's guess above, the
+  // caller's path below (the obstacle's edge is 0.8 m from its centre).
+  CHECK(side_of_obstacle(*own) > 0.7);
+  CHECK(side_of_obstacle(*guided) < -0.7);
+  const auto r = guided->step(x0, {});
+  CHECK(r.status == ControlStatus::kConverged);
+  CHECK(r.iterations <= 1);  // the cold start converged: the first step starts at its solution
+}

@@ -379,6 +379,25 @@ class Controller {
     if (!guess_plan(x0, p)) return;
     cold_start();
   }
+  // A cold plan from the caller's guess of every node's state and the
+  // controls, x_0 replaced by the measured x0 (multiple shooting's lifting,
+  // as the problem's initial_trajectory: a path around an obstacle need not
+  // be a simulated one); the problem's own guess, as reset's, if the model
+  // cannot be evaluated along it.
+  void reset(const StateVec& x0, const Params& p, const std::array<StateVec, Nlp::kN + 1>& states,
+             const Controls& u) {
+    const bool own = guess_plan(x0, p);
+    const typename Nlp::Vector kept = plan_.x;
+    for (int i = 1; i <= Nlp::kN; ++i) Nlp::state(plan_.x, i) = states[i];
+    for (int i = 0; i < Nlp::kN; ++i) Nlp::control(plan_.x, i) = u[i];
+    double f;
+    plan_usable_ = nlp_.evaluate(plan_.x, f, scratch_c_);
+    if (!plan_usable_) {
+      plan_.x = kept;
+      plan_usable_ = own;
+    }
+    if (plan_usable_) cold_start();
+  }
 
   // One control period: the measurement in, the control out.
   Result step(const StateVec& x0, const Params& p) {
