@@ -196,6 +196,7 @@ class CondensedSubproblem {
       }
     }
     set_coupling_rows(z, e, c, qp);
+    if constexpr (!kFreeStart && kNg > 0) leave_out_constant_rows(stage_[0], qp);
     qp.g[kXi] += elastic_weight;
     qp.H(kXi, kXi) += elastic_weight > 0 ? elastic_weight : 1.0;
     set_bounds(x, xl, xu, elastic_weight, qp);
@@ -339,24 +340,24 @@ class CondensedSubproblem {
         qp.C(row, kXi) = s.g_jacobian.row(j).dot(wi.col(kXi)) + violation_shift(gj, lo[j], up[j]);
         qp.cl[row] = lo[j] - gj - offset[j];
         qp.cu[row] = up[j] - gj - offset[j];
-        if (constant_row(i, qp.C.row(row).leftCols(active))) leave_out(row, qp);
       }
     }
   }
 
-  // With x_0 fixed, a stage-0 row with no coefficient on du_0 depends on the
-  // measured x_0 alone: no step changes it, and a measurement that violates
-  // it by any amount (1e-7 inside an obstacle) would make the QP infeasible.
-  // It is left out of the QP, as acados leaves such rows out at stage 0; its
-  // value stays in c, so the SQP's feasibility residual still reports it.
-  template <class Row>
-  static bool constant_row(int i, const Row& coefficients) {
-    return !kFreeStart && i == 0 && coefficients.isZero(0.0);
-  }
-  static void leave_out(int row, QpData& qp) {
-    qp.C(row, kXi) = 0.0;
-    qp.cl[row] = -std::numeric_limits<double>::infinity();
-    qp.cu[row] = std::numeric_limits<double>::infinity();
+  // With x_0 fixed, a stage-0 row with no coefficient on du_0 (its QP row is
+  // its derivative in u_0, dg_0/du_0, as dx_0 = 0) depends on the measured
+  // x_0 alone: no step changes it, and a measurement that violates it by any
+  // amount (1e-7 inside an obstacle) would make the QP infeasible. It is left
+  // out of the QP, as acados leaves such rows out at stage 0; its value stays
+  // in c, so the SQP's feasibility residual still reports it.
+  static void leave_out_constant_rows(const StageDerivatives<P>& s, QpData& qp) {
+    for (int j = 0; j < kNg; ++j) {
+      if (!(s.g_jacobian.row(j).template tail<kNu>().array() == 0.0).all()) continue;
+      const int row = kStateRows + j;
+      qp.C(row, kXi) = 0.0;
+      qp.cl[row] = -std::numeric_limits<double>::infinity();
+      qp.cu[row] = std::numeric_limits<double>::infinity();
+    }
   }
 
   // move_initial_state's rows: the state bounds at node i + 1 and the path
