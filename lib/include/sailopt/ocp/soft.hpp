@@ -89,6 +89,7 @@ constexpr int extra_rows(const SoftConstraint& c) {
 // Spec: a type with static constexpr std::array<SoftConstraint, K> kSoft.
 template <class P, class Spec>
 struct Softened : P {
+  using Scalar = ProblemScalar<P>;
   static constexpr auto kSoft = Spec::kSoft;
   static constexpr int kSlacks = static_cast<int>(kSoft.size());
   static constexpr int kNu = P::kNu + kSlacks;
@@ -149,8 +150,8 @@ struct Softened : P {
     auto cost = P::stage_cost(s, x, inner(u));
     for (int c = 0; c < kSlacks; ++c) {
       const auto& sc = u[slack(c)];
-      cost += kSoft[c].l1 * sc;
-      if (kSoft[c].l2 != 0.0) cost += (0.5 * kSoft[c].l2) * (sc * sc);
+      cost += static_cast<Scalar>(kSoft[c].l1) * sc;
+      if (kSoft[c].l2 != 0.0) cost += static_cast<Scalar>(0.5 * kSoft[c].l2) * (sc * sc);
     }
     return cost;
   }
@@ -164,7 +165,7 @@ struct Softened : P {
     Values<T, P::kNx> next{};
     if constexpr (kSoftensStates) {
       if (step(static_cast<const P&>(*this), s, x, v, next) != P::Status::kOk)
-        next.fill(T(std::numeric_limits<double>::quiet_NaN()));
+        next.fill(T(std::numeric_limits<Scalar>::quiet_NaN()));
     }
     for (int c = 0; c < kSlacks; ++c) {
       const SoftConstraint& k = kSoft[c];
@@ -249,11 +250,11 @@ struct Softened : P {
   // (a state bound's those of node i + 1, taken off the node where soft).
   template <class Own, class Data>
   static void soften(int c, int i, const Own& own, Data& d) {
-    constexpr double kInf = std::numeric_limits<double>::infinity();
+    constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
     const SoftConstraint& k = kSoft[c];
     const int where = k.kind == SoftKind::kState ? i + 1 : i;
     const bool soft = where >= k.first && where <= k.last;
-    d.u_lower[i][slack(c)] = 0.0;
+    d.u_lower[i][slack(c)] = Scalar(0);
     d.u_upper[i][slack(c)] = soft ? kInf : 0.0;
     const bool lower = k.side != SoftSide::kUpper, upper = k.side != SoftSide::kLower;
     int r = row(c);
@@ -264,7 +265,7 @@ struct Softened : P {
       }
       return;
     }
-    const double lo = own.x_lower[where][k.index], up = own.x_upper[where][k.index];
+    const Scalar lo = own.x_lower[where][k.index], up = own.x_upper[where][k.index];
     if (upper) {
       d.g_upper[i][r++] = soft ? up : kInf;
       if (soft) d.x_upper[where][k.index] = kInf;

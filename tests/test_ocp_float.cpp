@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: BSD-2-Clause
+// The OCP layer in float, with the float defaults of settings.hpp (no
+// tuning), on the paper's three problems. The references are the same
+// problems solved in double here, whose optima are checked elsewhere against
+// Ipopt and the paper (test_crosscheck.cpp, test_ocp.cpp, `sailopt paper`).
+// Hidden ([.known-failure], not run by CTest): with the float defaults the
+// SQP does not yet converge on these problems. The condensed QP's Hessian
+// is ill-conditioned at their optima (eigenvalues 0.3 to 8.7e5 on tack10,
+// still 1e5 apart after Jacobi scaling), beyond what the float convexity
+// test (pivots above 3.5e-4 of the largest diagonal entry) accepts, so the
+// SQP regularises every step and crawls. Run them with
+// `sailopt_ocp_float_tests "[float]"`.
+#include "float_check.hpp"
+#include "sailopt/models/sailboat/paper_problems.hpp"
+
+namespace {
+
+using namespace sailopt;
+
+// The paper's figure (vmg) in float within 1e-4 relative of the double one.
+template <int kN, Manoeuvre kM>
+void check_paper_problem() {
+  const auto t = float_check::check_float_solve<PaperProblem<kN, kM>, PaperProblem<kN, kM, float>>(1e-4);
+  const double vmg_double = vmg(t->nlp, t->d.r.x), vmg_float = vmg(t->nlp_float, t->f.r.x);
+  INFO("vmg float " << vmg_float << ", double " << vmg_double);
+  CHECK(std::abs(vmg_float - vmg_double) <= 1e-4 * vmg_double);
+}
+
+}  // namespace
+
+TEST_CASE("float: close-hauled solves, vmg within 1e-4 of double, KKT at the float tolerances", "[float][.known-failure]") {
+  check_paper_problem<1, Manoeuvre::kCloseHauled>();
+}
+TEST_CASE("float: tack7 solves, vmg within 1e-4 of double, KKT at the float tolerances", "[float][.known-failure]") {
+  check_paper_problem<7, Manoeuvre::kTack>();
+}
+TEST_CASE("float: tack10 solves, vmg within 1e-4 of double, KKT at the float tolerances", "[float][.known-failure]") {
+  check_paper_problem<10, Manoeuvre::kTack>();
+}
