@@ -78,6 +78,27 @@ add_executable(bench_qp EXCLUDE_FROM_ALL bench_qp.cpp)
 target_link_libraries(bench_qp PRIVATE sailopt::sailopt)
 target_compile_options(bench_qp PRIVATE -O3 ${host_warnings})
 
+# The QPs the SQP and the controller solve, recorded and timed cold and
+# warm (host/qp_recorder.hpp), optionally beside DAQP and qpOASES: each an
+# install prefix built outside this tree, never required.
+set(SAILOPT_DAQP_DIR "" CACHE PATH "DAQP install prefix for bench_qp_recorded (optional)")
+set(SAILOPT_QPOASES_DIR "" CACHE PATH "qpOASES install prefix for bench_qp_recorded (optional)")
+add_executable(bench_qp_recorded EXCLUDE_FROM_ALL bench_qp_recorded.cpp)
+target_link_libraries(bench_qp_recorded PRIVATE sailopt::host)
+target_compile_options(bench_qp_recorded PRIVATE -O3 ${host_warnings})
+if(SAILOPT_DAQP_DIR)
+  find_library(SAILOPT_DAQP_LIBRARY NAMES daqpstat daqp PATHS ${SAILOPT_DAQP_DIR}/lib NO_DEFAULT_PATH REQUIRED)
+  target_include_directories(bench_qp_recorded SYSTEM PRIVATE ${SAILOPT_DAQP_DIR}/include)
+  target_link_libraries(bench_qp_recorded PRIVATE ${SAILOPT_DAQP_LIBRARY} m)
+  target_compile_definitions(bench_qp_recorded PRIVATE SAILOPT_HAVE_DAQP=1)
+endif()
+if(SAILOPT_QPOASES_DIR)
+  find_library(SAILOPT_QPOASES_LIBRARY NAMES qpOASES PATHS ${SAILOPT_QPOASES_DIR}/lib NO_DEFAULT_PATH REQUIRED)
+  target_include_directories(bench_qp_recorded SYSTEM PRIVATE ${SAILOPT_QPOASES_DIR}/include)
+  target_link_libraries(bench_qp_recorded PRIVATE ${SAILOPT_QPOASES_LIBRARY})
+  target_compile_definitions(bench_qp_recorded PRIVATE SAILOPT_HAVE_QPOASES=1)
+endif()
+
 # The scripts' interpreter (host/plots/CMakeLists.txt: build/host/sailopt-python).
 add_subdirectory(plots)
 

@@ -115,6 +115,12 @@ target_compile_options(sailopt_qp_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UN
 target_link_libraries(sailopt_qp_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_qp_tests)
 
+# The QPs the SQP and the controller solve, recorded (host/qp_recorder.hpp) and solved again cold and warm.
+add_executable(sailopt_qp_recorded_tests test_qp_recorded.cpp)
+target_compile_options(sailopt_qp_recorded_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_qp_recorded_tests PRIVATE sailopt::host Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_qp_recorded_tests)
+
 # The QP and the SQP in float (the float defaults of settings.hpp): a small executable.
 add_executable(sailopt_float_tests test_qp_float.cpp test_sqp_float.cpp)
 target_include_directories(sailopt_float_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

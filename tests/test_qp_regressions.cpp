@@ -11,47 +11,13 @@
 #include <limits>
 #include <random>
 
+#include "qp_kkt_check.hpp"
 #include "sailopt/core/qp.hpp"
 
 namespace {
 
 using namespace sailopt;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Independent check, relative to the size of the terms (the data reach
-// 1e99): stationarity <= 1e-7 * (|H||x| + |g|) and each violation <= 1e-7 *
-// (|bound| + |row|_1), the data's scale (not |row||x|, which a wrong x far out
-// would widen): 100 x looser than the solver's own certificate (1e-9), so only
-// a wrong point, not evaluation order, fails it.
-template <int N, int ME, int MI, class R>
-bool independent_kkt(const QpProblem<N, ME, MI>& qp, const R& r) {
-  double stat = 0, scale = 0;
-  for (int i = 0; i < N; ++i) {
-    double s = qp.g[i] + r.y_bound[i], a = std::fabs(qp.g[i]);
-    for (int j = 0; j < N; ++j) {
-      const double h = i >= j ? qp.H(i, j) : qp.H(j, i);
-      s += h * r.x[j];
-      a += std::fabs(h * r.x[j]);
-    }
-    for (int k = 0; k < ME; ++k) s += qp.A(k, i) * r.y_eq[k];
-    for (int k = 0; k < MI; ++k) s += qp.C(k, i) * r.y_ineq[k];
-    stat = std::max(stat, std::fabs(s));
-    scale = std::max(scale, a);
-  }
-  // + the smallest normal double: products below the normal range underflow
-  // and lose their relative accuracy (the last reproducer below).
-  bool ok = stat <= 1e-7 * scale + std::numeric_limits<double>::min();
-  auto side = [&](double v, double av, double lo, double up) {
-    if (lo > -kInf) ok = ok && lo - v <= 1e-7 * (av + std::fabs(lo));
-    if (up < kInf) ok = ok && v - up <= 1e-7 * (av + std::fabs(up));
-  };
-  for (int k = 0; k < ME; ++k)
-    side(qp.A.row(k).dot(r.x), qp.A.row(k).template lpNorm<1>(), qp.b[k], qp.b[k]);
-  for (int k = 0; k < MI; ++k)
-    side(qp.C.row(k).dot(r.x), qp.C.row(k).template lpNorm<1>(), qp.cl[k], qp.cu[k]);
-  for (int j = 0; j < N; ++j) side(r.x[j], 1.0, qp.xl[j], qp.xu[j]);
-  return ok;
-}
 
 template <int N, int ME, int MI, class R>
 void check_honest(const QpProblem<N, ME, MI>& qp, const R& r) {
@@ -748,39 +714,56 @@ TEST_CASE("qp regression: tiny H, the equality sum x = 1 and the optimum x = 0.2
 // bound. x0 + e x1 = 1 + e (e = 2^-27) and x0 <= 1 meet at x = (1, 1), where
 // 1/2 |x|^2 is least (x1 >= 1 on the feasible set); the equality's multiplier
 // is -1/e = -2^27 and the bound's +2^27 - 1, which cancel to the size of the
-// data (|s| = |H||x| + |g| ~ 2). Eighteen more variables (x_i = 1 at their
+// data (|s| = |H||x| + |g| ~ 2). kN - 2 more variables (x_i = 1 at their
 // bound, multiplier 1) and twelve inactive rows give the sums the size of
-// the problem. A rounding allowance of (n + rows + 1) eps times the largest
-// term is 33 eps 2^28 ~ 2e-6, beyond the tolerance of 1e-9 |s| it tests.
-TEST_CASE("qp regression: a large multiplier against a bound is certified (QPCBOEI2's structure)", "[qp]") {
+// the problem (kN = 143: QPCBOEI2's n). A rounding allowance of (n + rows +
+// 1) eps times the largest term, 2^28 (n + 13) eps ~ 1e-5 at n = 143, is
+// beyond the tolerance of 1e-9 |s| it tests.
+template <int kN>
+void check_large_multiplier_at_bound() {
   constexpr double e = 1.0 / (1 << 27);
-  static QpProblem<20, 1, 12> q;
-  static QpSolver<20, 1, 12> solver;
+  static QpProblem<kN, 1, 12> q;
+  static QpSolver<kN, 1, 12> solver;
   q.clear();
   q.H.setIdentity();
   q.A(0, 0) = 1.0;
   q.A(0, 1) = e;
   q.b[0] = 1.0 + e;
   q.xu[0] = 1.0;
-  for (int i = 2; i < 20; ++i) {
+  for (int i = 2; i < kN; ++i) {
     q.g[i] = -2.0;
     q.xu[i] = 1.0;
   }
   std::mt19937 rng(32);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int k = 0; k < 12; ++k) {
-    for (int j = 0; j < 20; ++j) q.C(k, j) = unit(rng);
-    q.cu[k] = 100.0;  // |row'x| <= 20 near the optimum
+    for (int j = 0; j < kN; ++j) q.C(k, j) = unit(rng);
+    q.cu[k] = 10.0 * kN;  // |row'x| <= kN near the optimum
   }
   const auto& r = solver.solve(q);
-  INFO(to_string(r.status) << ", y_eq " << r.y_eq[0] << ", y_bound0 " << r.y_bound[0]);
+  INFO("n = " << kN << ": " << to_string(r.status) << ", y_eq " << r.y_eq[0] << ", y_bound0 " << r.y_bound[0]);
   REQUIRE(r.status == QpStatus::kOptimal);
+  CHECK(r.iterations <= qp_auto_max_iterations(kN, 1, 12));
+  CHECK(r.attempts == 1);
   CHECK(independent_kkt(q, r));
-  for (int i = 0; i < 20; ++i) CHECK(std::fabs(r.x[i] - 1.0) <= 1e-9);  // the optimum by construction
+  for (int i = 0; i < kN; ++i) CHECK(std::fabs(r.x[i] - 1.0) <= 1e-9);  // the optimum by construction
   CHECK(r.y_eq[0] == Approx(-1.0 / e).epsilon(1e-9));
   CHECK(r.y_bound[0] == Approx(1.0 / e - 1.0).epsilon(1e-9));
   const double largest = std::fabs(r.y_eq[0]) + std::fabs(r.y_bound[0]);
-  CHECK((20 + 13 + 1) * std::numeric_limits<double>::epsilon() * largest > 1e-9 * 2.0);  // the structure's point
+  CHECK((kN + 13 + 1) * std::numeric_limits<double>::epsilon() * largest > 1e-9 * 2.0);  // the structure's point
+  // From its own working set the whole set is installed at once: no
+  // working-set change is left to make, and the same point is certified.
+  const QpWorkingSet<kN, 12> ws = r.working_set;
+  const auto& w = solver.solve(q, {}, &ws);
+  REQUIRE(w.status == QpStatus::kOptimal);
+  CHECK(w.iterations == 0);
+  CHECK(independent_kkt(q, w));
+  for (int i = 0; i < kN; ++i) CHECK(std::fabs(w.x[i] - 1.0) <= 1e-9);
+}
+
+TEST_CASE("qp regression: a large multiplier against a bound is certified (QPCBOEI2's structure)", "[qp]") {
+  check_large_multiplier_at_bound<20>();
+  check_large_multiplier_at_bound<143>();
 }
 
 // min 1/2 |x|^2 - 10 sum x with x_k + x_{k+1}/2 <= 1 (cyclic): the

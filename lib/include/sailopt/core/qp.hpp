@@ -8,7 +8,7 @@
 // method starts from the unconstrained minimum -H^-1 g (dual feasible, no
 // phase 1), adds one violated constraint at a time, the Cholesky factor
 // doubles as the convexity test, and each working-set change costs O(n^2)
-// with Givens updates.
+// (a Householder reflector to add, Givens rotations to drop).
 //
 // H only positive semidefinite (LPs, H = 0, included): proximal-point
 // iterations (Rockafellar 1976), as DAQP does: x_{k+1} = argmin 1/2 x'Hx +
@@ -384,25 +384,34 @@ class QpSolver {
   Scalar rhs(int id, int sigma) const { return sigma > 0 ? lower_of(id) : -upper_of(id); }
   // s = n'x - rhs (< 0: violated).
   Scalar slack(int id, int sigma) const { return sigma * row_dot(id, x_) - rhs(id, sigma); }
-  // d = J' n for n = sigma*row(id): d_j = sigma * J(:,j)'row (columns of J
-  // are contiguous; no temporary copy of the row).
+  // d = J' n for n = sigma*row(id). A general row is copied out first (a row
+  // of the column-major A or C is strided), so that J'n is one product over
+  // J's contiguous columns.
   void load_d(int id, int sigma) {
     const Scalar sg = sigma;
+    if (id >= kRows) {
+      d_ = sg * J_.row(id - kRows).transpose();
+      return;
+    }
     if constexpr (kEq > 0) {
-      if (id < kEq) {
-        const auto row = qp_->A.row(id);
-        for (int j = 0; j < kVars; ++j) d_[j] = sg * J_.col(j).dot(row.transpose());
-        return;
-      }
+      if (id < kEq) col_ = sg * qp_->A.row(id).transpose();
     }
     if constexpr (kIneq > 0) {
-      if (id < kRows) {
-        const auto row = qp_->C.row(id - kEq);
-        for (int j = 0; j < kVars; ++j) d_[j] = sg * J_.col(j).dot(row.transpose());
-        return;
-      }
+      if (id >= kEq) col_ = sg * qp_->C.row(id - kEq).transpose();
     }
-    d_ = sg * J_.row(id - kRows).transpose();
+    d_.noalias() = J_.transpose() * col_;
+  }
+  // C x at the current x, one product over C's contiguous columns, for the
+  // scans of a dual-loop pass (working_set_drift, most_violated).
+  void update_row_values() {
+    if constexpr (kIneq > 0) cx_.noalias() = qp_->C * x_;
+  }
+  // row(id)'x at the x of the last update_row_values.
+  Scalar row_value(int id) const {
+    if constexpr (kIneq > 0) {
+      if (id >= kEq && id < kRows) return cx_[id - kEq];
+    }
+    return row_dot(id, x_);
   }
 
   Scalar& rr(int i, int j) { return rpack_[static_cast<std::size_t>(j * (j + 1) / 2 + i)]; }
@@ -672,18 +681,14 @@ class QpSolver {
     }
   }
   // Append constraint (id, sigma) with multiplier u; d_ must hold J'n for the
-  // current J. Rotations zero d[q+1..n-1] into d[q]: J <- J G, R(:,q) = d[0..q].
+  // current J. One Householder reflector P zeroes d[q+1..n-1] into d[q]:
+  // J <- J P, R(:,q) = d[0..q]. Why not Givens: one reflector costs two
+  // passes over J's last n-q columns (4n(n-q) flops) where the n-q-1
+  // rotations cost 6n(n-q) and a hypot each.
   void push_active(int id, int sigma, Scalar u) {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpPush);
     if (q_ < 0 || q_ >= kVars) return;  // unreachable: dependent normals are never pushed
-    for (int j = kVars - 1; j > q_; --j) {
-      if (d_[j] == 0.0) continue;
-      Scalar c, s, h;
-      givens(d_[j - 1], d_[j], c, s, h);
-      d_[j - 1] = h;
-      d_[j] = 0.0;
-      rotate_cols(j - 1, j, c, s);
-    }
+    reflect_tail();
     for (int i = 0; i <= q_; ++i) rr(i, q_) = d_[i];
     const auto q = static_cast<std::size_t>(q_);
     active_id_[q] = id;
@@ -691,6 +696,34 @@ class QpSolver {
     u_[q_] = u;
     state_[static_cast<std::size_t>(id)] = kActive;
     ++q_;
+  }
+  // P = I - beta v v' with v = (1, d[q+1..] / (d_q + mu)) maps d[q..n) to
+  // (-mu, 0, ..), mu = sign(d_q) |d[q..n)| (Golub & Van Loan, Matrix
+  // Computations, 5.1.2: the sign keeps d_q + mu free of cancellation). Computed on
+  // d / max|d_j| (no overflow or underflow in the squares); rc_ holds v,
+  // rs_ the product J v (drop_active's scratch, free here).
+  void reflect_tail() {
+    Scalar scale = 0.0;
+    for (int j = q_ + 1; j < kVars; ++j) scale = std::fmax(scale, std::fabs(d_[j]));
+    if (scale == 0.0) return;  // nothing to zero
+    scale = std::fmax(scale, std::fabs(d_[q_]));
+    const Scalar inv = 1.0 / scale;
+    Scalar tail = 0.0;  // |d[q+1..]|^2 / scale^2
+    for (int j = q_ + 1; j < kVars; ++j) {
+      rc_[j] = d_[j] * inv;
+      tail += rc_[j] * rc_[j];
+    }
+    const Scalar head = d_[q_] * inv;
+    const Scalar mu = std::copysign(std::sqrt(head * head + tail), head);
+    const Scalar v0 = head + mu;
+    for (int j = q_ + 1; j < kVars; ++j) rc_[j] /= v0;
+    rc_[q_] = 1.0;
+    const Scalar beta = v0 / mu;  // 2 / |v|^2 with v0 = head + mu
+    rs_.setZero();
+    for (int j = q_; j < kVars; ++j) rs_ += rc_[j] * J_.col(j);
+    for (int j = q_; j < kVars; ++j) J_.col(j) -= (beta * rc_[j]) * rs_;
+    d_[q_] = -mu * scale;
+    for (int j = q_ + 1; j < kVars; ++j) d_[j] = 0.0;
   }
   // Remove working-set entry k: shift R's columns left and restore the
   // triangle with rotations G_k..G_{q-2} on row pairs (m, m+1), applied to
@@ -897,25 +930,28 @@ class QpSolver {
     return QpStatus::kOptimal;
   }
 
-  // Largest distance by which the working set's constraints miss equality.
-  Scalar working_set_drift() const {
+  // Largest distance by which the working set's constraints miss equality
+  // (and the row values updated for most_violated).
+  Scalar working_set_drift() {
+    update_row_values();
     Scalar m = 0.0;
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
-      const int id = active_id_[jj];
-      m = std::fmax(m, std::fabs(slack(id, active_sigma_[jj])) / norm_[static_cast<std::size_t>(id)]);
+      const int id = active_id_[jj], sigma = active_sigma_[jj];
+      m = std::fmax(m, std::fabs(sigma * row_value(id) - rhs(id, sigma)) / norm_[static_cast<std::size_t>(id)]);
     }
     return m;
   }
 
-  // Most violated free one-sided constraint by distance; false if none.
+  // Most violated free one-sided constraint by distance, at the row values
+  // of the last working_set_drift; false if none.
   bool most_violated(int& id_out, int& sigma_out) const {
     Scalar best = tol_dist();
     id_out = -1;
     sigma_out = 1;
     for (int id = kEq; id < kCons; ++id) {
       if (state_[static_cast<std::size_t>(id)] != kFree) continue;
-      const Scalar v = row_dot(id, x_);
+      const Scalar v = row_value(id);
       const Scalar inv = 1.0 / norm_[static_cast<std::size_t>(id)];
       const Scalar lo = (lower_of(id) - v) * inv, up = (v - upper_of(id)) * inv;
       if (lo > best) {
@@ -945,6 +981,7 @@ class QpSolver {
         ++iterations_;  // a re-solve is a loop pass: counted, so the loop ends
         kkt_correct();
         clamp_multipliers();
+        update_row_values();
       }
       int id = -1, sigma = 1;
       if (!most_violated(id, sigma)) {
@@ -1455,6 +1492,7 @@ class QpSolver {
   Vec x_, u_;          // iterate; multipliers u_[0..q) of the working set (GI sign, >= 0)
   Vec d_, z_, r_;      // J'n_p (n), primal direction (n), dual direction (q)
   Vec tmp_, col_;      // scratch (n)
+  QpMatrix<kIneq, 1, Scalar> cx_;  // C x (update_row_values)
   Vec rc_, rs_;        // Givens cosines/sines of a drop (n-1)
   Vec x_save_, u_save_;
   struct NoProximalTerm {};  // a kDefinite solver has none
