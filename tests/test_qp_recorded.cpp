@@ -62,9 +62,9 @@ TEST_CASE("qp recorded: the paper problems' QPs solved cold and warm", "[qp][rec
 }
 
 TEST_CASE("qp recorded: the controller's QPs (SQP mode) solved cold and warm", "[qp][recorded]") {
-  check_cold_and_warm(record_controller_qps<ControllerMode::kSqp>(60));  // the first 18 s of the channel beat
+  check_cold_and_warm(record_controller_qps<ControllerMode::kSqp>());  // the whole 120 s closed loop
 }
 
 TEST_CASE("qp recorded: the controller's QPs (RTI mode) solved cold and warm", "[qp][recorded]") {
-  check_cold_and_warm(record_controller_qps<ControllerMode::kRti>(60));
+  check_cold_and_warm(record_controller_qps<ControllerMode::kRti>());
 }

@@ -8,7 +8,7 @@
 // method starts from the unconstrained minimum -H^-1 g (dual feasible, no
 // phase 1), adds one violated constraint at a time, the Cholesky factor
 // doubles as the convexity test, and each working-set change costs O(n^2)
-// (a Householder reflector to add, Givens rotations to drop).
+// with Givens updates.
 //
 // H only positive semidefinite (LPs, H = 0, included): proximal-point
 // iterations (Rockafellar 1976), as DAQP does: x_{k+1} = argmin 1/2 x'Hx +
@@ -547,35 +547,34 @@ class QpSolver {
     for (int i = 0; i < kVars; ++i) hmax = std::fmax(hmax, std::fabs(H(i, i) + prox_eps_));
     const Scalar pivot_min = set_.hessian_pivot_tol * hmax;
     if (!(hmax > 0.0)) return false;
-    // The inner products unrolled (at -O2 GCC keeps them as loops, whose
-    // overhead on the Cortex-M7 is most of their cost; the same sums).
-    for (int j = 0; j < kVars; ++j) {  // column Cholesky
-      Scalar djj = H(j, j) + prox_eps_;
-      #pragma GCC unroll 4
-      for (int k = 0; k < j; ++k) djj -= J_(j, k) * J_(j, k);
+    // Left-looking, by columns: column j of L is H's minus L(j,k) times
+    // column k of L for k < j, each an update of a contiguous column segment
+    // (the same sums, in the same order, as the inner-product form).
+    for (int j = 0; j < kVars; ++j) {
+      const int len = kVars - j;
+      J_.col(j).segment(j, len) = H.col(j).segment(j, len);
+      J_(j, j) += prox_eps_;
+      for (int k = 0; k < j; ++k) J_.col(j).segment(j, len) -= J_(j, k) * J_.col(k).segment(j, len);
+      const Scalar djj = J_(j, j);
       if (!(djj > pivot_min)) return false;
       const Scalar ljj = std::sqrt(djj);
       J_(j, j) = ljj;
-      for (int i = j + 1; i < kVars; ++i) {
-        Scalar s = H(i, j);
-        #pragma GCC unroll 4
-        for (int k = 0; k < j; ++k) s -= J_(i, k) * J_(j, k);
-        J_(i, j) = s / ljj;
-      }
+      for (int i = j + 1; i < kVars; ++i) J_(i, j) /= ljj;
     }
     return true;
   }
   void invert_factor() {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpFormJ);
-    // In place M = L^-1, column by column (column j needs L's columns > j only).
+    // M = L^-1 column by column, forward substitution L m = e_j by columns of
+    // L (contiguous updates; column j needs L's columns >= j only, so m
+    // then overwrites column j): m_j = 1 / L_jj, m_i = -sum_k L_ik m_k / L_ii.
     for (int j = 0; j < kVars; ++j) {
-      J_(j, j) = 1.0 / J_(j, j);
-      for (int i = j + 1; i < kVars; ++i) {
-        Scalar s = 0.0;
-        #pragma GCC unroll 4  // as in cholesky
-        for (int k = j; k < i; ++k) s += J_(i, k) * J_(k, j);  // L(i,k) M(k,j); (i,j) read before write
-        J_(i, j) = -s / J_(i, i);                              // L(i,i) not yet overwritten
+      col_.segment(j, kVars - j).setZero();  // -sum_k L_ik m_k so far
+      for (int k = j; k < kVars; ++k) {
+        col_[k] = k == j ? 1.0 / J_(j, j) : col_[k] / J_(k, k);
+        if (k + 1 < kVars) col_.segment(k + 1, kVars - k - 1) -= col_[k] * J_.col(k).segment(k + 1, kVars - k - 1);
       }
+      J_.col(j).segment(j, kVars - j) = col_.segment(j, kVars - j);
     }
     // J = M' (upper triangular); clear the lower part.
     for (int j = 0; j < kVars; ++j)
@@ -681,14 +680,18 @@ class QpSolver {
     }
   }
   // Append constraint (id, sigma) with multiplier u; d_ must hold J'n for the
-  // current J. One Householder reflector P zeroes d[q+1..n-1] into d[q]:
-  // J <- J P, R(:,q) = d[0..q]. Why not Givens: one reflector costs two
-  // passes over J's last n-q columns (4n(n-q) flops) where the n-q-1
-  // rotations cost 6n(n-q) and a hypot each.
+  // current J. Rotations zero d[q+1..n-1] into d[q]: J <- J G, R(:,q) = d[0..q].
   void push_active(int id, int sigma, Scalar u) {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpPush);
     if (q_ < 0 || q_ >= kVars) return;  // unreachable: dependent normals are never pushed
-    reflect_tail();
+    for (int j = kVars - 1; j > q_; --j) {
+      if (d_[j] == 0.0) continue;
+      Scalar c, s, h;
+      givens(d_[j - 1], d_[j], c, s, h);
+      d_[j - 1] = h;
+      d_[j] = 0.0;
+      rotate_cols(j - 1, j, c, s);
+    }
     for (int i = 0; i <= q_; ++i) rr(i, q_) = d_[i];
     const auto q = static_cast<std::size_t>(q_);
     active_id_[q] = id;
@@ -696,34 +699,6 @@ class QpSolver {
     u_[q_] = u;
     state_[static_cast<std::size_t>(id)] = kActive;
     ++q_;
-  }
-  // P = I - beta v v' with v = (1, d[q+1..] / (d_q + mu)) maps d[q..n) to
-  // (-mu, 0, ..), mu = sign(d_q) |d[q..n)| (Golub & Van Loan, Matrix
-  // Computations, 5.1.2: the sign keeps d_q + mu free of cancellation). Computed on
-  // d / max|d_j| (no overflow or underflow in the squares); rc_ holds v,
-  // rs_ the product J v (drop_active's scratch, free here).
-  void reflect_tail() {
-    Scalar scale = 0.0;
-    for (int j = q_ + 1; j < kVars; ++j) scale = std::fmax(scale, std::fabs(d_[j]));
-    if (scale == 0.0) return;  // nothing to zero
-    scale = std::fmax(scale, std::fabs(d_[q_]));
-    const Scalar inv = 1.0 / scale;
-    Scalar tail = 0.0;  // |d[q+1..]|^2 / scale^2
-    for (int j = q_ + 1; j < kVars; ++j) {
-      rc_[j] = d_[j] * inv;
-      tail += rc_[j] * rc_[j];
-    }
-    const Scalar head = d_[q_] * inv;
-    const Scalar mu = std::copysign(std::sqrt(head * head + tail), head);
-    const Scalar v0 = head + mu;
-    for (int j = q_ + 1; j < kVars; ++j) rc_[j] /= v0;
-    rc_[q_] = 1.0;
-    const Scalar beta = v0 / mu;  // 2 / |v|^2 with v0 = head + mu
-    rs_.setZero();
-    for (int j = q_; j < kVars; ++j) rs_ += rc_[j] * J_.col(j);
-    for (int j = q_; j < kVars; ++j) J_.col(j) -= (beta * rc_[j]) * rs_;
-    d_[q_] = -mu * scale;
-    for (int j = q_ + 1; j < kVars; ++j) d_[j] = 0.0;
   }
   // Remove working-set entry k: shift R's columns left and restore the
   // triangle with rotations G_k..G_{q-2} on row pairs (m, m+1), applied to
@@ -1346,10 +1321,13 @@ class QpSolver {
     Dot2 sum;
     for (int j = 0; j < kVars; ++j) sum.add(j < i ? qp.H(i, j) : qp.H(j, i), res.x[j]);  // lower triangle
     sum.add(qp.g[i], 1.0);
+    // A zero multiplier's term adds exactly nothing: skipped.
     if constexpr (kEq > 0)
-      for (int k = 0; k < kEq; ++k) sum.add(qp.A(k, i), res.y_eq[k]);
+      for (int k = 0; k < kEq; ++k)
+        if (res.y_eq[k] != 0.0) sum.add(qp.A(k, i), res.y_eq[k]);
     if constexpr (kIneq > 0)
-      for (int k = 0; k < kIneq; ++k) sum.add(qp.C(k, i), res.y_ineq[k]);
+      for (int k = 0; k < kIneq; ++k)
+        if (res.y_ineq[k] != 0.0) sum.add(qp.C(k, i), res.y_ineq[k]);
     sum.add(res.y_bound[i], 1.0);
     return sum.value();
   }
