@@ -384,25 +384,34 @@ class QpSolver {
   Scalar rhs(int id, int sigma) const { return sigma > 0 ? lower_of(id) : -upper_of(id); }
   // s = n'x - rhs (< 0: violated).
   Scalar slack(int id, int sigma) const { return sigma * row_dot(id, x_) - rhs(id, sigma); }
-  // d = J' n for n = sigma*row(id): d_j = sigma * J(:,j)'row (columns of J
-  // are contiguous; no temporary copy of the row).
+  // d = J' n for n = sigma*row(id). A general row is copied out first (a row
+  // of the column-major A or C is strided), so that J'n is one product over
+  // J's contiguous columns.
   void load_d(int id, int sigma) {
     const Scalar sg = sigma;
+    if (id >= kRows) {
+      d_ = sg * J_.row(id - kRows).transpose();
+      return;
+    }
     if constexpr (kEq > 0) {
-      if (id < kEq) {
-        const auto row = qp_->A.row(id);
-        for (int j = 0; j < kVars; ++j) d_[j] = sg * J_.col(j).dot(row.transpose());
-        return;
-      }
+      if (id < kEq) col_ = sg * qp_->A.row(id).transpose();
     }
     if constexpr (kIneq > 0) {
-      if (id < kRows) {
-        const auto row = qp_->C.row(id - kEq);
-        for (int j = 0; j < kVars; ++j) d_[j] = sg * J_.col(j).dot(row.transpose());
-        return;
-      }
+      if (id >= kEq) col_ = sg * qp_->C.row(id - kEq).transpose();
     }
-    d_ = sg * J_.row(id - kRows).transpose();
+    d_.noalias() = J_.transpose() * col_;
+  }
+  // C x at the current x, one product over C's contiguous columns, for the
+  // scans of a dual-loop pass (working_set_drift, most_violated).
+  void update_row_values() {
+    if constexpr (kIneq > 0) cx_.noalias() = qp_->C * x_;
+  }
+  // row(id)'x at the x of the last update_row_values.
+  Scalar row_value(int id) const {
+    if constexpr (kIneq > 0) {
+      if (id >= kEq && id < kRows) return cx_[id - kEq];
+    }
+    return row_dot(id, x_);
   }
 
   Scalar& rr(int i, int j) { return rpack_[static_cast<std::size_t>(j * (j + 1) / 2 + i)]; }
@@ -538,35 +547,34 @@ class QpSolver {
     for (int i = 0; i < kVars; ++i) hmax = std::fmax(hmax, std::fabs(H(i, i) + prox_eps_));
     const Scalar pivot_min = set_.hessian_pivot_tol * hmax;
     if (!(hmax > 0.0)) return false;
-    // The inner products unrolled (at -O2 GCC keeps them as loops, whose
-    // overhead on the Cortex-M7 is most of their cost; the same sums).
-    for (int j = 0; j < kVars; ++j) {  // column Cholesky
-      Scalar djj = H(j, j) + prox_eps_;
-      #pragma GCC unroll 4
-      for (int k = 0; k < j; ++k) djj -= J_(j, k) * J_(j, k);
+    // Left-looking, by columns: column j of L is H's minus L(j,k) times
+    // column k of L for k < j, each an update of a contiguous column segment
+    // (the same sums, in the same order, as the inner-product form).
+    for (int j = 0; j < kVars; ++j) {
+      const int len = kVars - j;
+      J_.col(j).segment(j, len) = H.col(j).segment(j, len);
+      J_(j, j) += prox_eps_;
+      for (int k = 0; k < j; ++k) J_.col(j).segment(j, len) -= J_(j, k) * J_.col(k).segment(j, len);
+      const Scalar djj = J_(j, j);
       if (!(djj > pivot_min)) return false;
       const Scalar ljj = std::sqrt(djj);
       J_(j, j) = ljj;
-      for (int i = j + 1; i < kVars; ++i) {
-        Scalar s = H(i, j);
-        #pragma GCC unroll 4
-        for (int k = 0; k < j; ++k) s -= J_(i, k) * J_(j, k);
-        J_(i, j) = s / ljj;
-      }
+      for (int i = j + 1; i < kVars; ++i) J_(i, j) /= ljj;
     }
     return true;
   }
   void invert_factor() {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpFormJ);
-    // In place M = L^-1, column by column (column j needs L's columns > j only).
+    // M = L^-1 column by column, forward substitution L m = e_j by columns of
+    // L (contiguous updates; column j needs L's columns >= j only, so m
+    // then overwrites column j): m_j = 1 / L_jj, m_i = -sum_k L_ik m_k / L_ii.
     for (int j = 0; j < kVars; ++j) {
-      J_(j, j) = 1.0 / J_(j, j);
-      for (int i = j + 1; i < kVars; ++i) {
-        Scalar s = 0.0;
-        #pragma GCC unroll 4  // as in cholesky
-        for (int k = j; k < i; ++k) s += J_(i, k) * J_(k, j);  // L(i,k) M(k,j); (i,j) read before write
-        J_(i, j) = -s / J_(i, i);                              // L(i,i) not yet overwritten
+      col_.segment(j, kVars - j).setZero();  // -sum_k L_ik m_k so far
+      for (int k = j; k < kVars; ++k) {
+        col_[k] = k == j ? 1.0 / J_(j, j) : col_[k] / J_(k, k);
+        if (k + 1 < kVars) col_.segment(k + 1, kVars - k - 1) -= col_[k] * J_.col(k).segment(k + 1, kVars - k - 1);
       }
+      J_.col(j).segment(j, kVars - j) = col_.segment(j, kVars - j);
     }
     // J = M' (upper triangular); clear the lower part.
     for (int j = 0; j < kVars; ++j)
@@ -897,25 +905,28 @@ class QpSolver {
     return QpStatus::kOptimal;
   }
 
-  // Largest distance by which the working set's constraints miss equality.
-  Scalar working_set_drift() const {
+  // Largest distance by which the working set's constraints miss equality
+  // (and the row values updated for most_violated).
+  Scalar working_set_drift() {
+    update_row_values();
     Scalar m = 0.0;
     for (int j = 0; j < q_; ++j) {
       const auto jj = static_cast<std::size_t>(j);
-      const int id = active_id_[jj];
-      m = std::fmax(m, std::fabs(slack(id, active_sigma_[jj])) / norm_[static_cast<std::size_t>(id)]);
+      const int id = active_id_[jj], sigma = active_sigma_[jj];
+      m = std::fmax(m, std::fabs(sigma * row_value(id) - rhs(id, sigma)) / norm_[static_cast<std::size_t>(id)]);
     }
     return m;
   }
 
-  // Most violated free one-sided constraint by distance; false if none.
+  // Most violated free one-sided constraint by distance, at the row values
+  // of the last working_set_drift; false if none.
   bool most_violated(int& id_out, int& sigma_out) const {
     Scalar best = tol_dist();
     id_out = -1;
     sigma_out = 1;
     for (int id = kEq; id < kCons; ++id) {
       if (state_[static_cast<std::size_t>(id)] != kFree) continue;
-      const Scalar v = row_dot(id, x_);
+      const Scalar v = row_value(id);
       const Scalar inv = 1.0 / norm_[static_cast<std::size_t>(id)];
       const Scalar lo = (lower_of(id) - v) * inv, up = (v - upper_of(id)) * inv;
       if (lo > best) {
@@ -945,6 +956,7 @@ class QpSolver {
         ++iterations_;  // a re-solve is a loop pass: counted, so the loop ends
         kkt_correct();
         clamp_multipliers();
+        update_row_values();
       }
       int id = -1, sigma = 1;
       if (!most_violated(id, sigma)) {
@@ -1309,10 +1321,13 @@ class QpSolver {
     Dot2 sum;
     for (int j = 0; j < kVars; ++j) sum.add(j < i ? qp.H(i, j) : qp.H(j, i), res.x[j]);  // lower triangle
     sum.add(qp.g[i], 1.0);
+    // A zero multiplier's term adds exactly nothing: skipped.
     if constexpr (kEq > 0)
-      for (int k = 0; k < kEq; ++k) sum.add(qp.A(k, i), res.y_eq[k]);
+      for (int k = 0; k < kEq; ++k)
+        if (res.y_eq[k] != 0.0) sum.add(qp.A(k, i), res.y_eq[k]);
     if constexpr (kIneq > 0)
-      for (int k = 0; k < kIneq; ++k) sum.add(qp.C(k, i), res.y_ineq[k]);
+      for (int k = 0; k < kIneq; ++k)
+        if (res.y_ineq[k] != 0.0) sum.add(qp.C(k, i), res.y_ineq[k]);
     sum.add(res.y_bound[i], 1.0);
     return sum.value();
   }
@@ -1455,6 +1470,7 @@ class QpSolver {
   Vec x_, u_;          // iterate; multipliers u_[0..q) of the working set (GI sign, >= 0)
   Vec d_, z_, r_;      // J'n_p (n), primal direction (n), dual direction (q)
   Vec tmp_, col_;      // scratch (n)
+  QpMatrix<kIneq, 1, Scalar> cx_;  // C x (update_row_values)
   Vec rc_, rs_;        // Givens cosines/sines of a drop (n-1)
   Vec x_save_, u_save_;
   struct NoProximalTerm {};  // a kDefinite solver has none
