@@ -77,11 +77,36 @@ if(NOT SAILOPT_FIRMWARE_IMAGES)
   return()
 endif()
 
-sailopt_firmware_image(sailopt_fw main.cpp)
-target_link_libraries(sailopt_fw PRIVATE sailopt::sailopt)
-set_target_properties(sailopt_fw PROPERTIES SAILOPT_STACK_BYTES ${SAILOPT_FW_STACK_BYTES}
-                                            SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_FW_RAM_BUDGET_BYTES}
-                                            SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_FW_FLASH_BUDGET_BYTES})
+# sailopt_program(<name> <scalars> <source>...): a program of the project
+# in each scalar type of the list <scalars> (double, float), one image each:
+# <name> in double, <name>_float in float, the type given to the source as
+# SAILOPT_FW_SCALAR. Sets <name>_images to the images' targets.
+function(sailopt_program name scalars)
+  set(images)
+  foreach(scalar IN LISTS scalars)
+    set(image ${name})
+    if(scalar STREQUAL "float")
+      set(image ${name}_float)
+    elseif(NOT scalar STREQUAL "double")
+      message(FATAL_ERROR "sailopt_program(${name}): scalar ${scalar} is neither double nor float")
+    endif()
+    sailopt_firmware_image(${image} ${ARGN})
+    target_link_libraries(${image} PRIVATE sailopt::sailopt)
+    target_compile_definitions(${image} PRIVATE SAILOPT_FW_SCALAR=${scalar})
+    list(APPEND images ${image})
+  endforeach()
+  set(${name}_images ${images} PARENT_SCOPE)
+endfunction()
+
+# The scalar types of the paper problems, the channel beat and the
+# cart-pole's controller: double, and float, which the M4F's FPU computes in
+# hardware (double runs in software there).
+set(program_scalars double)
+
+sailopt_program(sailopt_fw "${program_scalars}" main.cpp)
+set_target_properties(${sailopt_fw_images} PROPERTIES SAILOPT_STACK_BYTES ${SAILOPT_FW_STACK_BYTES}
+                                                      SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_FW_RAM_BUDGET_BYTES}
+                                                      SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_FW_FLASH_BUDGET_BYTES})
 
 # The same solves with instructions counted per phase (phase_profile.hpp), in
 # an image of its own, so that sailopt_fw's figures carry no counter reads.
@@ -107,21 +132,20 @@ set(SAILOPT_MPC_FW_FLASH_BUDGET_BYTES 106496)  # bytes
 if(NOT board_has_flash_budgets)
   set(SAILOPT_MPC_FW_FLASH_BUDGET_BYTES ${board_flash_bytes})
 endif()
-foreach(variant sailopt_mpc_fw sailopt_mpc_rti_fw)
-  sailopt_firmware_image(${variant} mpc_main.cpp)
-  target_link_libraries(${variant} PRIVATE sailopt::sailopt)
-  set_target_properties(${variant} PROPERTIES SAILOPT_STACK_BYTES ${SAILOPT_MPC_FW_STACK_BYTES}
-                                              SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_MPC_FW_RAM_BUDGET_BYTES})
-endforeach()
-set_target_properties(sailopt_mpc_fw PROPERTIES SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES})
+sailopt_program(sailopt_mpc_fw "${program_scalars}" mpc_main.cpp)
+sailopt_program(sailopt_mpc_rti_fw double mpc_main.cpp)
+set_target_properties(${sailopt_mpc_fw_images} sailopt_mpc_rti_fw PROPERTIES
+  SAILOPT_STACK_BYTES ${SAILOPT_MPC_FW_STACK_BYTES} SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_MPC_FW_RAM_BUDGET_BYTES})
+set_target_properties(${sailopt_mpc_fw_images} PROPERTIES SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES})
 target_compile_definitions(sailopt_mpc_rti_fw PRIVATE SAILOPT_MPC_RTI)
 
 # The cart-pole's receding-horizon controller (examples/cart_pole's model and
 # loop); its controller (25 KB) in .bss, its peak stack 23 KB.
-sailopt_firmware_image(sailopt_cart_pole_fw cart_pole_main.cpp)
-target_include_directories(sailopt_cart_pole_fw PRIVATE ${PROJECT_SOURCE_DIR}/examples/cart_pole)
-target_link_libraries(sailopt_cart_pole_fw PRIVATE sailopt::sailopt)
-set_target_properties(sailopt_cart_pole_fw PROPERTIES SAILOPT_STACK_BYTES 32768 SAILOPT_RAM_BUDGET_BYTES 65536)
+sailopt_program(sailopt_cart_pole_fw "${program_scalars}" cart_pole_main.cpp)
+foreach(image IN LISTS sailopt_cart_pole_fw_images)
+  target_include_directories(${image} PRIVATE ${PROJECT_SOURCE_DIR}/examples/cart_pole)
+endforeach()
+set_target_properties(${sailopt_cart_pole_fw_images} PROPERTIES SAILOPT_STACK_BYTES 32768 SAILOPT_RAM_BUDGET_BYTES 65536)
 
 sailopt_firmware_image(firmware_selftest selftest.cpp)
 
@@ -137,30 +161,81 @@ set_target_properties(sailopt_c_example_fw PROPERTIES SAILOPT_STACK_BYTES ${SAIL
 sailopt_firmware_image(heap_canary heap_canary.cpp)
 set_target_properties(heap_canary PROPERTIES EXCLUDE_FROM_ALL TRUE)
 
-# One byte beyond the part's RAM or flash, so they must fail to link; built
-# only by the tests firmware_link_fails_beyond_part_*. Their budgets are the
+# One byte beyond each of the part's regions (RAM, flash, and the CCM where
+# the part has one), so they must fail to link; built only by the tests
+# firmware_link_fails_beyond_part_*. Their budgets are the
 # whole address space, so that the part's regions are what the link checks.
-foreach(kind ram flash)
+set(part_regions RAM FLASH)
+if(board_ccm_bytes)
+  list(APPEND part_regions CCM)
+endif()
+foreach(region IN LISTS part_regions)
+  string(TOLOWER ${region} kind)
   sailopt_firmware_image(part_canary_${kind} part_canary.cpp)
-  string(TOUPPER ${kind} KIND)
-  target_compile_definitions(part_canary_${kind} PRIVATE SAILOPT_CANARY_${KIND}=${board_${kind}_bytes})
+  target_compile_definitions(part_canary_${kind} PRIVATE SAILOPT_CANARY_${region}=${board_${kind}_bytes})
   set_target_properties(part_canary_${kind} PROPERTIES EXCLUDE_FROM_ALL TRUE SAILOPT_STACK_BYTES 1024
                         SAILOPT_RAM_BUDGET_BYTES 0x7FFFFFFF SAILOPT_FLASH_BUDGET_BYTES 0x7FFFFFFF)
 endforeach()
 
 if(SAILOPT_BUILD_TESTS)
-  # Run in QEMU through CMAKE_CROSSCOMPILING_EMULATOR (cross/qemu-run.sh).
-  add_test(NAME firmware_runs COMMAND sailopt_fw)
-  add_test(NAME firmware_selftest COMMAND firmware_selftest)
-  add_test(NAME firmware_c_example_runs COMMAND sailopt_c_example_fw)
-  set_tests_properties(firmware_runs firmware_selftest PROPERTIES
-    PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS"
-    FAIL_REGULAR_EXPRESSION "FAIL")
-  # ... and the C example's last control period of each mode, a safe control
-  # that is no fallback, then its footprint line (every controller image) and
-  # PASS.
-  set(period_ok "[^\r\n]*\"fallback\":0,\"safe\":1,")
+  find_program(SAILOPT_ARM_SIZE arm-none-eabi-size REQUIRED)
+  # On a single-precision FPU (the M4F) double runs in software, 16 to 19
+  # times the M7's instructions: where a program has a float image, that
+  # image's run is the test there and the double image's a benchmark (ctest
+  # -L benchmark), outside the test command; the channel beat's 400 steps in
+  # double take minutes in QEMU, so its run is a benchmark there in any case.
+  if(SAILOPT_CPU_FLAGS MATCHES "-mfpu=fpv[45]-sp")
+    set(software_double TRUE)
+  else()
+    set(software_double FALSE)
+  endif()
+
+  # sailopt_program_tests(<program> <run> <size> <timeout> <pass>): per image of
+  # the program (sailopt_program), the test <run> (<run>_float for the float
+  # image), which runs it in QEMU (CMAKE_CROSSCOMPILING_EMULATOR,
+  # cross/qemu-run.sh) for at most <timeout> s and expects the regular
+  # expression <pass>, and the test <size> (<size>_float), which prints its
+  # sections and checks them against its budgets (size_report.cmake).
+  function(sailopt_program_tests program run size timeout pass)
+    foreach(image IN LISTS ${program}_images)
+      string(REPLACE ${program} "" suffix ${image})  # "" or "_float"
+      add_test(NAME ${run}${suffix} COMMAND ${image})
+      set_tests_properties(${run}${suffix} PROPERTIES PASS_REGULAR_EXPRESSION "${pass}" FAIL_REGULAR_EXPRESSION "FAIL"
+                           TIMEOUT ${timeout} ENVIRONMENT SAILOPT_QEMU_TIMEOUT=${timeout})
+      if(software_double AND suffix STREQUAL "" AND "float" IN_LIST program_scalars)
+        set_tests_properties(${run} PROPERTIES LABELS benchmark)
+      endif()
+      get_target_property(flash_budget ${image} SAILOPT_FLASH_BUDGET_BYTES)
+      if(NOT flash_budget)
+        set(flash_budget ${default_flash_budget_bytes})
+      endif()
+      get_target_property(ram_budget ${image} SAILOPT_RAM_BUDGET_BYTES)
+      add_test(NAME ${size}${suffix}
+        COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:${image}>
+                -DFLASH_BUDGET=${flash_budget} -DRAM_BUDGET=${ram_budget} -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
+    endforeach()
+  endfunction()
+
+  # Every controller image prints its last lines: the summary, the footprint
+  # line, then DONE and PASS.
   set(footprint_ok "\"summary\":\"footprint\",[^\r\n]*\"ram_bytes\":[0-9]+,[^\r\n]*\"flash_bytes\":[0-9]+")
+  set(controller_ok "\"summary\":\"mpc\".*${footprint_ok}.*DONE[\r\n]+PASS")
+  # The budgets once more from the linked images; the images check the RAM
+  # used (static + the measured peak stack) against the same budget.
+  sailopt_program_tests(sailopt_fw firmware_runs firmware_size 120 "DONE[\r\n]+PASS")
+  sailopt_program_tests(sailopt_mpc_fw mpc_firmware_runs mpc_firmware_size 900 "${controller_ok}")
+  set_tests_properties(mpc_firmware_runs PROPERTIES COST 5)  # the longest (seconds): ctest -j starts it first
+  if(software_double)
+    set_tests_properties(mpc_firmware_runs PROPERTIES LABELS benchmark)
+  endif()
+  sailopt_program_tests(sailopt_cart_pole_fw firmware_cart_pole_runs firmware_cart_pole_size 600 "${controller_ok}")
+
+  add_test(NAME firmware_selftest COMMAND firmware_selftest)
+  set_tests_properties(firmware_selftest PROPERTIES PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL")
+  # The C example's last control period of each mode, a safe control that is
+  # no fallback, then its footprint line and PASS.
+  add_test(NAME firmware_c_example_runs COMMAND sailopt_c_example_fw)
+  set(period_ok "[^\r\n]*\"fallback\":0,\"safe\":1,")
   set_tests_properties(firmware_c_example_runs PROPERTIES
     PASS_REGULAR_EXPRESSION "\"mode\":\"sqp\",\"step\":3,${period_ok}.*\"mode\":\"rti\",\"step\":3,${period_ok}.*${footprint_ok}.*DONE[\r\n]+PASS"
     FAIL_REGULAR_EXPRESSION "FAIL")
@@ -176,40 +251,11 @@ if(SAILOPT_BUILD_TESTS)
   set_tests_properties(firmware_heap_ban PROPERTIES
     ENVIRONMENT LC_ALL=C
     PASS_REGULAR_EXPRESSION "undefined reference to .sailopt_heap_is_forbidden_on_target")
-  foreach(kind ram flash)
-    string(TOUPPER ${kind} KIND)
+  foreach(region IN LISTS part_regions)
+    string(TOLOWER ${region} kind)
     add_test(NAME firmware_link_fails_beyond_part_${kind}
       COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target part_canary_${kind})
     set_tests_properties(firmware_link_fails_beyond_part_${kind} PROPERTIES
-      ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "region .${KIND}. overflowed")
+      ENVIRONMENT LC_ALL=C PASS_REGULAR_EXPRESSION "region .${region}. overflowed")
   endforeach()
-
-  find_program(SAILOPT_ARM_SIZE arm-none-eabi-size REQUIRED)
-  add_test(NAME mpc_firmware_runs COMMAND sailopt_mpc_fw)
-  set_tests_properties(mpc_firmware_runs PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"summary\":\"mpc\".*${footprint_ok}.*DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900
-    ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900
-    COST 5)  # the longest of these tests (seconds): ctest -j starts it first
-  add_test(NAME firmware_cart_pole_runs COMMAND sailopt_cart_pole_fw)
-  set_tests_properties(firmware_cart_pole_runs PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"summary\":\"mpc\".*${footprint_ok}.*DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL"
-    TIMEOUT 600 ENVIRONMENT SAILOPT_QEMU_TIMEOUT=600)
-  # On a single-precision FPU (the M4F) double runs in software, about 16
-  # times the M7's instructions: the channel beat's 400 steps take minutes in
-  # QEMU, so they are a benchmark there (ctest -L benchmark), outside the test
-  # command (the cart-pole's 60 steps take seconds).
-  if(SAILOPT_CPU_FLAGS MATCHES "-mfpu=fpv[45]-sp")
-    set_tests_properties(mpc_firmware_runs PROPERTIES LABELS benchmark)
-  endif()
-  add_test(NAME mpc_firmware_size
-    COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_mpc_fw>
-            -DFLASH_BUDGET=${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES} -DRAM_BUDGET=${SAILOPT_MPC_FW_RAM_BUDGET_BYTES}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
-
-  # The budgets once more from the linked image; firmware_runs checks the RAM
-  # used (static + the measured peak stack) against the same budget.
-  add_test(NAME firmware_size
-    COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:sailopt_fw>
-            -DFLASH_BUDGET=${SAILOPT_FW_FLASH_BUDGET_BYTES} -DRAM_BUDGET=${SAILOPT_FW_RAM_BUDGET_BYTES}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 endif()

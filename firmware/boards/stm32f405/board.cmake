@@ -10,3 +10,5 @@ set(board_flash_bytes 1048576)
 set(board_has_flash_budgets FALSE)
 # The SRAM region of board.ld that holds .data and .bss, bytes (CCM apart).
 set(board_ram_bytes 131072)
+# The CCM region of board.ld, bytes.
+set(board_ccm_bytes 65536)
