@@ -230,6 +230,31 @@ if(SAILOPT_BUILD_TESTS)
   endif()
   sailopt_program_tests(sailopt_cart_pole_fw firmware_cart_pole_runs firmware_cart_pole_size 600 "${controller_ok}")
 
+  # Benchmarks (ctest -L benchmark -V): a program's float image against its
+  # double image, per key of its line LINE and of its footprint line
+  # (float_vs_double.cmake).
+  function(sailopt_float_vs_double name program line fields targets)
+    if(NOT TARGET ${program}_float)
+      return()
+    endif()
+    add_test(NAME ${name}
+      COMMAND ${CMAKE_COMMAND} -DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR} -DDOUBLE=$<TARGET_FILE:${program}>
+              -DFLOAT=$<TARGET_FILE:${program}_float> "-DLINE=${line}" "-DFIELDS=${fields}" "-DTARGETS=${targets}"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/float_vs_double.cmake)
+    set_tests_properties(${name} PROPERTIES LABELS benchmark TIMEOUT 1800 ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900)
+  endfunction()
+  sailopt_float_vs_double(firmware_float_vs_double sailopt_fw "\"scenario\":\"tack10\""
+                          "iterations;instructions;stack_peak_bytes;solver_bytes" "")
+  # The issue's targets for the channel beat in float on a single-precision
+  # FPU: worst step within the M7 double image's, median within 3.4 M
+  # instructions, RAM (static + peak stack) within 32 KiB.
+  set(mpc_targets "")
+  if(software_double)
+    set(mpc_targets "instructions_max<=11600000;instructions_median<=3400000;footprint_ram_bytes<=32768")
+  endif()
+  sailopt_float_vs_double(mpc_firmware_float_vs_double sailopt_mpc_fw "\"summary\":\"mpc\""
+                          "tacks;instructions_median;instructions_max;controller_bytes" "${mpc_targets}")
+
   add_test(NAME firmware_selftest COMMAND firmware_selftest)
   set_tests_properties(firmware_selftest PROPERTIES PASS_REGULAR_EXPRESSION "DONE[\r\n]+PASS" FAIL_REGULAR_EXPRESSION "FAIL")
   # The C example's last control period of each mode, a safe control that is
