@@ -101,7 +101,7 @@ endfunction()
 # The scalar types of the paper problems, the channel beat and the
 # cart-pole's controller: double, and float, which the M4F's FPU computes in
 # hardware (double runs in software there).
-set(program_scalars double)
+set(program_scalars double float)
 
 sailopt_program(sailopt_fw "${program_scalars}" main.cpp)
 set_target_properties(${sailopt_fw_images} PROPERTIES SAILOPT_STACK_BYTES ${SAILOPT_FW_STACK_BYTES}

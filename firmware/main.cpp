@@ -2,6 +2,7 @@
 // The firmware: solves the paper's three problems with lib's SQP from the
 // paper's initial guesses (its appendix), one JSON line each, measured by the
 // board's instruction counter and painted stack, then DONE and PASS or FAIL.
+// The solves compute in SAILOPT_FW_SCALAR (double by default, or float).
 // Built with SAILOPT_PHASE_PROFILE=1 (image sailopt_profile_fw) each line
 // also has "phases": the instructions per phase (phase_profile.hpp).
 #include <cstdint>
@@ -16,11 +17,15 @@
 #ifndef SAILOPT_PHASE_PROFILE
 #define SAILOPT_PHASE_PROFILE 0
 #endif
+#ifndef SAILOPT_FW_SCALAR
+#define SAILOPT_FW_SCALAR double
+#endif
 
 namespace {
 
 using namespace sailopt;
 
+using Real = SAILOPT_FW_SCALAR;
 constexpr bool kPhaseProfile = SAILOPT_PHASE_PROFILE != 0;
 // The NLP and the solver of a scenario, wrapped for the profile if it is on.
 template <class Ocp>
@@ -32,8 +37,8 @@ struct Outcome {
   SqpStatus status;
   ModelStatus model_status;
   int iterations;
-  double objective, vmg;
-  KktResiduals kkt;
+  Real objective, vmg;
+  BasicKktResiduals<Real> kkt;
 };
 
 // One cold solve. The solver's workspace lives in this frame, so the peak
@@ -41,10 +46,10 @@ struct Outcome {
 // noinline keeps the whole solve between the two counter reads.
 template <class Ocp>
 [[gnu::noinline]] Outcome solve(const Scenario& s) {
-  Nlp<Ocp> ocp(s.dt);
+  Nlp<Ocp> ocp(static_cast<Real>(s.dt));
   typename Ocp::Vector x0;
   if (!ocp.initial_guess(x0)) {
-    return {SqpStatus::kEvaluationFailure, ocp.last_eval_status(), 0, 0.0, 0.0, {}};
+    return {SqpStatus::kEvaluationFailure, ocp.last_eval_status(), 0, Real(0), Real(0), {}};
   }
   Solver<Ocp> sqp;
   const auto& r = sqp.solve(ocp, x0);
@@ -116,7 +121,7 @@ bool run(const Scenario& s, std::size_t& stack_peak) {
 int main() {
   bool ok = true;
   std::size_t deepest = 0;
-  for_each_scenario([&]<class Ocp>(const Scenario& s) {
+  for_each_scenario<Real>([&]<class Ocp>(const Scenario& s) {
     std::size_t stack_peak = 0;
     ok = run<Ocp>(s, stack_peak) && ok;
     deepest = stack_peak > deepest ? stack_peak : deepest;

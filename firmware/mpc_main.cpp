@@ -4,8 +4,9 @@
 // host's `sailopt mpc` (models/sailboat/closed_loop.hpp). One JSON line per
 // control step (step, status, iterations, instructions of the controller
 // call, and the plant's state after the step for the host comparison), then
-// the summary line, DONE and PASS or FAIL. SAILOPT_MPC_RTI builds the
-// real-time-iteration variant.
+// the summary line, DONE and PASS or FAIL. The controller computes in
+// SAILOPT_FW_SCALAR (double by default, or float), the plant in double.
+// SAILOPT_MPC_RTI builds the real-time-iteration variant.
 #include <cstdint>
 
 #include "board.hpp"
@@ -17,11 +18,15 @@ namespace {
 
 using namespace sailopt;
 
+#ifndef SAILOPT_FW_SCALAR
+#define SAILOPT_FW_SCALAR double
+#endif
+using Task = BasicChannelBeat<SAILOPT_FW_SCALAR>;
 #ifdef SAILOPT_MPC_RTI
-using MpcController = Controller<ChannelBeat, ControllerMode::kRti>;
+using MpcController = Controller<Task, ControllerMode::kRti>;
 constexpr const char* kMode = "rti";
 #else
-using MpcController = Controller<ChannelBeat, ControllerMode::kSqp>;
+using MpcController = Controller<Task, ControllerMode::kSqp>;
 constexpr const char* kMode = "sqp";
 #endif
 
