@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # Configures and builds both trees: the Cortex-M7 firmware (build/firmware)
 # and the host (build/host: library checks, sailopt CLI, tests, Ipopt
-# cross-check), the host tests knowing where the firmware image is.
+# cross-check), the host tests knowing where the firmware images are (the
+# Cortex-M7's, and the STM32F405's float images).
 # Arguments are added to the host's configuration (.ci/test.sh:
 # -DSAILOPT_QP_SANITIZE=ON). With --test first (.ci/test.sh), it also
 # configures the host build without Ipopt (build/host-noipopt) and builds its
@@ -22,7 +23,8 @@ fw=$PWD/build/firmware/firmware
 cmake --preset firmware >/dev/null & firmware=$!
 cmake --preset firmware-stm32f405 >/dev/null & stm32=$!  # the STM32F405 board's images
 cmake --preset host -DSAILOPT_FIRMWARE_ELF="$fw/sailopt_fw.elf" \
-  -DSAILOPT_MPC_FIRMWARE_ELF="$fw/sailopt_mpc_fw.elf" "$@" >/dev/null & host=$!
+  -DSAILOPT_MPC_FIRMWARE_ELF="$fw/sailopt_mpc_fw.elf" \
+  -DSAILOPT_FLOAT_FIRMWARE_DIR="$PWD/build/firmware-stm32f405/firmware" "$@" >/dev/null & host=$!
 targets="firmware firmware-stm32f405 host"
 if $test_builds; then
   # The host without Ipopt (SAILOPT_WITH_IPOPT=OFF, Ipopt installed but not

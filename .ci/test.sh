@@ -19,9 +19,11 @@ jobs=$(nproc)
 .ci/build.sh --test -DSAILOPT_QP_SANITIZE=ON
 # On all cores too; the longest tests carry a COST (tests/CMakeLists.txt), so
 # that they start first.
-ctest --test-dir build/firmware --output-on-failure -j"$jobs"
-# The STM32F405's images; its closed loop in software double is a benchmark
-# (firmware/CMakeLists.txt), outside this command.
+# The float-against-double figures are benchmarks (label benchmark), outside
+# this command.
+ctest --test-dir build/firmware --output-on-failure -j"$jobs" -LE benchmark
+# The STM32F405's images; its double images, in software double, are
+# benchmarks (firmware/CMakeLists.txt), outside this command.
 ctest --test-dir build/firmware-stm32f405 --output-on-failure -j"$jobs" -LE benchmark
 ctest --test-dir build/host --output-on-failure -j"$jobs" -E '^qp_sanitized$'
 ctest --test-dir build/host-noipopt --output-on-failure -j"$jobs" -R '^(cli\.|structure: |nlopt: )'

@@ -154,6 +154,21 @@ if(SAILOPT_FIRMWARE_ELF)
     SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
 endif()
 
+# The float images of a single-precision part (the STM32F405's) against the
+# host's float runs, an executable of its own (needs that firmware build tree).
+set(SAILOPT_FLOAT_FIRMWARE_DIR "" CACHE PATH "Folder of the float firmware images to check against the host (optional)")
+if(SAILOPT_FLOAT_FIRMWARE_DIR)
+  add_executable(sailopt_firmware_float_tests test_firmware_float.cpp)
+  target_include_directories(sailopt_firmware_float_tests PRIVATE ${PROJECT_SOURCE_DIR}/firmware
+                                                                   ${PROJECT_SOURCE_DIR}/examples/cart_pole)
+  target_compile_definitions(sailopt_firmware_float_tests PRIVATE
+    SAILOPT_FLOAT_FIRMWARE_DIR="${SAILOPT_FLOAT_FIRMWARE_DIR}"
+    SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
+  target_compile_options(sailopt_firmware_float_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
+  target_link_libraries(sailopt_firmware_float_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+  catch_discover_tests(sailopt_firmware_float_tests PROPERTIES COST 10)  # QEMU runs of seconds (COST: see the consumer test)
+endif()
+
 # The documents show these files as they are (readme_contains.cmake).
 function(sailopt_doc_shows name doc snippet)
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/${doc}

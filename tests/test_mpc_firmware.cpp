@@ -19,35 +19,18 @@
 // and on a run whose choices agree but whose states part.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "firmware_output.hpp"
 #include "sailopt/models/sailboat/closed_loop.hpp"
 
 using namespace sailopt;
-
-namespace {
-std::vector<std::string> firmware_lines() {
-  const std::string command = std::string("SAILOPT_QEMU_TIMEOUT=900 ") + SAILOPT_QEMU_RUNNER + " " + SAILOPT_MPC_FIRMWARE_ELF;
-  std::FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::vector<std::string> lines;
-  char buffer[1024];
-  while (std::fgets(buffer, sizeof buffer, pipe)) lines.emplace_back(buffer);
-  REQUIRE(pclose(pipe) == 0);
-  return lines;
-}
-double field(const std::string& line, const std::string& key) {
-  const std::size_t at = line.find("\"" + key + "\":");
-  REQUIRE(at != std::string::npos);
-  return std::strtod(line.c_str() + at + key.size() + 3, nullptr);
-}
-}  // namespace
+using firmware_output::number;
 
 TEST_CASE("mpc firmware: the closed loop in QEMU follows the host's", "[mpc][firmware]") {
-  const auto lines = firmware_lines();
+  const auto lines = firmware_output::starting(firmware_output::run(SAILOPT_MPC_FIRMWARE_ELF, 900), "{\"step\"");
   auto c = std::make_unique<Controller<ChannelBeat>>();
   std::vector<StepRecord> host;
   const auto s = run_channel_beat(*c, ClosedLoopSettings{}, [] { return std::uint64_t(0); },
@@ -57,14 +40,13 @@ TEST_CASE("mpc firmware: the closed loop in QEMU follows the host's", "[mpc][fir
   double worst = 0.0;  // before the first different choice
   std::size_t k = 0;
   for (const std::string& line : lines) {
-    if (line.rfind("{\"step\"", 0) != 0) continue;
     REQUIRE(k < host.size());
-    const bool tack_start = field(line, "tack_start") != 0.0;
+    const bool tack_start = number(line, "tack_start") != 0.0;
     if (first_choice < 0 && tack_start != host[k].alternative) first_choice = static_cast<int>(k);
     const char* keys[5] = {"gamma", "px", "py", "vx", "vy"};
     for (int j = 0; j < 5; ++j) {
       const double ref = host[k].x[j];
-      const double rel = std::abs(field(line, keys[j]) - ref) / std::max(1.0, std::abs(ref));
+      const double rel = std::abs(number(line, keys[j]) - ref) / std::max(1.0, std::abs(ref));
       if (first_choice < 0) worst = std::max(worst, rel);
       if (rel > 1e-6 && first_beyond < 0) first_beyond = static_cast<int>(k);
     }
