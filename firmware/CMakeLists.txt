@@ -105,8 +105,10 @@ set(program_scalars double float)
 
 sailopt_program(sailopt_fw "${program_scalars}" main.cpp)
 set_target_properties(${sailopt_fw_images} PROPERTIES SAILOPT_STACK_BYTES ${SAILOPT_FW_STACK_BYTES}
-                                                      SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_FW_RAM_BUDGET_BYTES}
-                                                      SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_FW_FLASH_BUDGET_BYTES})
+                                                      SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_FW_RAM_BUDGET_BYTES})
+# The flash budgets are the double images' (the float image may fill the
+# flash region: it links the float libm beside what stays in double).
+set_target_properties(sailopt_fw PROPERTIES SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_FW_FLASH_BUDGET_BYTES})
 
 # The same solves with instructions counted per phase (phase_profile.hpp), in
 # an image of its own, so that sailopt_fw's figures carry no counter reads.
@@ -136,7 +138,7 @@ sailopt_program(sailopt_mpc_fw "${program_scalars}" mpc_main.cpp)
 sailopt_program(sailopt_mpc_rti_fw double mpc_main.cpp)
 set_target_properties(${sailopt_mpc_fw_images} sailopt_mpc_rti_fw PROPERTIES
   SAILOPT_STACK_BYTES ${SAILOPT_MPC_FW_STACK_BYTES} SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_MPC_FW_RAM_BUDGET_BYTES})
-set_target_properties(${sailopt_mpc_fw_images} PROPERTIES SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES})
+set_target_properties(sailopt_mpc_fw PROPERTIES SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES})
 target_compile_definitions(sailopt_mpc_rti_fw PRIVATE SAILOPT_MPC_RTI)
 
 # The cart-pole's receding-horizon controller (examples/cart_pole's model and
