@@ -55,7 +55,11 @@ if(IPOPT_FOUND)
 endif()
 
 # The sailopt command-line program (sqp only without Ipopt).
-add_executable(sailopt_cli main.cpp mpc_command.cpp)
+add_executable(sailopt_cli main.cpp mpc_command.cpp paper_float.cpp)
+# GCC 12 at -O3 reports Eigen's dynamic-size matrix-vector loop in the
+# float solver as "iteration 4611686018427387903 invokes undefined
+# behavior": a false positive (the loop runs to the product's own size).
+set_source_files_properties(paper_float.cpp PROPERTIES COMPILE_OPTIONS -Wno-aggressive-loop-optimizations)
 set_target_properties(sailopt_cli PROPERTIES OUTPUT_NAME sailopt)
 target_link_libraries(sailopt_cli PRIVATE sailopt::host)
 if(IPOPT_FOUND)

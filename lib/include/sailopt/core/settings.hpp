@@ -21,9 +21,7 @@
 // The OCP layer's settings follow the same rule in the problem's scalar
 // (ProblemScalar, ocp/problem.hpp), each naming its p: the controller's
 // (BasicControllerSettings, ocp/controller.hpp) and the derivative check's
-// (ocp/derivative_check.hpp). A solved float result meets the float SQP
-// tolerances below when its KKT residuals are recomputed in double at its
-// point (tests/test_ocp_float.cpp).
+// (ocp/derivative_check.hpp).
 #pragma once
 
 #include <concepts>
