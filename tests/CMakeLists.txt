@@ -115,6 +115,12 @@ target_compile_options(sailopt_qp_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UN
 target_link_libraries(sailopt_qp_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_qp_tests)
 
+# The QPs the SQP and the controller solve, recorded (host/qp_recorder.hpp) and solved again cold and warm.
+add_executable(sailopt_qp_recorded_tests test_qp_recorded.cpp)
+target_compile_options(sailopt_qp_recorded_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_qp_recorded_tests PRIVATE sailopt::host Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_qp_recorded_tests)
+
 # The QP and the SQP in float (the float defaults of settings.hpp): a small executable.
 add_executable(sailopt_float_tests test_qp_float.cpp test_sqp_float.cpp)
 target_include_directories(sailopt_float_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -159,6 +165,21 @@ if(SAILOPT_FIRMWARE_ELF)
   target_compile_definitions(sailopt_tests PRIVATE
     SAILOPT_FIRMWARE_ELF="${SAILOPT_FIRMWARE_ELF}"
     SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
+endif()
+
+# The float images of a single-precision part (the STM32F405's) against the
+# host's float runs, an executable of its own (needs that firmware build tree).
+set(SAILOPT_FLOAT_FIRMWARE_DIR "" CACHE PATH "Folder of the float firmware images to check against the host (optional)")
+if(SAILOPT_FLOAT_FIRMWARE_DIR)
+  add_executable(sailopt_firmware_float_tests test_firmware_float.cpp)
+  target_include_directories(sailopt_firmware_float_tests PRIVATE ${PROJECT_SOURCE_DIR}/firmware
+                                                                   ${PROJECT_SOURCE_DIR}/examples/cart_pole)
+  target_compile_definitions(sailopt_firmware_float_tests PRIVATE
+    SAILOPT_FLOAT_FIRMWARE_DIR="${SAILOPT_FLOAT_FIRMWARE_DIR}"
+    SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
+  target_compile_options(sailopt_firmware_float_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
+  target_link_libraries(sailopt_firmware_float_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+  catch_discover_tests(sailopt_firmware_float_tests PROPERTIES COST 10)  # QEMU runs of seconds (COST: see the consumer test)
 endif()
 
 # The documents show these files as they are (readme_contains.cmake).
@@ -299,3 +320,10 @@ target_compile_options(sailopt_structured_tests PRIVATE -O2 -Wall -Wextra -Wpeda
 target_link_libraries(sailopt_structured_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main sailopt::host
   sailopt_test_instances)
 catch_discover_tests(sailopt_structured_tests)
+
+# Constraints a measured state breaks: stage-0 rows, soft constraints (ocp/soft.hpp).
+add_executable(sailopt_soft_tests test_soft.cpp)
+target_include_directories(sailopt_soft_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples/unicycle)
+target_compile_options(sailopt_soft_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_soft_tests PRIVATE sailopt::sailopt sailopt::host Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_soft_tests)

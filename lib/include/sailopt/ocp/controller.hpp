@@ -38,6 +38,15 @@
 // max_iterations (then the alternative start, as in kSqp), in either mode.
 // A refused measurement alone keeps the plan, which still holds for the next.
 //
+// Constraints the measurement breaks (docs/soft-constraints.md): a stage-0
+// path row on x_0 alone is left out of the QP (condensing.hpp), so a
+// measured state slightly inside it is no failure; one violated beyond the
+// SQP's feasibility tolerance ends each solve at the iteration cap (the
+// plan applied). A measured state from which a hard state bound or row
+// cannot be met over the horizon makes the QP infeasible and the call fall
+// back (kSolverFailure, locally infeasible); softened (Softened, ocp/soft.hpp)
+// the plan uses its slacks and the call converges.
+//
 // Sizes are the problem's, at compile time; no heap. The object is large
 // (the SQP's or the QP's workspace): the caller places it (static storage
 // on a microcontroller, the heap in host tests outside the step).
@@ -390,6 +399,25 @@ class Controller {
   void reset(const StateVec& x0, const Params& p) {
     if (!guess_plan(x0, p)) return;
     cold_start();
+  }
+  // A cold plan from the caller's guess of every node's state and the
+  // controls, x_0 replaced by the measured x0 (multiple shooting's lifting,
+  // as the problem's initial_trajectory: a path around an obstacle need not
+  // be a simulated one); the problem's own guess, as reset's, if the model
+  // cannot be evaluated along it.
+  void reset(const StateVec& x0, const Params& p, const std::array<StateVec, Nlp::kN + 1>& states,
+             const Controls& u) {
+    const bool own = guess_plan(x0, p);
+    const typename Nlp::Vector kept = plan_.x;
+    for (int i = 1; i <= Nlp::kN; ++i) Nlp::state(plan_.x, i) = states[i];
+    for (int i = 0; i < Nlp::kN; ++i) Nlp::control(plan_.x, i) = u[i];
+    Scalar f;
+    plan_usable_ = nlp_.evaluate(plan_.x, f, scratch_c_);
+    if (!plan_usable_) {
+      plan_.x = kept;
+      plan_usable_ = own;
+    }
+    if (plan_usable_) cold_start();
   }
 
   // One control period: the measurement in, the control out.

@@ -4,14 +4,14 @@
 //
 //   state    x = (gamma, px, py, vx, vy, alpha_prev)   (paper (1), plus the sail
 //            angle applied in the previous interval)
-//   controls u = (omega, alpha, s)                     (paper (3), plus the slack s)
+//   controls u = (omega, alpha, s)                     (paper (3), plus the channel's slack s)
 //   params   p = the true wind w (m/s), measured each control period (kNp = 2)
 //   step     (gamma .. vy)+ = RK4 of the paper's dynamics (4)-(20) in the wind p,
 //            alpha_prev+ = alpha                        (a discrete map, kDiscrete)
 //   cost     sum_i [ w_omega omega_i^2 + w_dalpha (alpha_i - alpha_prev_i)^2 + rho s_i ]
 //            - e_up' p_N - kappa |v_N|^2 / 2,   e_up = -w / |w|: the progress
 //            against the wind, and the terminal value of the boat's speed
-//   rows     py_i - s_i <= W/2,  -py_i - s_i <= W/2   (i < N; the channel, soft)
+//   rows     -W/2 - s_i <= py_i <= W/2 + s_i         (i < N; the channel, soft)
 //   bounds   |omega| <= omega_l, |alpha| <= phi_l, |gamma_i| <= phi_l (i = 1..N),
 //            s >= 0: the paper's (47) with erratum E3, and the slack's sign.
 //
@@ -26,7 +26,9 @@
 // state outside the channel (a gust, a late tack) makes the QP infeasible;
 // the slack keeps every problem feasible, and for rho above the rows'
 // multipliers the minimiser is that of the hard problem whenever it exists
-// (exact penalty, Nocedal & Wright theorem 17.3).
+// (exact penalty, Nocedal & Wright theorem 17.3). BasicHardChannelBeat is
+// the task with the channel the hard row |py| <= W/2; BasicChannelBeat
+// softens that row (ocp/soft.hpp), which adds the slack s and its cost rho s.
 //
 // Why tacks need a second start: a tack flips the sail across the stall
 // peaks of (14) (alpha from +9.6 to -9.6 deg), which no local step from a
@@ -47,6 +49,7 @@
 #include "sailopt/ocp/integrator.hpp"
 #include "sailopt/ocp/problem.hpp"
 #include "sailopt/ocp/shooting_nlp.hpp"
+#include "sailopt/ocp/soft.hpp"
 
 namespace sailopt {
 
@@ -95,10 +98,6 @@ struct BasicChannelBeatSettings {
   // m / rad^2: flipping the sail in one interval (19.2 deg, a tack) costs
   // 0.11 m; spread over the horizon much less: a damping, not a veto.
   S w_dalpha = 1;
-  // m of progress per m of slack and interval: 50x the ~2 m of progress one
-  // metre of lateral room buys at the close-hauled course (vx / vy = 1.22,
-  // counted on two boards), so the l1 penalty is exact in practice.
-  S rho = 100;
   // s^2/m: the value of the kinetic energy the boat carries past the
   // horizon, kappa |v_N|^2 / 2 metres of progress. Without it the 3 s horizon
   // trades speed for height at its end (pinches: measured 64% of the
@@ -123,17 +122,16 @@ struct BasicChannelBeatSettings {
 using ChannelBeatSettings = BasicChannelBeatSettings<double>;
 
 template <std::floating_point ScalarType = double>
-struct BasicChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10, ScalarType> {
+struct BasicHardChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim - 1, 10, ScalarType> {
   using Scalar = ScalarType;
-  using OcpDefaults<kBeatStateDim, kBeatControlDim, 10, ScalarType>::kNx;
-  using OcpDefaults<kBeatStateDim, kBeatControlDim, 10, ScalarType>::kNu;
-  using OcpDefaults<kBeatStateDim, kBeatControlDim, 10, ScalarType>::kN;
-  static constexpr int kNp = 2, kNg = 2;
+  using OcpDefaults<kBeatStateDim, kBeatControlDim - 1, 10, ScalarType>::kNx;
+  using OcpDefaults<kBeatStateDim, kBeatControlDim - 1, 10, ScalarType>::kNu;
+  using OcpDefaults<kBeatStateDim, kBeatControlDim - 1, 10, ScalarType>::kN;
+  static constexpr int kNp = 2, kNg = 1;
   static constexpr Integrator kIntegrator = Integrator::kDiscrete;
-  // Positions and the slack enter every function affinely (p' = v, the cost
-  // -e_up' p_N, the channel rows): first derivatives only.
-  static constexpr std::array<bool, kNx + kNu> kSeeded = {true, false, false, true, true, true,
-                                                          true, true, false};
+  // Positions enter every function affinely (p' = v, the cost -e_up' p_N,
+  // the channel row): first derivatives only.
+  static constexpr std::array<bool, kNx + kNu> kSeeded = {true, false, false, true, true, true, true, true};
   static constexpr std::array<bool, kNx> kBoundedStates = {true, false, false, false, false, false};
   using Status = BeatStatus;
 
@@ -164,7 +162,6 @@ struct BasicChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10, Scalar
     const T change = u[kAlpha] - x[kAlphaPrev];
     T cost = task.w_omega * square(u[kOmega]);
     cost += task.w_dalpha * square(change);
-    cost += task.rho * u[kSlack];
     return cost;
   }
   // -(e_up' p_N + kappa |v_N|^2 / 2): minus the distance made good against
@@ -181,10 +178,9 @@ struct BasicChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10, Scalar
     return -upwind;
   }
   template <class T>
-  void path_constraints(const Stage<kNp, Scalar>&, const Values<T, kNx>& x, const Values<T, kNu>& u,
+  void path_constraints(const Stage<kNp, Scalar>&, const Values<T, kNx>& x, const Values<T, kNu>&,
                         Values<T, kNg>& g) const {
-    g[0] = x[kPy] - u[kSlack];     // <= W/2
-    g[1] = -x[kPy] - u[kSlack];    // <= W/2
+    g[0] = x[kPy];  // |py| <= W/2
   }
   // The measurement check the controller calls before it uses x0 and p.
   template <class StateVec>
@@ -202,9 +198,10 @@ struct BasicChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10, Scalar
       d.x_lower[i][kGamma] = -params.angle_limit;  // (47), E3
       d.x_upper[i][kGamma] = params.angle_limit;
       if (i == kN) break;
-      d.u_lower[i] << -params.turn_rate_limit, -params.angle_limit, Scalar(0);
-      d.u_upper[i] << params.turn_rate_limit, params.angle_limit, Data::kInf;
-      d.g_upper[i].setConstant(Scalar(0.5) * task.width);
+      d.u_lower[i] << -params.turn_rate_limit, -params.angle_limit;
+      d.u_upper[i] << params.turn_rate_limit, params.angle_limit;
+      d.g_lower[i][0] = -Scalar(0.5) * task.width;
+      d.g_upper[i][0] = Scalar(0.5) * task.width;
     }
   }
   // The close-hauled optimum (37)-(39) on the starboard board, at the centre line.
@@ -243,17 +240,30 @@ struct BasicChannelBeat : OcpDefaults<kBeatStateDim, kBeatControlDim, 10, Scalar
     constexpr Scalar kSail = deg_to_rad(9.6073);
     for (int i = 0; i < kN; ++i) {
       const Scalar sail = i < 3 ? side : -side;
-      u[i] << side * kTurn[i] * params.turn_rate_limit, sail * kSail, Scalar(0);
+      u[i] << side * kTurn[i] * params.turn_rate_limit, sail * kSail;
     }
   }
   template <class Controls>
   static void hold_board(Scalar side, Controls& u) {
     constexpr Scalar kSail = deg_to_rad(9.6073);
-    for (auto& ui : u) ui << Scalar(0), side * kSail, Scalar(0);
+    for (auto& ui : u) ui << Scalar(0), side * kSail;
   }
 
  public:
 };
+
+// The channel soft on both sides, one slack: rho = 100 m of progress per m
+// of slack and interval, 50x the ~2 m of progress one metre of lateral room
+// buys at the close-hauled course (vx / vy = 1.22, counted on two boards),
+// so the l1 penalty is exact in practice.
+struct SoftChannel {
+  static constexpr std::array<SoftConstraint, 1> kSoft = {
+      SoftConstraint{SoftKind::kPathRow, 0, SoftSide::kBoth, 100.0}};
+};
+
+template <std::floating_point ScalarType = double>
+struct BasicChannelBeat : Softened<BasicHardChannelBeat<ScalarType>, SoftChannel> {};
+static_assert(BasicChannelBeat<>::kNu == kBeatControlDim && BasicChannelBeat<>::slack(0) == kSlack);
 
 using ChannelBeat = BasicChannelBeat<double>;
 using ChannelBeatNlp = ShootingNlp<ChannelBeat>;
