@@ -1021,6 +1021,7 @@ class StructuredSubproblem : public CondensedSubproblem<Nlp, Probe> {
     qp.x0l = Nlp::state(xl, 0) - Nlp::state(x, 0);
     qp.x0u = Nlp::state(xu, 0) - Nlp::state(x, 0);
     if constexpr (kNc > 0) assemble_coupling_rows(c, qp);
+    if constexpr (!kFreeStart && kNg > 0) leave_out_constant_rows(qp);
   }
 
   // A fixed x_0 moved by dx_0 after assemble (the real-time iteration's
@@ -1063,6 +1064,16 @@ class StructuredSubproblem : public CondensedSubproblem<Nlp, Probe> {
   }
 
  private:
+  // A stage-0 row on a fixed x_0 alone, left out as by CondensedSubproblem::
+  // leave_out_constant_rows (no step changes it).
+  void leave_out_constant_rows(QpData& qp) const {
+    for (int j = 0; j < kNg; ++j) {
+      if (!(qp.D[0].row(j).template tail<kNu>().array() == Scalar(0)).all()) continue;
+      qp.d_xi[0][j] = Scalar(0);
+      qp.gl[0][j] = -std::numeric_limits<Scalar>::infinity();
+      qp.gu[0][j] = std::numeric_limits<Scalar>::infinity();
+    }
+  }
   // c_r + C0 dx_0 + CN dx_N = xi c_r, as CondensedSubproblem::set_coupling_rows
   // (a fixed dx_0 is no variable there: C0 stays zero), with its unit
   // curvature along a row that fixes one component of a free dx_0 alone.
