@@ -115,6 +115,12 @@ target_compile_options(sailopt_qp_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UN
 target_link_libraries(sailopt_qp_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
 catch_discover_tests(sailopt_qp_tests)
 
+# The QPs the SQP and the controller solve, recorded (host/qp_recorder.hpp) and solved again cold and warm.
+add_executable(sailopt_qp_recorded_tests test_qp_recorded.cpp)
+target_compile_options(sailopt_qp_recorded_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_qp_recorded_tests PRIVATE sailopt::host Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_qp_recorded_tests)
+
 # The QP and the SQP in float (the float defaults of settings.hpp): a small executable.
 add_executable(sailopt_float_tests test_qp_float.cpp test_sqp_float.cpp)
 target_include_directories(sailopt_float_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -202,9 +208,6 @@ sailopt_compile_fail_test(ocp_concept_rejects_a_bad_problem problem_without_stat
   "OcpProblem: needs an enum Status")
 sailopt_compile_fail_test(ocp_concept_names_a_missing_guess problem_without_guess
   "OcpProblem: needs void defaults.*initial_guess")
-# The structured QP path refuses a free x0 (the paper's problems) by name.
-sailopt_compile_fail_test(structured_refuses_a_free_start structured_free_start
-  "StructuredSubproblem needs a fixed x0")
 # std::sin(jet) is a compile error that names sin and the jet.
 sailopt_compile_fail_test(jet_std_sin_is_a_compile_error std_sin_of_a_jet
   "no matching function for call to 'sin\\(const sailopt::Jet")
@@ -310,9 +313,17 @@ endif()
 
 # The stage-wise (Riccati) QP subproblem: its own executable, the heap
 # check compiled in.
-add_executable(sailopt_structured_tests test_structured.cpp)
+add_executable(sailopt_structured_tests test_structured.cpp test_structured_sailboat.cpp)
 target_compile_definitions(sailopt_structured_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_include_directories(sailopt_structured_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/examples/unicycle)
 target_compile_options(sailopt_structured_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
-target_link_libraries(sailopt_structured_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main sailopt::host)
+target_link_libraries(sailopt_structured_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main sailopt::host
+  sailopt_test_instances)
 catch_discover_tests(sailopt_structured_tests)
+
+# Constraints a measured state breaks: stage-0 rows, soft constraints (ocp/soft.hpp).
+add_executable(sailopt_soft_tests test_soft.cpp)
+target_include_directories(sailopt_soft_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples/unicycle)
+target_compile_options(sailopt_soft_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_link_libraries(sailopt_soft_tests PRIVATE sailopt::sailopt sailopt::host Catch2::Catch2 sailopt_test_main)
+catch_discover_tests(sailopt_soft_tests)

@@ -23,6 +23,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include "sailopt/core/bfgs.hpp"
 #include "sailopt/core/nlp.hpp"
@@ -196,6 +197,7 @@ class CondensedSubproblem {
       }
     }
     set_coupling_rows(z, e, c, qp);
+    if constexpr (!kFreeStart && kNg > 0) leave_out_constant_rows(stage_[0], qp);
     qp.g[kXi] += elastic_weight;
     qp.H(kXi, kXi) += elastic_weight > 0 ? elastic_weight : Scalar(1);
     set_bounds(x, xl, xu, elastic_weight, qp);
@@ -340,6 +342,22 @@ class CondensedSubproblem {
         qp.cl[row] = lo[j] - gj - offset[j];
         qp.cu[row] = up[j] - gj - offset[j];
       }
+    }
+  }
+
+  // With x_0 fixed, a stage-0 row with no coefficient on du_0 (its QP row is
+  // its derivative in u_0, dg_0/du_0, as dx_0 = 0) depends on the measured
+  // x_0 alone: no step changes it, and a measurement that violates it by any
+  // amount (1e-7 inside an obstacle) would make the QP infeasible. It is left
+  // out of the QP, as acados leaves such rows out at stage 0; its value stays
+  // in c, so the SQP's feasibility residual still reports it.
+  static void leave_out_constant_rows(const StageDerivatives<P>& s, QpData& qp) {
+    for (int j = 0; j < kNg; ++j) {
+      if (!(s.g_jacobian.row(j).template tail<kNu>().array() == Scalar(0)).all()) continue;
+      const int row = kStateRows + j;
+      qp.C(row, kXi) = Scalar(0);
+      qp.cl[row] = -std::numeric_limits<Scalar>::infinity();
+      qp.cu[row] = std::numeric_limits<Scalar>::infinity();
     }
   }
 
