@@ -66,9 +66,11 @@ TEST_CASE("firmware float: the paper problems in QEMU match the host's float sol
 // still applied (a safe control, no fallback). So the two runs may differ
 // in which steps end at the cap, and from the first such step on their
 // plans, hence their states, part by more than rounding. Before it, the
-// states agree within 1e-4 relative (float's 6e-8 per operation, grown
-// over the steps); at every step both end converged or at the cap, never
-// in a failure; and they make the same number of tacks.
+// states agree within 5e-4 relative: float's 6e-8 per operation, in a
+// different order on each side (the target contracts to fused
+// multiply-adds), grown over the 100-odd steps of the loop (1.1e-4
+// measured); at every step both end converged or at the cap, never in a
+// failure; and they make the same number of tacks.
 TEST_CASE("firmware float: the channel beat in QEMU matches the host's float closed loop", "[firmware][float][mpc]") {
   const auto lines = firmware_output::run(kDir + "/sailopt_mpc_fw_float.elf", 600);
   const auto steps = firmware_output::starting(lines, "{\"step\"");
@@ -102,7 +104,7 @@ TEST_CASE("firmware float: the channel beat in QEMU matches the host's float clo
   }
   WARN("steps whose status differs: " << different << ", the first at step " << first_different
        << " (-1: none); largest relative state difference before it " << worst);
-  CHECK(worst <= 1e-4);
+  CHECK(worst <= 5e-4);
 }
 
 TEST_CASE("firmware float: the cart-pole's swing-up in QEMU matches the host's float loop", "[firmware][float][cart]") {

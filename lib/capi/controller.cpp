@@ -3,6 +3,8 @@
 // (ocp/controller.hpp, models/sailboat/channel_beat.hpp) in either mode, in
 // the caller's storage. The handle holds the one mode's controller, the
 // measurement the caller set and the last control. No heap, no exceptions.
+#include <array>
+#include <cmath>
 #include <new>
 
 #include "instance.hpp"
@@ -172,6 +174,29 @@ sailopt_status reset(Handle* h) {
   return SAILOPT_OK;
 }
 
+sailopt_status reset_to(Handle* h, const double* states, std::size_t n_states, const double* controls,
+                        std::size_t n_controls) {
+  using Nlp = ChannelBeatNlp;
+  constexpr std::size_t kStateValues = (Nlp::kN + 1) * Nlp::kNx, kControlValues = Nlp::kN * Nlp::kNu;
+  if (const sailopt_status s = check(h); s != SAILOPT_OK) return s;
+  if (states == nullptr || controls == nullptr) return SAILOPT_ERROR_NULL;
+  if (const sailopt_status s = check_count(n_states, kStateValues); s != SAILOPT_OK) return s;
+  if (const sailopt_status s = check_count(n_controls, kControlValues); s != SAILOPT_OK) return s;
+  if (!h->has_state) return SAILOPT_ERROR_NO_MEASUREMENT;  // node 0 is the measurement
+  for (std::size_t i = 0; i < kStateValues; ++i)
+    if (!std::isfinite(states[i])) return SAILOPT_ERROR_BAD_VALUE;
+  for (std::size_t i = 0; i < kControlValues; ++i)
+    if (!std::isfinite(controls[i])) return SAILOPT_ERROR_BAD_VALUE;
+  std::array<Nlp::StateVec, Nlp::kN + 1> xs;
+  std::array<Nlp::ControlVec, Nlp::kN> us;
+  for (int i = 0; i <= Nlp::kN; ++i) xs[i] = Eigen::Map<const Nlp::StateVec>(states + i * Nlp::kNx);
+  for (int i = 0; i < Nlp::kN; ++i) us[i] = Eigen::Map<const Nlp::ControlVec>(controls + i * Nlp::kNu);
+  h->visit([&](auto& c) { c.reset(h->x0, h->wind, xs, us); });
+  h->has_plan = true;
+  h->prepared = false;
+  return SAILOPT_OK;
+}
+
 sailopt_status result(const Handle* h, sailopt_control* out) {
   if (const sailopt_status s = check(h); s != SAILOPT_OK) return s;
   if (out == nullptr) return SAILOPT_ERROR_NULL;
@@ -229,6 +254,10 @@ sailopt_status sailopt_controller_step(sailopt_controller* h) { return sailopt::
 sailopt_status sailopt_controller_prepare(sailopt_controller* h) { return sailopt::capi::mpc::prepare(h); }
 sailopt_status sailopt_controller_feedback(sailopt_controller* h) { return sailopt::capi::mpc::feedback(h); }
 sailopt_status sailopt_controller_reset(sailopt_controller* h) { return sailopt::capi::mpc::reset(h); }
+sailopt_status sailopt_controller_reset_to(sailopt_controller* h, const double* states, size_t n_states,
+                                           const double* controls, size_t n_controls) {
+  return sailopt::capi::mpc::reset_to(h, states, n_states, controls, n_controls);
+}
 sailopt_status sailopt_controller_result(const sailopt_controller* h, sailopt_control* control) {
   return sailopt::capi::mpc::result(h, control);
 }

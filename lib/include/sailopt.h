@@ -319,6 +319,14 @@ sailopt_status sailopt_controller_prepare(sailopt_controller* h);
 sailopt_status sailopt_controller_feedback(sailopt_controller* h);
 /* Forgets the plan (not the wind or state): the next step starts cold. */
 sailopt_status sailopt_controller_reset(sailopt_controller* h);
+/* A cold plan from the caller's guess, taken now (after a state is set):
+ * (N+1) x NX states, the first replaced by the measured state, and N x NU
+ * controls, row-major as sailopt_controller_states/controls give them (a
+ * path around an obstacle need not be a simulated one). Non-finite values
+ * are refused (SAILOPT_ERROR_BAD_VALUE); a guess along which the model
+ * fails gives the problem's own guess, as reset does. */
+sailopt_status sailopt_controller_reset_to(sailopt_controller* h, const double* states, size_t n_states,
+                                           const double* controls, size_t n_controls);
 sailopt_status sailopt_controller_result(const sailopt_controller* h, sailopt_control* control);
 /* The plan: (N+1) x SAILOPT_CONTROLLER_NX states, N x SAILOPT_CONTROLLER_NU controls. */
 sailopt_status sailopt_controller_states(const sailopt_controller* h, double* states, size_t capacity);

@@ -304,6 +304,9 @@ static void test_controller_handles(sailopt_controller* bad, sailopt_status expe
   CHECK(sailopt_controller_result(bad, &c) == expected, reason);
   CHECK(sailopt_controller_states(bad, xs, kCtlStates) == expected, reason);
   CHECK(sailopt_controller_controls(bad, us, kCtlControls) == expected, reason);
+  memset(xs, 0, sizeof xs);
+  memset(us, 0, sizeof us);
+  CHECK(sailopt_controller_reset_to(bad, xs, kCtlStates, us, kCtlControls) == expected, reason);
 }
 
 static void test_controller_arguments(void) {
@@ -424,6 +427,50 @@ static void test_controller_sqp(void) {
   free(owner);
 }
 
+/* A cold start from the caller's trajectory: controller b, given a's
+ * shifted plan as its guess at a's next state, solves its plan at once and
+ * reaches the control a reaches warm. */
+static void test_controller_reset_to(void) {
+  void* owner_a;
+  void* owner_b;
+  sailopt_controller* a = controller_in(&owner_a, SAILOPT_CONTROLLER_SQP, 50);
+  sailopt_controller* b = controller_in(&owner_b, SAILOPT_CONTROLLER_SQP, 50);
+  double xs[kCtlStates] = {0}, us[kCtlControls] = {0};
+  sailopt_control first, warm, guessed;
+  CHECK(sailopt_controller_reset_to(b, xs, kCtlStates, us, kCtlControls) == SAILOPT_ERROR_NO_MEASUREMENT,
+        "node 0 is the measurement: none set yet");
+  CHECK(sailopt_controller_set_state(a, kBeatStart, SAILOPT_CONTROLLER_NX) == SAILOPT_OK &&
+            sailopt_controller_step(a) == SAILOPT_OK && sailopt_controller_result(a, &first) == SAILOPT_OK &&
+            first.status == SAILOPT_CONTROL_CONVERGED,
+        "a's cold first step");
+  CHECK(sailopt_controller_states(a, xs, kCtlStates) == SAILOPT_OK &&
+            sailopt_controller_controls(a, us, kCtlControls) == SAILOPT_OK, "a's plan, shifted one period");
+  CHECK(sailopt_controller_set_state(a, xs, SAILOPT_CONTROLLER_NX) == SAILOPT_OK &&
+            sailopt_controller_set_state(b, xs, SAILOPT_CONTROLLER_NX) == SAILOPT_OK, "the same next state");
+  CHECK(sailopt_controller_reset_to(b, NULL, kCtlStates, us, kCtlControls) == SAILOPT_ERROR_NULL, "NULL states");
+  CHECK(sailopt_controller_reset_to(b, xs, kCtlStates - 1, us, kCtlControls) == SAILOPT_ERROR_BUFFER_TOO_SMALL,
+        "one state value short");
+  CHECK(sailopt_controller_reset_to(b, xs, kCtlStates, us, kCtlControls + 1) == SAILOPT_ERROR_BAD_VALUE,
+        "one control value over: another layout");
+  us[3] = NAN;
+  CHECK(sailopt_controller_reset_to(b, xs, kCtlStates, us, kCtlControls) == SAILOPT_ERROR_BAD_VALUE, "a NaN");
+  CHECK(sailopt_controller_controls(b, us, kCtlControls) == SAILOPT_ERROR_NO_RESULT, "the refusals made no plan");
+  CHECK(sailopt_controller_controls(a, us, kCtlControls) == SAILOPT_OK, "a's controls again");
+  CHECK(sailopt_controller_reset_to(b, xs, kCtlStates, us, kCtlControls) == SAILOPT_OK, "the guess taken");
+  CHECK(sailopt_controller_step(a) == SAILOPT_OK && sailopt_controller_result(a, &warm) == SAILOPT_OK &&
+            sailopt_controller_step(b) == SAILOPT_OK && sailopt_controller_result(b, &guessed) == SAILOPT_OK,
+        "both step from the same state");
+  CHECK(guessed.status == SAILOPT_CONTROL_CONVERGED && !guessed.fallback && warm.status == SAILOPT_CONTROL_CONVERGED,
+        "both converge");
+  CHECK(guessed.iterations <= warm.iterations,
+        "the cold start from the trajectory solved the plan (as the SQP mode's reset does): the step needs no more "
+        "iterations than a's warm one");
+  CHECK(fabs(guessed.control[0] - warm.control[0]) < 1e-2 * DEG && fabs(guessed.control[1] - warm.control[1]) <
+            1e-2 * DEG, "one KKT point: both within the 1e-6 KKT tolerances, controls equal to a hundredth of a degree");
+  free(owner_b);
+  free(owner_a);
+}
+
 /* A refused measurement or a failing model: the last plan's control. */
 static void expect_fallback(sailopt_controller* h, sailopt_control_status status, sailopt_model_status cause,
                             const char* reason) {
@@ -532,6 +579,7 @@ int main(void) {
   test_controller_arguments();
   test_controller_call_order();
   test_controller_sqp();
+  test_controller_reset_to();
   test_controller_fallbacks();
   test_controller_iteration_cap();
   test_controller_rti();
