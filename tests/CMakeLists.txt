@@ -212,20 +212,18 @@ sailopt_compile_fail_test(ocp_concept_names_a_missing_guess problem_without_gues
 sailopt_compile_fail_test(jet_std_sin_is_a_compile_error std_sin_of_a_jet
   "no matching function for call to 'sin\\(const sailopt::Jet")
 
-# The C API from C99 (tests/capi/test_capi.c): every function and error code.
-add_executable(test_capi capi/test_capi.c)
-set_target_properties(test_capi PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-target_compile_options(test_capi PRIVATE -Wall -Wextra -Wpedantic -Werror)
-target_link_libraries(test_capi PRIVATE sailopt::sailopt_c)
-add_test(NAME capi_c_test COMMAND test_capi)
-set_tests_properties(capi_c_test PROPERTIES PASS_REGULAR_EXPRESSION "all C API checks passed")
-# The float families (sailopt_f32_*) against the double ones.
-add_executable(test_capi_float capi/test_capi_float.c)
-set_target_properties(test_capi_float PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-target_compile_options(test_capi_float PRIVATE -Wall -Wextra -Wpedantic -Werror)
-target_link_libraries(test_capi_float PRIVATE sailopt::sailopt_c)
-add_test(NAME capi_c_float_test COMMAND test_capi_float)
-set_tests_properties(capi_c_float_test PROPERTIES PASS_REGULAR_EXPRESSION "all C API float checks passed")
+# A C99 program against the C API, strict, passing when it prints `passed`.
+function(sailopt_c_api_test test target source passed)
+  add_executable(${target} ${source})
+  set_target_properties(${target} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  target_link_libraries(${target} PRIVATE sailopt::sailopt_c)
+  add_test(NAME ${test} COMMAND ${target})
+  set_tests_properties(${test} PROPERTIES PASS_REGULAR_EXPRESSION "${passed}")
+endfunction()
+# Every function and error code; the float families (sailopt_f32_*) against the double ones.
+sailopt_c_api_test(capi_c_test test_capi capi/test_capi.c "all C API checks passed")
+sailopt_c_api_test(capi_c_float_test test_capi_float capi/test_capi_float.c "all C API float checks passed")
 
 # The README's controller example (C11, for _Alignas): it runs, warm
 # periods converge, no fallback; and it is the text the README shows.
