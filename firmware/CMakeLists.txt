@@ -225,12 +225,8 @@ if(SAILOPT_BUILD_TESTS)
   # The budgets once more from the linked images; the images check the RAM
   # used (static + the measured peak stack) against the same budget.
   sailopt_program_tests(sailopt_fw firmware_runs firmware_size 120 "DONE[\r\n]+PASS")
-  # The float SQP does not yet converge on the paper's problems with the
-  # float defaults (tests/test_ocp_float.cpp says why), so the float image
-  # reports FAIL: its run is disabled (the benchmark firmware_float_vs_double
-  # still prints its figures), and the double image's run, seconds on every
-  # board, stays the test.
-  set_tests_properties(firmware_runs_float PROPERTIES DISABLED TRUE)
+  # The double image's run takes seconds on every board, software double
+  # included: it stays a test beside the float one.
   set_tests_properties(firmware_runs PROPERTIES LABELS "")
   sailopt_program_tests(sailopt_mpc_fw mpc_firmware_runs mpc_firmware_size 900 "${controller_ok}")
   set_tests_properties(mpc_firmware_runs PROPERTIES COST 5)  # the longest (seconds): ctest -j starts it first

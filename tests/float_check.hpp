@@ -52,9 +52,10 @@ struct Twins {
 };
 
 // Solved in float, objective within `relative` of the double optimum, and
-// the float point's KKT residuals, in double, within the float tolerances.
+// the float point's KKT residuals, in double, within the float tolerances
+// (unless kkt_in_double is false: test_ocp_float_examples.cpp says when).
 template <class P, class PF>
-std::unique_ptr<Twins<P, PF>> check_float_solve(double relative) {
+std::unique_ptr<Twins<P, PF>> check_float_solve(double relative, bool kkt_in_double = true) {
   auto t = std::make_unique<Twins<P, PF>>();
   const auto& d = t->d.r;
   const auto& f = t->f.r;
@@ -63,6 +64,7 @@ std::unique_ptr<Twins<P, PF>> check_float_solve(double relative) {
                  << " (double " << d.objective << " after " << d.iterations << ")");
   REQUIRE(f.solved());
   CHECK(std::abs(double(f.objective) - d.objective) <= relative * std::max(1.0, std::abs(d.objective)));
+  if (!kkt_in_double) return t;
   const BasicSqpSettings<float> tol;
   const NlpKkt k = double_kkt(t->nlp, f);
   INFO("in double at the float point: stationarity " << k.stationarity << ", feasibility " << k.feasibility

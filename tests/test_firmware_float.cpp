@@ -39,12 +39,8 @@ std::string quoted(const char* text) { return "\"" + std::string(text) + "\""; }
 
 }  // namespace
 
-// Hidden ([.known-failure], not run by CTest), as the host's own float
-// tests of these problems (test_ocp_float.cpp, which says why): with the
-// float defaults the SQP does not yet converge on them, on either side.
-// Run it with `sailopt_firmware_float_tests "[.known-failure]"`.
 TEST_CASE("firmware float: the paper problems in QEMU match the host's float solves",
-          "[firmware][float][.known-failure]") {
+          "[firmware][float]") {
   const auto lines = firmware_output::run(kDir + "/sailopt_fw_float.elf");
   for_each_scenario<float>([&]<class Ocp>(const Scenario& s) {
     Ocp ocp(static_cast<float>(s.dt));

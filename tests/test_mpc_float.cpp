@@ -3,13 +3,6 @@
 // defaults of BasicControllerSettings, no tuning) against the double one,
 // whose own targets test_mpc.cpp checks (4 tacks, 85% of the close-hauled
 // VMG, in the channel). The plant is the same double model in both.
-// Hidden ([.known-failure], not run by CTest): with the float defaults the
-// SQP does not yet converge on these problems. The condensed QP's Hessian
-// is ill-conditioned at their optima (eigenvalues 0.3 to 8.7e5 on tack10,
-// still 1e5 apart after Jacobi scaling), beyond what the float convexity
-// test (pivots above 3.5e-4 of the largest diagonal entry) accepts, so the
-// SQP regularises every step and crawls. Run them with
-// `sailopt_ocp_float_tests "[float]"`.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -28,7 +21,7 @@ sailopt::ClosedLoopSummary channel_beat() {
 }
 }  // namespace
 
-TEST_CASE("float: the channel-beat closed loop tacks as often as double, VMG within 2%, in the channel", "[float][.known-failure]") {
+TEST_CASE("float: the channel-beat closed loop tacks as often as double, VMG within 2%, in the channel", "[float]") {
   const auto d = channel_beat<double>();
   const auto f = channel_beat<float>();
   INFO("float: " << f.tacks << " tacks, vmg " << f.average_vmg << ", excursion " << f.max_channel_excursion_m

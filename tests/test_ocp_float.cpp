@@ -3,13 +3,6 @@
 // tuning), on the paper's three problems. The references are the same
 // problems solved in double here, whose optima are checked elsewhere against
 // Ipopt and the paper (test_crosscheck.cpp, test_ocp.cpp, `sailopt paper`).
-// Hidden ([.known-failure], not run by CTest): with the float defaults the
-// SQP does not yet converge on these problems. The condensed QP's Hessian
-// is ill-conditioned at their optima (eigenvalues 0.3 to 8.7e5 on tack10,
-// still 1e5 apart after Jacobi scaling), beyond what the float convexity
-// test (pivots above 3.5e-4 of the largest diagonal entry) accepts, so the
-// SQP regularises every step and crawls. Run them with
-// `sailopt_ocp_float_tests "[float]"`.
 #include "float_check.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 
@@ -28,12 +21,12 @@ void check_paper_problem() {
 
 }  // namespace
 
-TEST_CASE("float: close-hauled solves, vmg within 1e-4 of double, KKT at the float tolerances", "[float][.known-failure]") {
+TEST_CASE("float: close-hauled solves, vmg within 1e-4 of double, KKT at the float tolerances", "[float]") {
   check_paper_problem<1, Manoeuvre::kCloseHauled>();
 }
-TEST_CASE("float: tack7 solves, vmg within 1e-4 of double, KKT at the float tolerances", "[float][.known-failure]") {
+TEST_CASE("float: tack7 solves, vmg within 1e-4 of double, KKT at the float tolerances", "[float]") {
   check_paper_problem<7, Manoeuvre::kTack>();
 }
-TEST_CASE("float: tack10 solves, vmg within 1e-4 of double, KKT at the float tolerances", "[float][.known-failure]") {
+TEST_CASE("float: tack10 solves, vmg within 1e-4 of double, KKT at the float tolerances", "[float]") {
   check_paper_problem<10, Manoeuvre::kTack>();
 }

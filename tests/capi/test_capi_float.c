@@ -4,10 +4,8 @@
  * solve outcome with its result and trajectory, and, when it is solved, its
  * vmg against the double family's (whose values test_capi.c and the C++ tests
  * check against the paper and Ipopt) and its KKT residuals within the float
- * tolerances the header states. The float SQP does not yet converge on these
- * problems with its defaults (CHANGELOG.md), so the last part is conditional
- * for now. Exits non-zero if any check fails; each check states why it must
- * hold. */
+ * tolerances the header states. Exits non-zero if any check fails; each
+ * check states why it must hold. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -53,11 +51,10 @@ static void* aligned_block(void** owner, size_t bytes) {
     printf(#name ": float %s, vmg %.6f in %d iterations; double vmg %.6f in %d\n",                         \
            sailopt_status_string(r.status), (double)r.vmg, r.iterations, rd.vmg, rd.iterations);           \
     CHECK(r.iterations >= 1 && isfinite(r.vmg), "the float solve iterated from the paper's guess");         \
-    if (r.status == SAILOPT_OK) {                                                                           \
-      CHECK(fabs((double)r.vmg - rd.vmg) <= 1e-4 * rd.vmg, "float reaches the double optimum's vmg");       \
-      CHECK(r.stationarity <= 2.3e-4f && r.feasibility <= 2.3e-5f && r.complementarity <= 2.3e-5f,         \
-            "a solved float result meets the float tolerances sailopt.h states");                           \
-    }                                                                                                       \
+    CHECK(r.status == SAILOPT_OK, "the float SQP solves the paper's problem from its guess");                 \
+    CHECK(fabs((double)r.vmg - rd.vmg) <= 1e-4 * rd.vmg, "float reaches the double optimum's vmg");         \
+    CHECK(r.stationarity <= 2.3e-4f && r.feasibility <= 2.3e-5f && r.complementarity <= 2.3e-5f,           \
+          "a solved float result meets the float tolerances sailopt.h states");                             \
     CHECK(sailopt_f32_##name##_states(h, states, sizeof states / sizeof states[0] - 1) ==                   \
               SAILOPT_ERROR_BUFFER_TOO_SMALL, "a short array is refused");                                  \
     CHECK(sailopt_f32_##name##_states(h, states, sizeof states / sizeof states[0]) == SAILOPT_OK &&         \

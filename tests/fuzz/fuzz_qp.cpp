@@ -18,7 +18,9 @@
 // Each input runs in double, then again in float: the problem rounded to
 // float (whose values are then exact in double, for the checks), solved with
 // the float defaults, checked at 100x the float certify_tol (the exact
-// infeasibility oracle in double only, see run).
+// infeasibility oracle in double only, see run). Each also runs through the
+// null-space QP (null_space_qp.hpp, definite Hessians only), in both
+// scalars, under the same assertions.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -29,6 +31,7 @@
 
 #include <gmpxx.h>
 
+#include "sailopt/core/null_space_qp.hpp"
 #include "sailopt/core/qp.hpp"
 #include "bytes.hpp"
 
@@ -243,10 +246,15 @@ struct PointInDouble {
 };
 
 template <int N, int ME, int MI, class Scalar>
+using DenseQp = QpSolver<N, ME, MI, NoProbe, QpHessian::kSemidefinite, Scalar>;
+template <int N, int ME, int MI, class Scalar>
+using NullSpaceQp = NullSpaceQpSolver<N, ME, MI, NoProbe, QpHessian::kDefinite, Scalar>;
+
+template <int N, int ME, int MI, class Scalar, template <int, int, int, class> class Solver>
 void run(Bytes& in, bool check_feasibility) {
   static QpProblem<N, ME, MI> qp;
   static QpProblem<N, ME, MI, Scalar> qs;
-  static QpSolver<N, ME, MI, NoProbe, QpHessian::kSemidefinite, Scalar> solver;
+  static Solver<N, ME, MI, Scalar> solver;
   decode(in, qp, check_feasibility);
   convert_problem(qp, qs);
   convert_problem(qs, qp);
@@ -266,8 +274,12 @@ void run(Bytes& in, bool check_feasibility) {
   if (r.status == QpStatus::kOptimal) {
     if (!kkt_ok(qp, p, tol, double(std::numeric_limits<Scalar>::min()))) finding("optimal at a point failing the independent KKT check", r.status);
   } else if (r.status == QpStatus::kUnbounded) {
-    const Eigen::Matrix<double, N, 1> ray = solver.ray().template cast<double>();
-    if (!ray_ok(qp, p, ray, tol)) finding("unbounded without a ray that passes the independent check", r.status);
+    if constexpr (requires { solver.ray(); }) {
+      const Eigen::Matrix<double, N, 1> ray = solver.ray().template cast<double>();
+      if (!ray_ok(qp, p, ray, tol)) finding("unbounded without a ray that passes the independent check", r.status);
+    } else {
+      finding("unbounded from a solver of definite Hessians", r.status);
+    }
   } else if (r.x.allFinite() && !std::isfinite(r.kkt.feasibility) &&
              !(std::isinf(r.kkt.feasibility) && terms_overflow(qp, p, double(std::numeric_limits<Scalar>::max())))) {
     finding("a non-optimal iterate without its residuals", r.status);
@@ -283,19 +295,21 @@ void run(Bytes& in, bool check_feasibility) {
   }
 }
 
-template <class Scalar>
+template <class Scalar, template <int, int, int, class> class Solver>
 void run_input(const std::uint8_t* data, std::size_t size) {
   Bytes in{data, size};
   if (in.byte() % 2)
-    run<2, 1, 3, Scalar>(in, true);
+    run<2, 1, 3, Scalar, Solver>(in, true);
   else
-    run<5, 2, 4, Scalar>(in, false);
+    run<5, 2, 4, Scalar, Solver>(in, false);
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  run_input<double>(data, size);
-  run_input<float>(data, size);
+  run_input<double, DenseQp>(data, size);
+  run_input<float, DenseQp>(data, size);
+  run_input<double, NullSpaceQp>(data, size);
+  run_input<float, NullSpaceQp>(data, size);
   return 0;
 }

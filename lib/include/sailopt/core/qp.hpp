@@ -240,7 +240,44 @@ struct QpResult {
   QpWorkingSet<kVars, kIneq> working_set;
   BasicQpKkt<Scalar> kkt;
   Scalar objective;  // 1/2 x'Hx + g'x at x
+
+  // The result of a solve that formed no iterate: NaN, infinite residuals,
+  // an empty working set.
+  void set_no_iterate() {
+    const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN(), inf = std::numeric_limits<Scalar>::infinity();
+    x.setConstant(nan);
+    y_eq.setConstant(nan);
+    y_ineq.setConstant(nan);
+    y_bound.setConstant(nan);
+    working_set.clear();
+    kkt = {inf, inf, inf};
+    objective = nan;
+  }
 };
+
+namespace detail {
+// A sum of products carried as s + c with error-free transformations
+// (Ogita, Rump, Oishi, "Accurate sum and dot product", SIAM J. Sci. Comput.
+// 26, 2005, Algorithm 5.3 Dot2), accurate to eps |sum| + gamma_m^2 sum
+// |terms| (their Proposition 5.5, gamma_m = m u / (1 - m u), u = eps / 2).
+template <class Scalar>
+struct Dot2 {
+  Scalar s = 0.0, c = 0.0;
+  void add(Scalar a, Scalar b) {
+    const Scalar p = a * b, ep = std::fma(a, b, -p);
+    const Scalar t = s + p, bp = t - s;
+    c += (s - (t - bp)) + (p - bp) + ep;
+    s = t;
+  }
+  Scalar value() const { return s + c; }
+};
+// gamma_m^2 of a Dot2 sum of at most m terms.
+template <class Scalar>
+constexpr Scalar dot2_gamma2(Scalar m) {
+  const Scalar mu = m * std::numeric_limits<Scalar>::epsilon() / 2;
+  return (mu / (1 - mu)) * (mu / (1 - mu));
+}
+}  // namespace detail
 
 // The Hessians a solver type takes. kSemidefinite: any positive
 // semidefinite H (singular H by the proximal-point iterations, LPs included;
@@ -543,10 +580,6 @@ class QpSolver {
   bool cholesky() {
     [[maybe_unused]] const Scope probe(ProbePoint::kQpCholesky);
     const auto& H = qp_->H;
-    Scalar hmax = 0.0;
-    for (int i = 0; i < kVars; ++i) hmax = std::fmax(hmax, std::fabs(H(i, i) + prox_eps_));
-    const Scalar pivot_min = set_.hessian_pivot_tol * hmax;
-    if (!(hmax > 0.0)) return false;
     // Left-looking, by columns: column j of L is H's minus L(j,k) times
     // column k of L for k < j, each an update of a contiguous column segment
     // (the same sums, in the same order, as the inner-product form).
@@ -555,8 +588,9 @@ class QpSolver {
       J_.col(j).segment(j, len) = H.col(j).segment(j, len);
       J_(j, j) += prox_eps_;
       for (int k = 0; k < j; ++k) J_.col(j).segment(j, len) -= J_(j, k) * J_.col(k).segment(j, len);
-      const Scalar djj = J_(j, j);
-      if (!(djj > pivot_min)) return false;
+      // H_jj - |l_j|^2, tested against H_jj (settings.hpp, hessian_pivot_tol).
+      const Scalar djj = J_(j, j), hjj = H(j, j) + prox_eps_;
+      if (!(hjj > 0.0) || !(djj > set_.hessian_pivot_tol * hjj)) return false;
       const Scalar ljj = std::sqrt(djj);
       J_(j, j) = ljj;
       for (int i = j + 1; i < kVars; ++i) J_(i, j) /= ljj;
@@ -1295,27 +1329,12 @@ class QpSolver {
     }
     return true;
   }
-  // A sum of products carried as s + c with error-free transformations
-  // (Ogita, Rump, Oishi, "Accurate sum and dot product", SIAM J. Sci. Comput.
-  // 26, 2005, Algorithm 5.3 Dot2), accurate to eps |sum| + gamma_m^2 sum
-  // |terms| (their Proposition 5.5, gamma_m = m u / (1 - m u), u = eps / 2).
-  // kSumTerms bounds m for every sum here: a stationarity component's n +
-  // rows + 2 terms, a row's n + 1.
+  // Sums in twice the working precision (detail::Dot2). kSumTerms bounds
+  // the terms of every sum here: a stationarity component's n + rows + 2,
+  // a row's n + 1.
   static constexpr Scalar kSumTerms = kVars + kRows + 2;
-  static constexpr Scalar kDot2Gamma2 = [] {
-    constexpr Scalar mu = kSumTerms * std::numeric_limits<Scalar>::epsilon() / 2;
-    return (mu / (1.0 - mu)) * (mu / (1.0 - mu));
-  }();
-  struct Dot2 {
-    Scalar s = 0.0, c = 0.0;
-    void add(Scalar a, Scalar b) {
-      const Scalar p = a * b, ep = std::fma(a, b, -p);
-      const Scalar t = s + p, bp = t - s;
-      c += (s - (t - bp)) + (p - bp) + ep;
-      s = t;
-    }
-    Scalar value() const { return s + c; }
-  };
+  static constexpr Scalar kDot2Gamma2 = detail::dot2_gamma2<Scalar>(kSumTerms);
+  using Dot2 = detail::Dot2<Scalar>;
   Scalar stationarity_dot2(const Result& res, int i) const {  // (Hx + g + A'y + C'y + y_b)_i
     const Problem& qp = *qp_;
     Dot2 sum;
@@ -1387,14 +1406,7 @@ class QpSolver {
       fill_result(res);
       return res;
     }
-    const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
-    res.x.setConstant(nan);
-    res.y_eq.setConstant(nan);
-    res.y_ineq.setConstant(nan);
-    res.y_bound.setConstant(nan);
-    res.working_set.clear();
-    res.kkt = {kInf, kInf, kInf};
-    res.objective = nan;
+    res.set_no_iterate();
     return res;
   }
 

@@ -97,10 +97,13 @@ struct BasicQpSettings {
   // p = 3/4 (float 3.5e-4: float's eps*sqrt(cond H) is 1e-5 at cond 1e4,
   // which hessian_pivot_tol admits).
   Scalar dependency_tol = carried<Scalar>(1e-10, 3);
-  // Cholesky pivot l_jj^2 <= hessian_pivot_tol * max_i |H_ii| -> kNonConvex
-  // (the method needs H positive definite; cond(H) up to ~1/tol is accepted).
-  // p = 1 (float 5.4e-5: cond(H) up to ~2e4, where float's eps * cond still
-  // leaves ~3 digits).
+  // Cholesky pivot l_jj^2 <= hessian_pivot_tol * H_jj -> kNonConvex (the
+  // method needs H positive definite). Each pivot H_jj - |l_j|^2 against its
+  // own diagonal entry: the decision does not depend on the variables' units
+  // (a diagonal scaling of H), and a pivot below ~j eps H_jj is lost in the
+  // rounding of that difference; the diagonally scaled H's condition number
+  // up to ~1/tol is accepted. p = 1 (float 5.4e-5: cond up to ~2e4, where
+  // float's eps * cond still leaves ~3 digits).
   Scalar hessian_pivot_tol = carried<Scalar>(1e-13, 4);
   // Newton corrections on the final working set's KKT system (each kept only
   // if it reduces the residual): restore digits lost to the updates.
@@ -189,10 +192,10 @@ struct BasicSqpSettings {
   int max_convexify_attempts = 60;
   // The convexity test of a regularised QP Hessian (sqp.hpp, solve_qp):
   // the QP's own Cholesky factorisation, every pivot above this times its
-  // largest diagonal entry (or above qp.hessian_pivot_tol times it, if that
-  // is larger), in (0, 1). 1e3 x QpSettings::hessian_pivot_tol: cond(H) up
-  // to ~1e10 is accepted. p = 3/4 (float 3.5e-4, 6.5x float's
-  // hessian_pivot_tol: cond(H) up to ~3e3).
+  // diagonal entry (or above qp.hessian_pivot_tol times it, if that is
+  // larger), in (0, 1). 1e3 x QpSettings::hessian_pivot_tol: a diagonally
+  // scaled cond(H) up to ~1e10 is accepted. p = 3/4 (float 3.5e-4, 6.5x
+  // float's hessian_pivot_tol: cond up to ~3e3).
   Scalar convexity_pivot_tol = carried<Scalar>(1e-10, 3);
   // Restarts per solve (sqp.hpp): after a failed line search or QP, or
   // when a multiplier exceeds multiplier_max, the SQP starts again at its

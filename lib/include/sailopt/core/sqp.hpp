@@ -14,8 +14,9 @@
 // Convexification (solve_qp). The exact Hessian of the Lagrangian is
 // indefinite away from a minimum. The QP's own Cholesky factorisation of
 // its Hessian is the test (definite_only, its pivots above
-// convexity_pivot_tol times the largest diagonal entry: kNonConvex before
-// any working-set work); while it fails, the Hessian is augmented by
+// convexity_pivot_tol times their diagonal entries: kNonConvex before
+// any working-set work; a QP that then fails numerically counts as failing
+// it too); while it fails, the Hessian is augmented by
 // rho/2 |a'd - b|^2 over the equality rows and the rows and bounds the last
 // QP ended active on (Finsler: positive definite for large rho where H is
 // so on their null space, and the QP's solution unchanged where that
@@ -389,9 +390,14 @@ class Sqp {
       augment(cv.rho, cv.delta);
       ++result_.factorisations;
       const auto& out = qp_solver.solve(qp_, qp_settings, &working_set_);
-      if (out.status == QpStatus::kNonConvex) {  // its factorisation failed: no QP iterations
+      // Its factorisation failed (no QP iterations), or its Hessian passed
+      // the test but left the QP unable to certify a point (a Hessian
+      // whose pivots pass relative to their own diagonal entries may still be
+      // ill-conditioned): regularised further.
+      if (out.status == QpStatus::kNonConvex || out.status == QpStatus::kNumericalFailure) {
+        result_.qp_iterations += out.iterations;
         augment(-cv.rho, -cv.delta);
-        if (!grow(cv)) return QpStatus::kNonConvex;
+        if (!grow(cv)) return out.status;
         continue;
       }
       result_.qp_iterations += out.iterations;
@@ -595,7 +601,10 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
     ConVector y;
     Scalar xi = 0.0;
     QpStatus qs = solve_qp(nlp, x, c, 0.0, d, y, y_bound, xi);
-    const bool elastic = qs == QpStatus::kInfeasible;
+    // The elastic QP is always feasible: it replaces a QP that is
+    // infeasible, or that failed numerically (in float a far start's QP can
+    // be infeasible with multipliers beyond what its Farkas check resolves).
+    const bool elastic = qs == QpStatus::kInfeasible || qs == QpStatus::kNumericalFailure;
     if (elastic) {
       qs = solve_elastic(nlp, x, c, d, y, y_bound, xi);
       if (qs == QpStatus::kOptimal && xi >= settings_.infeasible_xi) {

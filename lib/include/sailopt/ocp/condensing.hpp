@@ -17,6 +17,11 @@
 // and the dense QP (core/qp.hpp) never sees the OCP structure.
 // The continuity multipliers are recovered by the backward recursion of the
 // full-space stationarity conditions in x_{i+1}.
+// The QP: the dense one of core/qp.hpp; in a scalar below double, with the
+// coupling rows eliminated first (core/null_space_qp.hpp), because the
+// SQP's convexification of the whole space by rho A'A, with these rows'
+// norms, exceeds float's precision where the Hessian on their null space
+// does not (that header says how far).
 #pragma once
 
 #include <Eigen/Core>
@@ -24,9 +29,11 @@
 #include <algorithm>
 #include <array>
 #include <limits>
+#include <type_traits>
 
 #include "sailopt/core/bfgs.hpp"
 #include "sailopt/core/nlp.hpp"
+#include "sailopt/core/null_space_qp.hpp"
 #include "sailopt/core/probe.hpp"
 #include "sailopt/core/qp.hpp"
 #include "sailopt/core/settings.hpp"
@@ -58,7 +65,10 @@ class CondensedSubproblem {
   static constexpr int kQpIneq = kStateRows + kNg * kN;
   using Vector = Eigen::Matrix<Scalar, kVars, 1>;
   using ConVector = Eigen::Matrix<Scalar, kCons, 1>;
-  using Qp = QpSolver<kQpVars, kNc, kQpIneq, Probe, QpHessian::kDefinite, Scalar>;  // the SQP convexifies
+  static constexpr bool kNullSpaceQp = kNc > 0 && !std::is_same_v<Scalar, double>;  // header comment
+  // Definite: the SQP convexifies.
+  using Qp = std::conditional_t<kNullSpaceQp, NullSpaceQpSolver<kQpVars, kNc, kQpIneq, Probe, QpHessian::kDefinite, Scalar>,
+                                QpSolver<kQpVars, kNc, kQpIneq, Probe, QpHessian::kDefinite, Scalar>>;
   using QpData = QpProblem<kQpVars, kNc, kQpIneq, Scalar>;
   using QpOut = QpResult<kQpVars, kNc, kQpIneq, Scalar>;
   using StateVec = Eigen::Matrix<Scalar, kNx, 1>;

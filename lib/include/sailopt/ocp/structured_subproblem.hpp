@@ -478,13 +478,12 @@ class RiccatiQp {
   }
 
   // Cholesky L L' of the leading n x n block in place (lower), every pivot
-  // above pivot_tol times the largest diagonal entry (qp.hpp's convexity test).
+  // above pivot_tol times its diagonal entry (qp.hpp's convexity test).
   template <int kSize>
   static bool cholesky(Eigen::Matrix<Scalar, kSize, kSize>& a, Scalar pivot_tol, int n = kSize) {
-    const Scalar scale = a.diagonal().head(n).cwiseAbs().maxCoeff();
     for (int j = 0; j < n; ++j) {
       const Scalar d = a(j, j) - a.row(j).head(j).squaredNorm();
-      if (!(d > pivot_tol * scale) || !std::isfinite(d)) return false;
+      if (!(a(j, j) > 0.0) || !(d > pivot_tol * a(j, j)) || !std::isfinite(d)) return false;
       a(j, j) = std::sqrt(d);
       for (int i = j + 1; i < n; ++i) a(i, j) = (a(i, j) - a.row(i).head(j).dot(a.row(j).head(j))) / a(j, j);
     }
