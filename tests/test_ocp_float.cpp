@@ -30,3 +30,18 @@ TEST_CASE("float: tack7 solves, vmg within 1e-4 of double, KKT at the float tole
 TEST_CASE("float: tack10 solves, vmg within 1e-4 of double, KKT at the float tolerances", "[float]") {
   check_paper_problem<10, Manoeuvre::kTack>();
 }
+
+// The float solve with the null-space QP, under Eigen's runtime allocation
+// check (this executable is built with EIGEN_RUNTIME_NO_MALLOC): any heap
+// use inside aborts the test.
+TEST_CASE("float: a tack10 solve allocates nothing (Eigen's runtime no-malloc check)", "[float]") {
+  using Nlp = PaperNlp<10, Manoeuvre::kTack, float>;
+  static Nlp nlp;
+  static OcpSqp<Nlp> sqp;  // large: static storage
+  typename Nlp::Vector x0;
+  REQUIRE(nlp.initial_guess(x0));
+  Eigen::internal::set_is_malloc_allowed(false);
+  const bool solved = sqp.solve(nlp, x0).solved();
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(solved);
+}

@@ -127,11 +127,13 @@ class NullSpaceQpSolver {
     const auto& qp = *qp_;
     const auto z = q_.template rightCols<kFree>();
     for (int j = 0; j < kFree; ++j) hz_.col(j) = h_times(z.col(j));
-    reduced_.H.noalias() = z.transpose() * hz_;
+    // Coefficient-wise products: Eigen's blocked matrix product allocates
+    // its packing buffers on the heap.
+    reduced_.H.noalias() = z.transpose().lazyProduct(hz_);
     v_ = h_times(xp_) + qp.g;
     reduced_.g.noalias() = z.transpose() * v_;
     if constexpr (kIneq > 0) {
-      reduced_.C.template topRows<kIneq>().noalias() = qp.C * z;
+      reduced_.C.template topRows<kIneq>().noalias() = qp.C.lazyProduct(z);
       const Eigen::Matrix<Scalar, kIneq, 1> cx = qp.C * xp_;
       reduced_.cl.template head<kIneq>() = qp.cl - cx;
       reduced_.cu.template head<kIneq>() = qp.cu - cx;
