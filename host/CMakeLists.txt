@@ -54,14 +54,19 @@ if(IPOPT_FOUND)
   target_compile_options(sailopt_polar PRIVATE ${host_warnings})
 endif()
 
-# The sailopt command-line program (sqp only without Ipopt).
-add_executable(sailopt_cli main.cpp mpc_command.cpp paper_float.cpp)
+# The paper's SQPs in double and float (paper_sqps.hpp), compiled once for
+# the CLI's translation units that solve them (main.cpp, paper_float.cpp).
+add_library(sailopt_paper_sqps STATIC paper_sqps.cpp)
+target_link_libraries(sailopt_paper_sqps PUBLIC sailopt::host)
 # GCC 12 at -O3 reports Eigen's dynamic-size matrix-vector loop in the
 # float solver as "iteration 4611686018427387903 invokes undefined
 # behavior": a false positive (the loop runs to the product's own size).
-set_source_files_properties(paper_float.cpp PROPERTIES COMPILE_OPTIONS -Wno-aggressive-loop-optimizations)
+target_compile_options(sailopt_paper_sqps PRIVATE ${host_warnings} $<$<CXX_COMPILER_ID:GNU>:-Wno-aggressive-loop-optimizations>)
+
+# The sailopt command-line program (sqp only without Ipopt).
+add_executable(sailopt_cli main.cpp mpc_command.cpp paper_float.cpp)
 set_target_properties(sailopt_cli PROPERTIES OUTPUT_NAME sailopt)
-target_link_libraries(sailopt_cli PRIVATE sailopt::host)
+target_link_libraries(sailopt_cli PRIVATE sailopt::host sailopt_paper_sqps)
 if(IPOPT_FOUND)
   target_link_libraries(sailopt_cli PRIVATE sailopt_polar)
 endif()

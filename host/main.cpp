@@ -11,6 +11,7 @@
 
 #include "mpc_command.hpp"
 #include "paper_float.hpp"
+#include "paper_sqps.hpp"
 #if SAILOPT_HAVE_IPOPT
 #include "polar_command.hpp"
 #endif

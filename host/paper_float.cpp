@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "paper_sqps.hpp"
 #include "solvers.hpp"
 
 namespace sailopt_host {

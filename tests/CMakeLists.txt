@@ -9,13 +9,15 @@ add_library(sailopt_test_main OBJECT main.cpp)
 target_compile_options(sailopt_test_main PRIVATE -O0)
 target_link_libraries(sailopt_test_main PUBLIC Catch2::Catch2)
 
-# The SQPs of the paper's three problems, compiled once for the test
-# executables that solve them (instances.hpp declares them extern): -O2, with
-# assertions and Eigen's runtime allocation check on, which every executable
-# that links it then has too.
-add_library(sailopt_test_instances STATIC instances.cpp)
+# The SQPs of the paper's three problems in double and float, compiled once
+# for the test executables that solve them (host/paper_sqps.hpp declares
+# them extern; the CLI compiles the same file without assertions for
+# itself): -O2, with assertions and Eigen's runtime allocation check on,
+# which every executable that links it then has too.
+add_library(sailopt_test_instances STATIC ${PROJECT_SOURCE_DIR}/host/paper_sqps.cpp)
 target_compile_definitions(sailopt_test_instances PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(sailopt_test_instances PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
+target_include_directories(sailopt_test_instances PUBLIC ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(sailopt_test_instances PUBLIC sailopt::sailopt)
 
 # One executable; every TEST_CASE becomes a CTest test. It is built with
@@ -132,7 +134,8 @@ catch_discover_tests(sailopt_float_tests)
 add_executable(sailopt_ocp_float_tests test_ocp_float.cpp test_ocp_float_examples.cpp test_mpc_float.cpp)
 target_include_directories(sailopt_ocp_float_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sailopt_ocp_float_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
-target_link_libraries(sailopt_ocp_float_tests PRIVATE sailopt::sailopt sailopt::host Catch2::Catch2 sailopt_test_main)
+target_link_libraries(sailopt_ocp_float_tests PRIVATE sailopt::sailopt sailopt::host Catch2::Catch2 sailopt_test_main
+  sailopt_test_instances)
 catch_discover_tests(sailopt_ocp_float_tests)
 
 # QP sanitizer build (ASan + UBSan, -O1, any finding aborts). Off by default; .ci/test.sh turns it on.
@@ -143,7 +146,9 @@ if(SAILOPT_QP_SANITIZE)
   # tens of minutes per file to compile on 2 cores.
   add_executable(sailopt_qp_tests_sanitized test_qp_regressions.cpp)
   target_compile_definitions(sailopt_qp_tests_sanitized PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-  target_compile_options(sailopt_qp_tests_sanitized PRIVATE -O1 -g -UNDEBUG ${sanitize})
+  # -g1: the line tables a finding's stack trace needs, without the types and
+  # locals of -g (a third of the file's compile time).
+  target_compile_options(sailopt_qp_tests_sanitized PRIVATE -O1 -g1 -UNDEBUG ${sanitize})
   target_link_options(sailopt_qp_tests_sanitized PRIVATE ${sanitize})
   target_link_libraries(sailopt_qp_tests_sanitized PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
   add_test(NAME qp_sanitized COMMAND sailopt_qp_tests_sanitized)
@@ -178,7 +183,8 @@ if(SAILOPT_FLOAT_FIRMWARE_DIR)
     SAILOPT_FLOAT_FIRMWARE_DIR="${SAILOPT_FLOAT_FIRMWARE_DIR}"
     SAILOPT_QEMU_RUNNER="${PROJECT_SOURCE_DIR}/cross/qemu-run.sh")
   target_compile_options(sailopt_firmware_float_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
-  target_link_libraries(sailopt_firmware_float_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main)
+  target_link_libraries(sailopt_firmware_float_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main
+    sailopt_test_instances)
   catch_discover_tests(sailopt_firmware_float_tests PROPERTIES COST 10)  # QEMU runs of seconds (COST: see the consumer test)
 endif()
 

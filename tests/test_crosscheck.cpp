@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "instances.hpp"
+#include "paper_sqps.hpp"
 #include "solvers.hpp"
 
 using namespace sailopt;

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "firmware_output.hpp"
-#include "instances.hpp"
+#include "paper_sqps.hpp"
 #include "solvers.hpp"
 
 using namespace sailopt;

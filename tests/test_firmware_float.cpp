@@ -23,6 +23,7 @@
 
 #include "cart_pole_loop.hpp"
 #include "firmware_output.hpp"
+#include "paper_sqps.hpp"
 #include "sailopt/models/sailboat/closed_loop.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 

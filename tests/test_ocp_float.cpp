@@ -11,6 +11,7 @@
 // SQP regularises every step and crawls. Run them with
 // `sailopt_ocp_float_tests "[float]"`.
 #include "float_check.hpp"
+#include "paper_sqps.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "bounded_tack.hpp"
-#include "instances.hpp"
+#include "paper_sqps.hpp"
 #include "ipopt_solver.hpp"
 #include "kkt.hpp"
 #include "unicycle.hpp"

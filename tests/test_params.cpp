@@ -8,7 +8,7 @@
 #include <limits>
 #include <memory>
 
-#include "instances.hpp"
+#include "paper_sqps.hpp"
 #include "sailopt/models/sailboat/channel_beat.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 

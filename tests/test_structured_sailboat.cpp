@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "bounded_tack.hpp"
-#include "instances.hpp"
+#include "paper_sqps.hpp"
 #include "structured_paths.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 

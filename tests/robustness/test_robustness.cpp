@@ -6,7 +6,7 @@
 #include <catch2/catch.hpp>
 #include <memory>
 
-#include "instances.hpp"
+#include "paper_sqps.hpp"
 #include "robustness/robustness.hpp"
 
 using namespace sailopt;
