@@ -28,9 +28,11 @@ cmake --preset host -DSAILOPT_FIRMWARE_ELF="$fw/sailopt_fw.elf" \
 targets="firmware firmware-stm32f405 host"
 if $test_builds; then
   # The host without Ipopt (SAILOPT_WITH_IPOPT=OFF, Ipopt installed but not
-  # used), at -O0 (the test executables set their own -O1).
+  # used), at -O0 (the test executables set their own -O1), compiled by
+  # clang: it instantiates the library's templates in about a third of g++'s
+  # CPU time, and the CLI and the host code get a second compiler's warnings.
   cmake -S . -B build/host-noipopt -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_C_FLAGS_DEBUG=-O0 \
-    -DSAILOPT_WITH_IPOPT=OFF >/dev/null & noipopt=$!
+    -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DSAILOPT_WITH_IPOPT=OFF >/dev/null & noipopt=$!
   wait $noipopt
   targets="$targets noipopt fuzz_qp fuzz_sqp"
 fi

@@ -3,12 +3,13 @@
 # Installs the Debian 12 packages sailopt builds, tests and runs with
 # (skipped when all are present). Run as root.
 set -eu
-packages="cmake make g++ pkg-config libeigen3-dev catch2 coinor-libipopt-dev libnlopt-dev
+# clang: the host build without Ipopt (.ci/build.sh), and the fuzz targets.
+packages="cmake make g++ clang pkg-config libeigen3-dev catch2 coinor-libipopt-dev libnlopt-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   qemu-system-arm python3 python3-matplotlib"
-# ---- begin: reliability: clang and libFuzzer (libclang-rt) for
-# the fuzz targets, GMP for the QP target's exact feasibility oracle.
-packages="$packages clang libclang-rt-14-dev libgmp-dev"
+# ---- begin: reliability: libFuzzer (libclang-rt) for the fuzz targets,
+# GMP for the QP target's exact feasibility oracle.
+packages="$packages libclang-rt-14-dev libgmp-dev"
 # ---- end: reliability
 missing=""
 for p in $packages; do

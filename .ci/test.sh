@@ -13,9 +13,10 @@ jobs=$(nproc)
 # sanitized QP tests (they run below), the host without Ipopt
 # (SAILOPT_WITH_IPOPT=OFF, Ipopt installed but not used: only the CLI and the
 # peer-free host tests, the cheap part of that configuration, the library
-# itself being checked by the full build; at -O0, the test executables set
-# their own -O1: it checks that the configuration builds and runs, and its CLI
-# tests solve nothing long) and the fuzz targets (run alone, below).
+# itself being checked by the full build; by clang at -O0, the test
+# executables set their own -O1: it checks that the configuration builds and
+# runs, and its CLI tests solve nothing long) and the fuzz targets (run
+# alone, below).
 .ci/build.sh --test -DSAILOPT_QP_SANITIZE=ON
 # On all cores too; the longest tests carry a COST (tests/CMakeLists.txt), so
 # that they start first.
