@@ -4,6 +4,7 @@
 // problems solved in double here, whose optima are checked elsewhere against
 // Ipopt and the paper (test_crosscheck.cpp, test_ocp.cpp, `sailopt paper`).
 #include "float_check.hpp"
+#include "paper_sqps.hpp"
 #include "sailopt/models/sailboat/paper_problems.hpp"
 
 namespace {
