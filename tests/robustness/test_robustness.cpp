@@ -37,6 +37,19 @@ SqpSettings as_found() {
   return s;
 }
 
+// The start solved with as_found, verified by the dense check.
+template <class Ocp>
+void check_solved(Ocp& ocp, const typename Ocp::Vector& x0) {
+  auto after = std::make_unique<OcpSqp<Ocp>>(as_found());
+  const auto& a = after->solve(ocp, x0);
+  INFO("with the mechanism: " << to_string(a.status) << " after " << a.iterations);
+  REQUIRE(a.solved());
+  const NlpKkt k = kkt_residuals(ocp, a.x, a.y, a.y_bound);
+  CHECK(k.stationarity <= 1e-8);
+  CHECK(k.feasibility <= 1e-9);
+  CHECK(k.complementarity <= 1e-9);
+}
+
 // The start fails as found with `without` (as_found but for the mechanism
 // that cures it), ending in `status`, and is solved with as_found,
 // verified by the dense check.
@@ -50,14 +63,7 @@ void check_cured(StartKind kind, int index, const SqpSettings& without, SqpStatu
                    << b.kkt.stationarity << ", feasibility " << b.kkt.feasibility << ", |y| "
                    << b.y.cwiseAbs().maxCoeff());
   CHECK(b.status == status);
-  auto after = std::make_unique<OcpSqp<Ocp>>(as_found());
-  const auto& a = after->solve(ocp, x0);
-  INFO("with the mechanism: " << to_string(a.status) << " after " << a.iterations);
-  REQUIRE(a.solved());
-  const NlpKkt k = kkt_residuals(ocp, a.x, a.y, a.y_bound);
-  CHECK(k.stationarity <= 1e-8);
-  CHECK(k.feasibility <= 1e-9);
-  CHECK(k.complementarity <= 1e-9);
+  check_solved(ocp, x0);
 }
 
 SqpSettings no_restarts() {
@@ -109,26 +115,35 @@ TEST_CASE("robustness: the SQP reaches tack7's best-known optimum at least as of
 // regularisation delta d, the next Hessian built with them needs a larger
 // delta, so |y| grows geometrically; the merit weights follow, and the line
 // search fails at a feasible point where the merit's rounding exceeds any
-// decrease. (Start 6 of tack10's consistent set.)
+// decrease. (Start 2 of tack10's consistent set.)
 TEST_CASE("robustness: runaway multipliers ending in a failed line search are cured by the restart") {
-  check_cured<Tack10>(StartKind::kConsistent, 6, no_restarts(), SqpStatus::kLineSearchFailure);
+  check_cured<Tack10>(StartKind::kConsistent, 2, no_restarts(), SqpStatus::kLineSearchFailure);
 }
 
 // Failure class 2: the same runaway until the QP's data overflow its
-// arithmetic (|y| ~ 1e117, the QP's numerical failure). (Start 15 of tack7's
-// infeasible set.)
+// arithmetic (|y| ~ 1e117), the QP's numerical failure. A QP that fails
+// numerically is now regularised further and then replaced by the elastic
+// QP (sqp.hpp), so without restarts no start of tack7's infeasible set ends
+// in a QP failure any more (none of its first 200); the start that did
+// (start 15) is solved with them.
 TEST_CASE("robustness: runaway multipliers ending in a QP failure are cured by the restart") {
-  check_cured<Tack7>(StartKind::kInfeasible, 15, no_restarts(), SqpStatus::kQpFailure);
+  Tack7 ocp(0.3);
+  const Tack7::Vector x0 = start_of<Tack7>(StartKind::kInfeasible, 15);
+  auto before = std::make_unique<OcpSqp<Tack7>>(no_restarts());
+  const auto& b = before->solve(ocp, x0);
+  INFO("without restarts: " << to_string(b.status) << " after " << b.iterations);
+  CHECK(b.status != SqpStatus::kQpFailure);
+  check_solved(ocp, x0);
 }
 
 // Failure class 3: a crawl next to the best-known tack7 optimum. The
 // convexified Hessians near it give steps the line search cuts to a few
 // percent, iteration after iteration, until the iteration limit (stationarity
-// still ~1e-2). (Start 152 of tack7's consistent set.)
+// still ~1e-2). (Start 85 of tack7's consistent set.)
 TEST_CASE("robustness: a crawl of short steps is cured by the stall restart") {
   SqpSettings s = as_found();
   s.stall_steps = 0;
-  check_cured<Tack7>(StartKind::kConsistent, 152, s, SqpStatus::kIterationLimit);
+  check_cured<Tack7>(StartKind::kConsistent, 85, s, SqpStatus::kIterationLimit);
 }
 
 // Failure class 4: a false claim of local infeasibility. The elastic QP's
