@@ -183,7 +183,8 @@ class NullSpaceQpSolver {
     for (int j = 0; j < kVars; ++j) side(res.x[j], qp.xl[j], qp.xu[j], res.y_bound[j]);
     res.kkt.feasibility = feas;
     res.kkt.complementarity = comp;
-    if (!res.x.allFinite() || !res.y_eq.allFinite()) res.kkt = {kInf, kInf, kInf};  // no iterate
+    if (!res.x.allFinite()) res.kkt = {kInf, kInf, kInf};                  // no iterate
+    else if (!res.y_eq.allFinite()) res.kkt.stationarity = kInf;  // feasibility is still x's
   }
   // H v from H's lower triangle.
   template <class V>
