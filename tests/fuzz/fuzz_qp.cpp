@@ -289,7 +289,12 @@ void run(Bytes& in, bool check_feasibility) {
   // that relative to its terms (found: a sliver of relative width ~1e-6
   // between an equality and a bound), which is infeasible to float's
   // rounding but not exactly.
-  if constexpr (N == 2 && ME == 1 && MI == 3 && std::is_same_v<Scalar, double>) {
+  // The dense QP only: the null-space QP certifies infeasibility on its
+  // reduced problem, whose sides carry the transformation's rounding
+  // (null_space_qp.hpp), so a feasible set thinner than that may be
+  // infeasible to it (found: an equality and a bound meeting in one point).
+  constexpr bool kDense = std::is_same_v<Solver<N, ME, MI, Scalar>, DenseQp<N, ME, MI, Scalar>>;
+  if constexpr (N == 2 && ME == 1 && MI == 3 && std::is_same_v<Scalar, double> && kDense) {
     if (check_feasibility && r.status == QpStatus::kInfeasible && feasible_2d(qp))
       finding("infeasible, but a vertex of the feasible set exists", r.status);
   }

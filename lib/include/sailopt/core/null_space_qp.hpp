@@ -26,6 +26,10 @@
 // check, sums in twice the precision): the reduced QP's data carry the
 // transformation's rounding.
 //
+// kInfeasible is the reduced problem's verified Farkas combination: its
+// sides carry the transformation's rounding (~n eps of the data), so a
+// feasible set thinner than that (an equality and a bound meeting in one
+// point) may be reported infeasible; the SQP then takes its elastic QP.
 // Equality rows must be linearly independent: a row whose part outside
 // the earlier rows' span is below dependency_tol times its norm (R's
 // diagonal) is kNumericalFailure; the full-space QpSolver takes them.
