@@ -131,8 +131,8 @@ target_link_libraries(sailopt_float_tests PRIVATE sailopt::sailopt Catch2::Catch
 catch_discover_tests(sailopt_float_tests)
 
 # The OCP layer, the models and the controller in float (test_ocp_float.cpp).
+# Eigen's runtime allocation check comes with sailopt_test_instances.
 add_executable(sailopt_ocp_float_tests test_ocp_float.cpp test_ocp_float_examples.cpp test_mpc_float.cpp)
-target_compile_definitions(sailopt_ocp_float_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_include_directories(sailopt_ocp_float_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sailopt_ocp_float_tests PRIVATE -O1 -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_ocp_float_tests PRIVATE sailopt::sailopt sailopt::host Catch2::Catch2 sailopt_test_main
