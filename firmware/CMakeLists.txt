@@ -149,6 +149,30 @@ foreach(image IN LISTS sailopt_cart_pole_fw_images)
 endforeach()
 set_target_properties(${sailopt_cart_pole_fw_images} PROPERTIES SAILOPT_STACK_BYTES 32768 SAILOPT_RAM_BUDGET_BYTES 65536)
 
+# The cart-pole at N = 80 on the structured path (ocp/structured_subproblem.hpp,
+# docs/structured-qp.md), the same source: its 3 s loop, and a short run of
+# its first steps (SAILOPT_FW_LOOP_STEPS) for the test command. The float
+# controller in .bss, its budget the STM32F405's SRAM with a margin. In
+# double it needs about twice the RAM: built where the part has it.
+set(structured_scalars float)
+if(board_ram_bytes GREATER_EQUAL 204800)
+  set(structured_scalars double float)
+endif()
+sailopt_program(sailopt_cart_pole_structured_fw "${structured_scalars}" cart_pole_main.cpp)
+sailopt_program(sailopt_cart_pole_structured_short_fw float cart_pole_main.cpp)
+set(structured_images ${sailopt_cart_pole_structured_fw_images} ${sailopt_cart_pole_structured_short_fw_images})
+foreach(image IN LISTS structured_images)
+  target_include_directories(${image} PRIVATE ${PROJECT_SOURCE_DIR}/examples/cart_pole)
+  target_compile_definitions(${image} PRIVATE SAILOPT_FW_STRUCTURED)
+endforeach()
+target_compile_definitions(sailopt_cart_pole_structured_short_fw_float PRIVATE SAILOPT_FW_LOOP_STEPS=12)
+set_target_properties(sailopt_cart_pole_structured_fw_float ${sailopt_cart_pole_structured_short_fw_images}
+                      PROPERTIES SAILOPT_STACK_BYTES 53248 SAILOPT_RAM_BUDGET_BYTES 104448)
+if(TARGET sailopt_cart_pole_structured_fw)
+  set_target_properties(sailopt_cart_pole_structured_fw PROPERTIES SAILOPT_STACK_BYTES 106496
+                        SAILOPT_RAM_BUDGET_BYTES 204800)
+endif()
+
 sailopt_firmware_image(firmware_selftest selftest.cpp)
 
 # The C API from C (c_example/main.c, compiled as C), same board and heap ban.
@@ -242,6 +266,16 @@ if(SAILOPT_BUILD_TESTS)
     set_tests_properties(mpc_firmware_runs PROPERTIES LABELS benchmark)
   endif()
   sailopt_program_tests(sailopt_cart_pole_fw firmware_cart_pole_runs firmware_cart_pole_size 600 "${controller_ok}")
+  # The structured cart-pole at N = 80: its 3 s loop (240 steps, about 1e10
+  # instructions in float) is a benchmark; its short run of 12 steps the test.
+  sailopt_program_tests(sailopt_cart_pole_structured_fw firmware_structured_cart_pole_N80_runs
+                        firmware_structured_cart_pole_N80_size 1800 "${controller_ok}")
+  set_tests_properties(firmware_structured_cart_pole_N80_runs_float PROPERTIES LABELS benchmark)
+  if(TARGET sailopt_cart_pole_structured_fw)
+    set_tests_properties(firmware_structured_cart_pole_N80_runs PROPERTIES LABELS benchmark)
+  endif()
+  sailopt_program_tests(sailopt_cart_pole_structured_short_fw firmware_structured_cart_pole_N80_short_runs
+                        firmware_structured_cart_pole_N80_short_size 300 "${controller_ok}")
 
   # Benchmarks (ctest -L benchmark -V): a program's float image against its
   # double image, per key of its line LINE and of its footprint line

@@ -2,8 +2,11 @@
 // Host time per SQP iteration on the cart-pole (examples/cart_pole)
 // at N = 20 .. 320, the condensed path (dense active-set QP) beside the
 // structured one (Riccati interior point), in one run; each solver's
-// sizeof (at N = 80 also the structured controller's); each path's growth
-// from N = 80 to N = 320. A benchmark: it prints figures, it asserts nothing.
+// sizeof (at N = 80 also the structured controller's, in double and
+// float); each path's growth from N = 80 to N = 320, per SQP iteration and,
+// on the structured path, per interior-point iteration (the QP iterations
+// per SQP iteration vary with N). A benchmark: it prints figures, it
+// asserts nothing.
 //   cmake --build build/host --target bench_structured && build/host/host/bench_structured
 #include <algorithm>
 #include <chrono>
@@ -23,8 +26,9 @@ namespace {
 
 struct Timing {
   const char* status = "";
-  int iterations = 0;
+  int iterations = 0, qp_iterations = 0;
   double objective = 0.0, us_per_iteration = std::numeric_limits<double>::infinity();
+  double us_per_qp_iteration = std::numeric_limits<double>::infinity();
 };
 
 // One solve from the guess; the fastest of the repetitions is kept (the
@@ -35,8 +39,9 @@ void time_solve(Solver& sqp, Nlp& nlp, const typename Nlp::Vector& x0, Timing& t
   const auto& r = sqp.solve(nlp, x0);
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   if (r.status == SqpStatus::kQpFailure) std::printf("  (qp status %s)\n", to_string(r.qp_status));
-  t = {to_string(r.status), r.iterations, r.objective,
-       std::min(t.us_per_iteration, us / (r.iterations > 0 ? r.iterations : 1))};
+  t = {to_string(r.status), r.iterations, r.qp_iterations, r.objective,
+       std::min(t.us_per_iteration, us / std::max(r.iterations, 1)),
+       std::min(t.us_per_qp_iteration, us / std::max(r.qp_iterations, 1))};
 }
 
 struct Row {
@@ -61,10 +66,21 @@ Row row(int reps) {
   }
   const Timing& d = r.dense;
   const Timing& s = r.structured;
-  std::printf("%4d | %9zu %9zu | %-8s %3d %12.6f %10.1f | %-8s %3d %12.6f %10.1f | %6.3f\n", kN, sizeof(Dense),
-              sizeof(Structured), d.status, d.iterations, d.objective, d.us_per_iteration, s.status, s.iterations,
-              s.objective, s.us_per_iteration, s.us_per_iteration / d.us_per_iteration);
+  std::printf("%4d | %9zu %9zu | %-8s %3d %12.6f %10.1f | %-8s %3d %12.6f %10.1f %5d %8.2f | %6.3f\n", kN,
+              sizeof(Dense), sizeof(Structured), d.status, d.iterations, d.objective, d.us_per_iteration, s.status,
+              s.iterations, s.objective, s.us_per_iteration, s.qp_iterations, s.us_per_qp_iteration,
+              s.us_per_iteration / d.us_per_iteration);
   return r;
+}
+
+// The structured controller's memory at N = 80 in Scalar.
+template <class Scalar>
+void print_sizes() {
+  using P80 = cart_pole::CartPole<80, Scalar>;
+  using Sub80 = StructuredSubproblem<ShootingNlp<P80>>;
+  std::printf("  N = 80 structured, %s: sizeof(Controller) %zu, sizeof(QpData) %zu, sizeof(RiccatiQp) %zu (its stack frame)\n",
+              sizeof(Scalar) == 4 ? "float" : "double", sizeof(Controller<P80, ControllerMode::kSqp, Sub80>),
+              sizeof(typename Sub80::QpData), sizeof(typename Sub80::Qp));
 }
 
 }  // namespace
@@ -72,18 +88,17 @@ Row row(int reps) {
 int main() {
   std::printf("cart-pole swing-up from rest, 1 s horizon; host time per SQP iteration (us, the fastest of the runs)\n");
   std::printf("   N | sizeof(Sqp) dense structured | dense: status it objective us/it | "
-              "structured: status it objective us/it | ratio\n");
+              "structured: status it objective us/it ipm-it us/ipm-it | ratio\n");
   row<20>(20);
   row<40>(10);
   const Row r80 = row<80>(6);
-  using P80 = cart_pole::CartPole<80>;
-  using Sub80 = StructuredSubproblem<ShootingNlp<P80>>;
-  std::printf("  N = 80 structured: sizeof(Controller) %zu, sizeof(QpData) %zu, sizeof(RiccatiQp) %zu (its stack frame)\n",
-              sizeof(Controller<P80, ControllerMode::kSqp, Sub80>), sizeof(Sub80::QpData), sizeof(Sub80::Qp));
+  print_sizes<double>();
+  print_sizes<float>();
   row<160>(3);
   const Row r320 = row<320>(2);
-  std::printf("growth N = 80 -> 320 per iteration: dense %.1fx, structured %.1fx\n",
+  std::printf("growth N = 80 -> 320 per iteration: dense %.1fx, structured %.1fx (per interior-point iteration %.1fx)\n",
               r320.dense.us_per_iteration / r80.dense.us_per_iteration,
-              r320.structured.us_per_iteration / r80.structured.us_per_iteration);
+              r320.structured.us_per_iteration / r80.structured.us_per_iteration,
+              r320.structured.us_per_qp_iteration / r80.structured.us_per_qp_iteration);
   return 0;
 }

@@ -318,9 +318,10 @@ endif()
 
 # The stage-wise (Riccati) QP subproblem: its own executable, the heap
 # check compiled in.
-add_executable(sailopt_structured_tests test_structured.cpp test_structured_sailboat.cpp)
+add_executable(sailopt_structured_tests test_structured.cpp test_structured_sailboat.cpp test_structured_float.cpp)
 target_compile_definitions(sailopt_structured_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_include_directories(sailopt_structured_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/examples/unicycle)
+target_include_directories(sailopt_structured_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples
+  ${PROJECT_SOURCE_DIR}/examples/unicycle ${PROJECT_SOURCE_DIR}/examples/cart_pole ${PROJECT_SOURCE_DIR}/firmware)
 target_compile_options(sailopt_structured_tests PRIVATE -O2 -Wall -Wextra -Wpedantic -UNDEBUG)
 target_link_libraries(sailopt_structured_tests PRIVATE sailopt::sailopt Catch2::Catch2 sailopt_test_main sailopt::host
   sailopt_test_instances)

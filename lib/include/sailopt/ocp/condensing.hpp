@@ -41,6 +41,28 @@
 
 namespace sailopt {
 
+// The components of a free x_0 that a coupling row fixes alone (its one
+// term, at x_0): the QP leaves no freedom along them, so curvature there is
+// arbitrary, and both subproblems (this one, structured_subproblem.hpp) make
+// it 1 to keep the Hessian positive definite (the positions of the sailboat
+// enter the dynamics linearly (4), so nothing else curves them).
+template <class P>
+constexpr std::array<bool, P::kNx> start_components_fixed_alone() {
+  std::array<bool, P::kNx> fixed{};
+  if constexpr (P::kInitialState == InitialState::kFree) {
+    for (int r = 0; r < P::kNc; ++r) {
+      int terms = 0, component = -1;
+      for (const CouplingTerm& t : P::kCoupling) {
+        if (t.row != r) continue;
+        ++terms;
+        component = t.at_end ? -1 : t.component;
+      }
+      if (terms == 1 && component >= 0) fixed[component] = true;
+    }
+  }
+  return fixed;
+}
+
 // Probe: a profiling build's counter of each step (core/probe.hpp), also
 // handed to the QP solver.
 template <class Nlp, class Probe = NoProbe>
@@ -390,32 +412,29 @@ class CondensedSubproblem {
     }
   }
 
-  // c_r + C0 dx_0 + CN dx_N = xi c_r. A row that fixes one component of dx_0
-  // alone leaves no freedom there, so curvature along it is arbitrary: make
-  // it 1, to keep H positive definite (the positions of the sailboat enter
-  // the dynamics linearly (4), so nothing else curves them).
+  // c_r + C0 dx_0 + CN dx_N = xi c_r, with unit curvature along the
+  // components of dx_0 a row fixes alone (start_components_fixed_alone).
   void set_coupling_rows(const Sensitivity& zn, const StateVec& en, const ConVector& c, QpData& qp) const {
     [[maybe_unused]] const Scope probe(ProbePoint::kCondenseRows);
     if constexpr (kNc > 0) {
       qp.A.setZero();
       Eigen::Matrix<Scalar, kNc, 1> offset = Eigen::Matrix<Scalar, kNc, 1>::Zero();
-      std::array<int, kNc> terms{}, start_component{};
       for (const CouplingTerm& t : P::kCoupling) {
-        ++terms[t.row];
         if (t.at_end) {
           qp.A.row(t.row) += Scalar(t.coefficient) * zn.row(t.component);
           offset[t.row] += Scalar(t.coefficient) * en[t.component];
-          start_component[t.row] = -1;
         } else if constexpr (kFreeStart) {
           qp.A(t.row, t.component) += Scalar(t.coefficient);
-          if (start_component[t.row] == 0) start_component[t.row] = t.component + 1;
         }
       }
       for (int r = 0; r < kNc; ++r) {
         const Scalar cr = c[Nlp::kContinuity + r];
         qp.A(r, kXi) -= cr;
         qp.b[r] = -cr - offset[r];
-        if (terms[r] == 1 && start_component[r] > 0) qp.H(start_component[r] - 1, start_component[r] - 1) += Scalar(1);
+      }
+      constexpr auto fixed = start_components_fixed_alone<P>();
+      for (int k = 0; k < kNx; ++k) {
+        if (fixed[k]) qp.H(k, k) += Scalar(1);
       }
     }
   }

@@ -67,6 +67,7 @@
 #include "sailopt/core/qp.hpp"
 #include "sailopt/core/settings.hpp"
 #include "sailopt/ocp/condensing.hpp"
+#include "sailopt/ocp/stage.hpp"
 
 namespace sailopt {
 
@@ -74,10 +75,17 @@ namespace sailopt {
 // and bound numbering for the working set: state rows kB (i - 1) + m of
 // node i, path rows kStateRows + kNg i + j, bounds k of a free dx_0,
 // kZ0 + kNu i + k of du_i and kXi of xi.
+// The stage blocks are read from the linearisation the QP is built from
+// (the subproblem's stage derivatives: [A_i B_i], D_i and the Hessian
+// blocks), not copied: the QP holds per stage what the convexification adds
+// to them (Q_i's diagonal and the active path rows' weights), its own
+// gradients, offsets and bounds. Its Hessian blocks Q(i) are formed where
+// they are read.
 template <class P, class S = double>
 struct StructuredQpData {
   using Scalar = S;
   static constexpr int kN = P::kN, kNx = P::kNx, kNu = P::kNu, kNg = P::kNg, kNc = P::kNc, kStride = kNx + kNu;
+  static constexpr int kSeeds = StageLayout<P>::kSeeds;
   static constexpr bool kFreeStart = P::kInitialState == InitialState::kFree;
   static constexpr int kZ0 = kFreeStart ? kNx : 0;
   static constexpr int kB = [] {
@@ -96,11 +104,15 @@ struct StructuredQpData {
   using CouplingMat = Eigen::Matrix<Scalar, kNc, kNx>;
   using CouplingVec = Eigen::Matrix<Scalar, kNc, 1>;
   using WorkingSet = QpWorkingSet<kQpVars, kQpIneq>;
+  using MaskedVec = Eigen::Matrix<Scalar, kB, 1>;  // the masked components of a state
 
-  std::array<StageMat, kN> Q;
-  std::array<StageVec, kN> q, q_xi;  // q_xi: the Hessian's cross terms of xi and v_i
-  std::array<Eigen::Matrix<Scalar, kNx, kStride>, kN> A;
-  std::array<StateVec, kN> b, f;
+  const std::array<StageDerivatives<P>, kN>* stages = nullptr;  // the linearisation
+  std::array<StageVec, kN> Q_diagonal;  // added to the diagonal of the stage's Hessian block
+  std::array<PathVec, kN> path_weight;  // rho on the active path rows: rho D_i'e_j e_j'D_i added to Q_i
+  StateMat Q0_coupling = StateMat::Zero();  // rho C0'C0, added to Q_0's dx_0 block (free dx_0)
+  StateVec q_xi0 = StateVec::Zero();        // -rho C0'c_r, added to stage 0's xi cross vector (free dx_0)
+  std::array<StageVec, kN> q;
+  std::array<StateVec, kN> b;  // the offsets f_i of xi are -b_i
   StateMat QN;
   StateMat QN_x0 = StateMat::Zero();  // the objective's dx_N'QN_x0 dx_0 (free dx_0)
   StateVec qN, qN_xi;
@@ -110,9 +122,52 @@ struct StructuredQpData {
   CouplingMat C0 = CouplingMat::Zero(), CN = CouplingMat::Zero();  // C0 zero with a fixed dx_0
   CouplingVec cr = CouplingVec::Zero();
   std::array<ControlVec, kN> ul, uu;
-  std::array<StateVec, kN + 1> xl, xu;  // read at the masked components of nodes 1..N
-  std::array<Eigen::Matrix<Scalar, kNg, kStride>, kN> D;
+  std::array<MaskedVec, kN + 1> xl, xu;  // the masked components of nodes 1..N
   std::array<PathVec, kN> d_xi, gl, gu;
+
+  const Eigen::Matrix<Scalar, kNx, kStride>& A(int i) const { return (*stages)[i].jacobian; }
+  const Eigen::Matrix<Scalar, kNg, kStride>& D(int i) const { return (*stages)[i].g_jacobian; }
+  StateVec f(int i) const { return -b[i]; }
+  // The Hessian block of stage i: the linearisation's, with what the
+  // convexification added.
+  StageMat Q(int i) const {
+    StageMat m;
+    if constexpr (kSeeds == kStride) m = (*stages)[i].hessian;  // every input seeded: the block itself
+    else m = dense_hessian((*stages)[i]);
+    m.diagonal() += Q_diagonal[i];
+    if constexpr (kNg > 0) m.noalias() += D(i).transpose() * path_weight[i].asDiagonal() * D(i);
+    if constexpr (kFreeStart && kNc > 0) {
+      if (i == 0) m.template topLeftCorner<kNx, kNx>() += Q0_coupling;
+    }
+    return m;
+  }
+  // Q(i) v, without forming Q(i).
+  StageVec Q_times(int i, const StageVec& v) const {
+    const auto& h = (*stages)[i].hessian;
+    StageVec r = Q_diagonal[i].cwiseProduct(v);
+    if constexpr (kSeeds == kStride) {
+      r.noalias() += h * v;
+    } else {
+      constexpr auto seeded = StageLayout<P>::seeded();
+      for (int a = 0; a < kSeeds; ++a) {
+        for (int b = 0; b < kSeeds; ++b) r[seeded[a]] += h(a, b) * v[seeded[b]];
+      }
+    }
+    if constexpr (kNg > 0) r.noalias() += D(i).transpose() * path_weight[i].cwiseProduct(D(i) * v);
+    if constexpr (kFreeStart && kNc > 0) {
+      if (i == 0) r.template head<kNx>() += Q0_coupling * v.template head<kNx>();
+    }
+    return r;
+  }
+  // The Hessian's cross terms of xi and v_i (the convexification's).
+  StageVec q_xi(int i) const {
+    StageVec v = StageVec::Zero();
+    if constexpr (kNg > 0) v.noalias() = D(i).transpose() * path_weight[i].cwiseProduct(d_xi[i]);
+    if constexpr (kFreeStart && kNc > 0) {
+      if (i == 0) v.template head<kNx>() += q_xi0;
+    }
+    return v;
+  }
 
   // The SQP's convexification (sqp.hpp, augment) in these variables: delta
   // on dx_0 (free), du and xi (the condensed QP's variables), rho (r'z -
@@ -120,8 +175,8 @@ struct StructuredQpData {
   // bounds; negative values undo it.
   void augment(Scalar rho, Scalar delta, const WorkingSet& ws) {
     h_xi += delta;
-    for (int i = 0; i < kN; ++i) Q[i].diagonal().template tail<kNu>().array() += delta;
-    if constexpr (kFreeStart) Q[0].diagonal().template head<kNx>().array() += delta;
+    for (int i = 0; i < kN; ++i) Q_diagonal[i].template tail<kNu>().array() += delta;
+    if constexpr (kFreeStart) Q_diagonal[0].template head<kNx>().array() += delta;
     if (rho == 0) return;
     const auto target = [&](signed char side, Scalar lo, Scalar hi) { return side < 0 ? lo : hi; };
     if constexpr (kFreeStart) {
@@ -129,7 +184,7 @@ struct StructuredQpData {
         const signed char side = ws.bounds[k];
         const Scalar t = target(side, x0l[k], x0u[k]);
         if (side == 0 || !std::isfinite(t)) continue;
-        Q[0](k, k) += rho;
+        Q_diagonal[0][k] += rho;
         q[0][k] -= rho * t;
       }
     }
@@ -138,7 +193,7 @@ struct StructuredQpData {
         const signed char side = ws.bounds[kZ0 + kNu * i + k];
         const Scalar t = target(side, ul[i][k], uu[i][k]);
         if (side == 0 || !std::isfinite(t)) continue;
-        Q[i](kNx + k, kNx + k) += rho;
+        Q_diagonal[i][kNx + k] += rho;
         q[i][kNx + k] -= rho * t;
       }
       if constexpr (kNg > 0) augment_path_rows(i, rho, ws);
@@ -147,14 +202,15 @@ struct StructuredQpData {
       int m = 0;
       for (int k = 0; k < kNx; ++k) {
         if (!P::kBoundedStates[k]) continue;
-        const signed char side = ws.rows[kB * (node - 1) + m++];
-        const Scalar t = target(side, xl[node][k], xu[node][k]);
+        const signed char side = ws.rows[kB * (node - 1) + m];
+        const Scalar t = target(side, xl[node][m], xu[node][m]);
+        ++m;
         if (side == 0 || !std::isfinite(t)) continue;
         if (node == kN) {
           QN(k, k) += rho;
           qN[k] -= rho * t;
         } else {
-          Q[node](k, k) += rho;
+          Q_diagonal[node][k] += rho;
           q[node][k] -= rho * t;
         }
       }
@@ -172,9 +228,8 @@ struct StructuredQpData {
       const signed char side = ws.rows[kStateRows + kNg * i + j];
       const Scalar t = side < 0 ? gl[i][j] : gu[i][j];
       if (side == 0 || !std::isfinite(t)) continue;
-      const StageVec row = D[i].row(j).transpose();
-      Q[i].noalias() += rho * row * row.transpose();
-      q_xi[i] += (rho * d_xi[i][j]) * row;
+      const StageVec row = D(i).row(j).transpose();
+      path_weight[i][j] += rho;
       h_xi += rho * d_xi[i][j] * d_xi[i][j];
       q[i] -= (rho * t) * row;
       g_xi -= rho * t * d_xi[i][j];
@@ -189,9 +244,9 @@ struct StructuredQpData {
     h_xi += rho * cr.squaredNorm();
     g_xi -= rho * cr.squaredNorm();
     if constexpr (kFreeStart) {
-      Q[0].template topLeftCorner<kNx, kNx>().noalias() += rho * C0.transpose() * C0;
+      Q0_coupling.noalias() += rho * C0.transpose() * C0;
       q[0].template head<kNx>().noalias() += rho * C0.transpose() * cr;
-      q_xi[0].template head<kNx>().noalias() -= rho * C0.transpose() * cr;
+      q_xi0.noalias() -= rho * C0.transpose() * cr;
       QN_x0.noalias() += rho * CN.transpose() * C0;
     }
   }
@@ -207,18 +262,19 @@ struct StructuredQpData {
     StateMat s = QN;
     Scalar scale = 0;
     for (int i = kN - 1; i >= 0; --i) {
-      const auto ax = A[i].template leftCols<kNx>();
-      const auto bu = A[i].template rightCols<kNu>();
-      const Eigen::Matrix<Scalar, kNu, kNu> uu = Q[i].template bottomRightCorner<kNu, kNu>() + bu.transpose() * s * bu;
+      const auto ax = A(i).template leftCols<kNx>();
+      const auto bu = A(i).template rightCols<kNu>();
+      const StageMat qi = Q(i);
+      const Eigen::Matrix<Scalar, kNu, kNu> uu = qi.template bottomRightCorner<kNu, kNu>() + bu.transpose() * s * bu;
       scale = std::max(scale, uu.diagonal().cwiseAbs().maxCoeff());
-      s = (Q[i].template topLeftCorner<kNx, kNx>() + ax.transpose() * s * ax).eval();
+      s = (qi.template topLeftCorner<kNx, kNx>() + ax.transpose() * s * ax).eval();
     }
     if constexpr (kFreeStart) scale = std::max(scale, s.diagonal().cwiseAbs().maxCoeff());
     StateVec z = StateVec::Zero();
     Scalar xi = h_xi;
     for (int i = 0; i < kN; ++i) {
-      xi += z.dot(Q[i].template topLeftCorner<kNx, kNx>() * z);
-      z = (A[i].template leftCols<kNx>() * z + f[i]).eval();
+      xi += z.dot(Q(i).template topLeftCorner<kNx, kNx>() * z);
+      z = (A(i).template leftCols<kNx>() * z + f(i)).eval();
     }
     xi += z.dot(QN * z);
     return std::max(scale, std::abs(xi));
@@ -239,17 +295,17 @@ struct StructuredQpData {
         if (P::kBoundedStates[k]) scale = std::max(scale, g(k, k) + z[k] * z[k]);
       }
       if (i == kN) break;
-      const auto ax = A[i].template leftCols<kNx>();
-      const auto bu = A[i].template rightCols<kNu>();
+      const auto ax = A(i).template leftCols<kNx>();
+      const auto bu = A(i).template rightCols<kNu>();
       if constexpr (kNg > 0) {
-        const auto dx = D[i].template leftCols<kNx>();
+        const auto dx = D(i).template leftCols<kNx>();
         const PathVec through = dx * z + d_xi[i];
         const PathVec norms = (dx * g * dx.transpose()).diagonal() +
-                              D[i].template rightCols<kNu>().rowwise().squaredNorm() + through.cwiseAbs2();
+                              D(i).template rightCols<kNu>().rowwise().squaredNorm() + through.cwiseAbs2();
         scale = std::max(scale, norms.maxCoeff());
       }
       g = (ax * g * ax.transpose() + bu * bu.transpose()).eval();
-      z = (ax * z + f[i]).eval();
+      z = (ax * z + f(i)).eval();
       if constexpr (kFreeStart && kNc > 0) phi = (ax * phi).eval();
     }
     if constexpr (kNc > 0) {
@@ -264,7 +320,7 @@ struct StructuredQpData {
   }
   // The real-time iteration's regularisation: delta on du only.
   void regularise_controls(Scalar delta) {
-    for (StageMat& m : Q) m.diagonal().template tail<kNu>().array() += delta;
+    for (StageVec& d : Q_diagonal) d.template tail<kNu>().array() += delta;
   }
 };
 
@@ -426,7 +482,7 @@ class RiccatiQp {
     for (int k = 0; k < kNx; ++k) {
       if (P::kBoundedStates[k]) r[kNu + m++] = v[k];
     }
-    if constexpr (kNg > 0) r.template tail<kNg>() = qp_->D[i] * v + qp_->d_xi[i] * xi;
+    if constexpr (kNg > 0) r.template tail<kNg>() = qp_->D(i) * v + qp_->d_xi[i] * xi;
     return r;
   }
   TerminalRowVec terminal_rows(const StateVec& x) const {
@@ -446,7 +502,7 @@ class RiccatiQp {
     for (int k = 0; k < kNx; ++k) {
       if (P::kBoundedStates[k]) g[k] += y[kNu + m++];
     }
-    if constexpr (kNg > 0) g.noalias() += qp_->D[i].transpose() * y.template tail<kNg>();
+    if constexpr (kNg > 0) g.noalias() += qp_->D(i).transpose() * y.template tail<kNg>();
     return g;
   }
   StateVec terminal_rows_transpose(const TerminalRowVec& y) const {
@@ -464,7 +520,7 @@ class RiccatiQp {
       if (P::kBoundedStates[k]) h(k, k) += s[kNu + m++];
     }
     if constexpr (kNg > 0) {
-      h.noalias() += qp_->D[i].transpose() * s.template tail<kNg>().asDiagonal() * qp_->D[i];
+      h.noalias() += qp_->D(i).transpose() * s.template tail<kNg>().asDiagonal() * qp_->D(i);
     }
     if constexpr (kFreeStart) {
       if (i == 0) h.diagonal().template head<kZ0>() += start_.sigma();
@@ -521,9 +577,9 @@ class RiccatiQp {
       }
     }
     for (int i = kN - 1; i >= 0; --i) {
-      typename Data::StageMat g = qp_->Q[i];
+      typename Data::StageMat g = qp_->Q(i);
       if (barrier) add_stage_barrier(i, stage_[i].sigma(), g);
-      const auto& a = qp_->A[i];
+      const auto& a = qp_->A(i);
       g.noalias() += a.transpose() * (P_[i + 1] * a);
       L_[i] = g.template bottomRightCorner<kNu, kNu>();
       if (!cholesky(L_[i], pivot_tol)) return false;
@@ -537,14 +593,15 @@ class RiccatiQp {
     return true;
   }
 
-  // The LQ problem's solution for gradients (grad, grad_N) and dynamics
-  // offsets e from dx_0 = x0, with the last factorisation.
-  void solve_lq(const std::array<StageVec, kN>& grad, const StateVec& grad_n, const std::array<StateVec, kN>& e,
-                const StateVec& x0, Trajectory& t) {
+  // The LQ problem's solution for gradients (grad(i), grad_N) and dynamics
+  // offsets e(i) from dx_0 = x0, with the last factorisation; grad and e are
+  // formed per stage where they are read (twice: backward and forward).
+  template <class Grad, class Offset>
+  void solve_lq(const Grad& grad, const StateVec& grad_n, const Offset& e, const StateVec& x0, Trajectory& t) {
     p_[kN] = grad_n;
     for (int i = kN - 1; i >= 0; --i) {
-      const auto& a = qp_->A[i];
-      const StageVec g = grad[i] + a.transpose() * (P_[i + 1] * e[i] + p_[i + 1]);
+      const auto& a = qp_->A(i);
+      const StageVec g = grad(i) + a.transpose() * (P_[i + 1] * e(i) + p_[i + 1]);
       ControlVec k = g.template tail<kNu>();
       cholesky_solve(L_[i], k);
       k_[i] = -k;
@@ -554,31 +611,66 @@ class RiccatiQp {
     for (int i = 0; i < kN; ++i) {
       t.v[i].template head<kNx>() = x;
       t.v[i].template tail<kNu>() = K_[i] * x + k_[i];
-      x = qp_->A[i] * t.v[i] + e[i];
+      x = qp_->A(i) * t.v[i] + e(i);
       t.lambda[i] = P_[i + 1] * x + p_[i + 1];
     }
     t.xN = x;
     t.x0_grad = P_[0] * x0 + p_[0];
   }
+  // The border's LQ solution T_j for a unit t_j (header comment): xi's
+  // cross vectors and offsets f; a unit dx_0, seen at x_N through the cross
+  // term QN_x0; a unit nu_r's gradients C0'e_r at dx_0 (its value gradient)
+  // and CN'e_r at x_N.
+  void border_column(int j, Trajectory& out) {
+    const auto zero_state = [](int) { return StateVec::Zero(); };
+    if (j == kBorderXi) return solve_lq([&](int i) { return cross(i); }, cross_n_, [&](int i) { return qp_->f(i); },
+                                        StateVec::Zero(), out);
+    StateVec x0 = StateVec::Zero(), g0 = StateVec::Zero(), gn = StateVec::Zero();
+    if constexpr (kFreeStart) {
+      if (j < kZ0) {
+        x0[j] = 1;
+        gn = qp_->QN_x0.col(j);
+      }
+    }
+    if constexpr (kNc > 0) {
+      if (j >= kBorderNu) {
+        gn = qp_->CN.row(j - kBorderNu).transpose();
+        if constexpr (kFreeStart) g0 = qp_->C0.row(j - kBorderNu).transpose();
+      }
+    }
+    const auto grad = [&](int i) {
+      StageVec v = StageVec::Zero();
+      if (i == 0) v.template head<kNx>() = g0;
+      return v;
+    };
+    solve_lq(grad, gn, zero_state, x0, out);
+  }
   // d/dxi of the LQ value along a trajectory: sum k_i'v_i + k_N'x_N + f_i'lambda_i.
   Scalar xi_slope(const Trajectory& t) const {
     Scalar s = cross_n_.dot(t.xN);
-    for (int i = 0; i < kN; ++i) s += cross_[i].dot(t.v[i]) + qp_->f[i].dot(t.lambda[i]);
+    for (int i = 0; i < kN; ++i) s += cross(i).dot(t.v[i]) + qp_->f(i).dot(t.lambda[i]);
     return s;
   }
-  // The cross vectors of xi (Hessian and barrier) and xi's curvature.
+  // The cross vector of xi and v_i (Hessian, and barrier after a
+  // factorisation with it).
+  StageVec cross(int i) const {
+    StageVec c = qp_->q_xi(i);
+    if constexpr (kNg > 0) {  // xi's column of the rows is the path rows'
+      if (cross_barrier_) c += stage_rows_transpose(i, stage_[i].sigma().cwiseProduct(stage_xi_column(i)));
+    }
+    return c;
+  }
+  // xi's cross vector at x_N and curvature (Hessian and barrier).
   void xi_terms(bool barrier) {
+    cross_barrier_ = barrier;
     xi_curvature_ = qp_->h_xi;
     cross_n_ = qp_->qN_xi;
-    for (int i = 0; i < kN; ++i) {
-      cross_[i] = qp_->q_xi[i];
-      if (!barrier) continue;
+    if (!barrier) return;
+    for (int i = 0; i < kN && kNg > 0; ++i) {
       const RowVec m = stage_xi_column(i);
-      const RowVec sm = stage_[i].sigma().cwiseProduct(m);
-      cross_[i] += stage_rows_transpose(i, sm);
-      xi_curvature_ += m.dot(sm);
+      xi_curvature_ += m.dot(stage_[i].sigma().cwiseProduct(m));
     }
-    if (barrier && xi_free_) xi_curvature_ += xi_side_.sigma()[0];
+    if (xi_free_) xi_curvature_ += xi_side_.sigma()[0];
   }
   // The border's equations along an LQ solution (header comment): dx_0's
   // stationarity, xi's (its LQ part) and the coupling rows (their dx part).
@@ -597,7 +689,6 @@ class RiccatiQp {
   // with barrier false, the convexity test of its (dx_0, xi) block. False
   // where that test fails or the matrix is singular.
   bool factor_border(bool barrier, Scalar pivot_tol);
-  void border_column(int j, Trajectory& t);
 
   // The KKT residuals at the current point (stationarity of every block,
   // dynamics and coupling rows, the rows); the largest of each and the terms' magnitude.
@@ -618,11 +709,12 @@ class RiccatiQp {
   std::array<Eigen::Matrix<Scalar, kNu, kNx>, kN> K_;
   std::array<Eigen::Matrix<Scalar, kNu, kNu>, kN> L_;
   std::array<ControlVec, kN> k_;
-  std::array<StageVec, kN> cross_, rd_;
+  std::array<StageVec, kN> rd_;
   std::array<StateVec, kN> re_;
   StateVec cross_n_, rd_n_;
   CouplingVec rc_;  // the coupling rows' residual
   Scalar xi_curvature_ = 0, rd_xi_ = 0;
+  bool cross_barrier_ = false;  // cross() with the barrier terms
   std::array<Trajectory, kBorder> border_;  // d(solution)/dt_j of the Newton system
   Eigen::PartialPivLU<BorderMat> border_lu_;
   Trajectory dir_;  // the Newton direction
@@ -634,31 +726,6 @@ class RiccatiQp {
   Sides<1> xi_side_;
   Result result_;
 };
-
-template <class P, class S>
-void RiccatiQp<P, S>::border_column(int j, Trajectory& t) {
-  if (j == kBorderXi) return solve_lq(cross_, cross_n_, qp_->f, StateVec::Zero(), t);
-  if constexpr (kBorder > 1) {
-    std::array<StageVec, kN> grad;
-    for (StageVec& g : grad) g.setZero();
-    std::array<StateVec, kN> e;
-    for (StateVec& o : e) o.setZero();
-    StateVec x0 = StateVec::Zero(), grad_n = StateVec::Zero();
-    if constexpr (kFreeStart) {
-      if (j < kZ0) {  // a unit dx_0, seen at x_N through the cross term
-        x0[j] = 1;
-        grad_n = qp_->QN_x0.col(j);
-      }
-    }
-    if constexpr (kNc > 0) {
-      if (j >= kBorderNu) {  // a unit nu_r: C0' e_r at dx_0 (its value gradient), CN' e_r at dx_N
-        grad_n = qp_->CN.row(j - kBorderNu).transpose();
-        if constexpr (kFreeStart) grad[0].template head<kNx>() = qp_->C0.row(j - kBorderNu).transpose();
-      }
-    }
-    solve_lq(grad, grad_n, e, x0, t);
-  }
-}
 
 template <class P, class S>
 bool RiccatiQp<P, S>::factor_border(bool barrier, Scalar pivot_tol) {
@@ -694,9 +761,9 @@ auto RiccatiQp<P, S>::residuals() -> Residuals {
   if constexpr (kNc > 0) xi_grad -= qp_->cr.dot(z.nu);
   for (int i = 0; i < kN; ++i) {
     const RowVec y = stage_[i].y();
-    const StageVec hv = qp_->Q[i] * z.v[i], at = qp_->A[i].transpose() * z.lambda[i];
-    const StageVec my = stage_rows_transpose(i, y);
-    rd_[i] = hv + qp_->q[i] + z.xi * qp_->q_xi[i] + at + my;
+    const StageVec hv = qp_->Q_times(i, z.v[i]), at = qp_->A(i).transpose() * z.lambda[i];
+    const StageVec my = stage_rows_transpose(i, y), q_xi = qp_->q_xi(i);
+    rd_[i] = hv + qp_->q[i] + z.xi * q_xi + at + my;
     if (i > 0) rd_[i].template head<kNx>() -= z.lambda[i - 1];
     if (i == 0) {
       if constexpr (kFreeStart) {
@@ -711,10 +778,10 @@ auto RiccatiQp<P, S>::residuals() -> Residuals {
                           at.cwiseAbs().maxCoeff(), my.cwiseAbs().maxCoeff()});
     res.dual = std::max(res.dual, rd_[i].cwiseAbs().maxCoeff());
     const StateVec next = i + 1 < kN ? StateVec(z.v[i + 1].template head<kNx>()) : z.xN;
-    re_[i] = qp_->A[i] * z.v[i] + qp_->b[i] + qp_->f[i] * z.xi - next;
+    re_[i] = qp_->A(i) * z.v[i] + qp_->b[i] + qp_->f(i) * z.xi - next;
     res.dynamics = std::max(res.dynamics, re_[i].cwiseAbs().maxCoeff());
     res.primal = std::max(res.primal, stage_[i].residual(stage_rows(i, z.v[i], z.xi)));
-    xi_grad += qp_->q_xi[i].dot(z.v[i]) + qp_->f[i].dot(z.lambda[i]) + stage_xi_column(i).dot(y);
+    xi_grad += q_xi.dot(z.v[i]) + qp_->f(i).dot(z.lambda[i]) + stage_xi_column(i).dot(y);
   }
   const StateVec hx = qp_->QN * z.xN;
   rd_n_ = hx + qp_->qN + z.xi * qp_->qN_xi - z.lambda[kN - 1] + terminal_rows_transpose(terminal_.y());
@@ -750,21 +817,23 @@ auto RiccatiQp<P, S>::residuals() -> Residuals {
 // system, then the sum.
 template <class P, class S>
 void RiccatiQp<P, S>::newton_direction() {
-  std::array<StageVec, kN> grad;
   Scalar xi_grad = rd_xi_;
-  for (int i = 0; i < kN; ++i) {
-    const RowVec w = stage_[i].w();
-    grad[i] = rd_[i] + stage_rows_transpose(i, w);
-    xi_grad += stage_xi_column(i).dot(w);
-  }
-  if constexpr (kFreeStart) grad[0].template head<kNx>() += start_.w();
+  for (int i = 0; i < kN; ++i) xi_grad += stage_xi_column(i).dot(stage_[i].w());
+  const auto grad = [&](int i) {
+    StageVec g = rd_[i] + stage_rows_transpose(i, stage_[i].w());
+    if constexpr (kFreeStart) {
+      if (i == 0) g.template head<kNx>() += start_.w();
+    }
+    return g;
+  };
+  const auto offset = [&](int i) { return re_[i]; };
   const StateVec grad_n = rd_n_ + terminal_rows_transpose(terminal_.w());
-  solve_lq(grad, grad_n, re_, StateVec::Zero(), dir_);
+  solve_lq(grad, grad_n, offset, StateVec::Zero(), dir_);  // T_0
   BorderVec rhs = border_rows(dir_);
   if (xi_free_) rhs[kBorderXi] += xi_grad + xi_side_.w()[0];
   if constexpr (kNc > 0) rhs.template tail<kNc>() += rc_;
   const BorderVec t = -border_lu_.solve(rhs);
-  for (int j = 0; j < kBorder; ++j) {
+  for (int j = 0; j < kBorder; ++j) {  // T_0 + sum t_j T_j
     if (!border_active(j)) continue;
     for (int i = 0; i < kN; ++i) {
       dir_.v[i] += t[j] * border_[j].v[i];
@@ -829,8 +898,9 @@ auto RiccatiQp<P, S>::solve(const Data& qp, const Settings& settings, const Work
     int m = 0;
     for (int k = 0; k < kNx; ++k) {
       if (!P::kBoundedStates[k]) continue;
-      s.lo[kNu + m] = i > 0 ? qp.xl[i][k] : -kInf;
-      s.hi[kNu + m++] = i > 0 ? qp.xu[i][k] : kInf;
+      s.lo[kNu + m] = i > 0 ? qp.xl[i][m] : -kInf;
+      s.hi[kNu + m] = i > 0 ? qp.xu[i][m] : kInf;
+      ++m;
     }
     if constexpr (kNg > 0) {
       s.lo.template tail<kNg>() = qp.gl[i];
@@ -838,8 +908,8 @@ auto RiccatiQp<P, S>::solve(const Data& qp, const Settings& settings, const Work
     }
     s.init(stage_rows(i, z.v[i], 0));
   }
-  terminal_.lo = terminal_rows(qp.xl[kN]);
-  terminal_.hi = terminal_rows(qp.xu[kN]);
+  terminal_.lo = qp.xl[kN];
+  terminal_.hi = qp.xu[kN];
   terminal_.init(TerminalRowVec::Zero());
   start_.lo = qp.x0l.template head<kZ0>();
   start_.hi = qp.x0u.template head<kZ0>();
@@ -935,7 +1005,7 @@ QpStatus RiccatiQp<P, S>::certify(const Settings& settings) {
   for (int i = 0; i < kN; ++i) {
     stage_[i].check(stage_rows(i, z.v[i], z.xi), feasibility, complementarity);
     z.y[i] = stage_[i].y();
-    objective += z.v[i].dot(Scalar(0.5) * (qp_->Q[i] * z.v[i]) + qp_->q[i] + z.xi * qp_->q_xi[i]);
+    objective += z.v[i].dot(Scalar(0.5) * qp_->Q_times(i, z.v[i]) + qp_->q[i] + z.xi * qp_->q_xi(i));
     for (int k = 0; k < kNu; ++k) z.working_set.bounds[kZ0 + kNu * i + k] = stage_[i].side(k);
     for (int m = 0; m < kB && i > 0; ++m) z.working_set.rows[kB * (i - 1) + m] = stage_[i].side(kNu + m);
     for (int j = 0; j < kNg; ++j) z.working_set.rows[Data::kStateRows + kNg * i + j] = stage_[i].side(kNu + kB + j);
@@ -983,24 +1053,23 @@ class StructuredSubproblem : public CondensedSubproblem<Nlp, Probe> {
   // The structured QP at x with constraint values c (header comment).
   void assemble(const Nlp& nlp, const Vector& x, const ConVector& c, const Vector& xl, const Vector& xu,
                 Scalar elastic_weight, QpData& qp) const {
-    const auto seeded = StageLayout<P>::seeded();
+    qp.stages = &this->stage_;
+    qp.Q0_coupling.setZero();
+    qp.q_xi0.setZero();
     for (int i = 0; i < kN; ++i) {
-      const StageDerivatives<P>& s = this->stage_[i];
-      qp.Q[i].setZero();
-      for (int a = 0; a < Base::kSeeds; ++a) {
-        for (int b = 0; b < Base::kSeeds; ++b) qp.Q[i](seeded[a], seeded[b]) = s.hessian(a, b);
-      }
-      qp.q[i] = s.cost_gradient;
-      qp.q_xi[i].setZero();
-      qp.A[i] = s.jacobian;
+      qp.Q_diagonal[i].setZero();
+      qp.path_weight[i].setZero();
+      qp.q[i] = this->stage_[i].cost_gradient;
       qp.b[i] = c.template segment<kNx>(kNx * i);
-      qp.f[i] = -qp.b[i];
       qp.ul[i] = Nlp::control(xl, i) - Nlp::control(x, i);
       qp.uu[i] = Nlp::control(xu, i) - Nlp::control(x, i);
-      qp.xl[i + 1] = Nlp::state(xl, i + 1) - Nlp::state(x, i + 1);
-      qp.xu[i + 1] = Nlp::state(xu, i + 1) - Nlp::state(x, i + 1);
+      int m = 0;
+      for (int k = 0; k < kNx; ++k) {
+        if (!P::kBoundedStates[k]) continue;
+        qp.xl[i + 1][m] = xl[Nlp::state_index(i + 1, k)] - x[Nlp::state_index(i + 1, k)];
+        qp.xu[i + 1][m++] = xu[Nlp::state_index(i + 1, k)] - x[Nlp::state_index(i + 1, k)];
+      }
       if constexpr (kNg > 0) {
-        qp.D[i] = s.g_jacobian;
         for (int j = 0; j < kNg; ++j) {
           const Scalar gj = c[kEq + kNg * i + j], lo = nlp.data().g_lower[i][j], up = nlp.data().g_upper[i][j];
           qp.d_xi[i][j] = violation_shift(gj, lo, up);
@@ -1067,7 +1136,7 @@ class StructuredSubproblem : public CondensedSubproblem<Nlp, Probe> {
   // leave_out_constant_rows (no step changes it).
   void leave_out_constant_rows(QpData& qp) const {
     for (int j = 0; j < kNg; ++j) {
-      if (!(qp.D[0].row(j).template tail<kNu>().array() == Scalar(0)).all()) continue;
+      if (!(qp.D(0).row(j).template tail<kNu>().array() == Scalar(0)).all()) continue;
       qp.d_xi[0][j] = Scalar(0);
       qp.gl[0][j] = -std::numeric_limits<Scalar>::infinity();
       qp.gu[0][j] = std::numeric_limits<Scalar>::infinity();
@@ -1075,24 +1144,21 @@ class StructuredSubproblem : public CondensedSubproblem<Nlp, Probe> {
   }
   // c_r + C0 dx_0 + CN dx_N = xi c_r, as CondensedSubproblem::set_coupling_rows
   // (a fixed dx_0 is no variable there: C0 stays zero), with its unit
-  // curvature along a row that fixes one component of a free dx_0 alone.
+  // curvature (start_components_fixed_alone).
   void assemble_coupling_rows(const ConVector& c, QpData& qp) const {
     qp.C0.setZero();
     qp.CN.setZero();
     qp.cr = c.template segment<kNc>(Nlp::kContinuity);
-    std::array<int, kNc> terms{}, start_component{};
     for (const CouplingTerm& t : P::kCoupling) {
-      ++terms[t.row];
       if (t.at_end) {
         qp.CN(t.row, t.component) += t.coefficient;
-        start_component[t.row] = -1;
       } else if constexpr (kFreeStart) {
         qp.C0(t.row, t.component) += t.coefficient;
-        if (start_component[t.row] == 0) start_component[t.row] = t.component + 1;
       }
     }
-    for (int r = 0; r < kNc; ++r) {
-      if (terms[r] == 1 && start_component[r] > 0) qp.Q[0](start_component[r] - 1, start_component[r] - 1) += 1;
+    constexpr auto fixed = start_components_fixed_alone<P>();
+    for (int k = 0; k < kNx; ++k) {
+      if (fixed[k]) qp.Q_diagonal[0][k] += 1;
     }
   }
 };
