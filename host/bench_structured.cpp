@@ -5,8 +5,8 @@
 // sizeof (at N = 80 also the structured controller's, in double and
 // float); each path's growth from N = 80 to N = 320, per SQP iteration and,
 // on the structured path, per interior-point iteration (the QP iterations
-// per SQP iteration vary with N). A benchmark: it prints figures, it
-// asserts nothing.
+// per SQP iteration vary with N), and of the interior point alone on one
+// QP. A benchmark: it prints figures, it asserts nothing.
 //   cmake --build build/host --target bench_structured && build/host/host/bench_structured
 #include <algorithm>
 #include <chrono>
@@ -73,6 +73,41 @@ Row row(int reps) {
   return r;
 }
 
+// The interior point alone, per iteration, on one QP: the real-time
+// iteration's at the guess (its blocks convexified as the controller's
+// preparation does); the fastest of the repetitions.
+template <int kN>
+double interior_point_alone() {
+  using Nlp = ShootingNlp<cart_pole::CartPole<kN>>;
+  using Sub = StructuredSubproblem<Nlp>;
+  auto nlp = std::make_unique<Nlp>();
+  auto sub = std::make_unique<Sub>();
+  auto qp = std::make_unique<typename Sub::QpData>();
+  auto ipm = std::make_unique<typename Sub::Qp>();
+  typename Nlp::Vector x, xl, xu;
+  typename Nlp::ConVector c;
+  double f;
+  nlp->bounds(xl, xu);
+  if (!nlp->initial_guess(x) || !nlp->evaluate(x, f, c) ||
+      !sub->linearise(*nlp, x, Nlp::ConVector::Zero(), HessianMode::kExact) || !sub->convexify_blocks(1e-3, 1e-6))
+    return 0.0;
+  sub->assemble(*nlp, x, c, xl, xu, 0.0, *qp);
+  QpSettings settings;
+  settings.definite_only = true;
+  double best = std::numeric_limits<double>::infinity();
+  int iterations = 0;
+  for (int k = 0; k < 20; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto& out = ipm->solve(*qp, settings);
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    iterations = out.iterations;
+    best = std::min(best, us / std::max(out.iterations, 1));
+  }
+  std::printf("%4d | %3d iterations, %8.2f us per iteration, %6.3f us per iteration and stage\n", kN, iterations,
+              best, best / kN);
+  return best;
+}
+
 // The structured controller's memory at N = 80 in Scalar.
 template <class Scalar>
 void print_sizes() {
@@ -100,5 +135,10 @@ int main() {
               r320.dense.us_per_iteration / r80.dense.us_per_iteration,
               r320.structured.us_per_iteration / r80.structured.us_per_iteration,
               r320.structured.us_per_qp_iteration / r80.structured.us_per_qp_iteration);
+  std::printf("the interior point alone on one QP (the real-time iteration's at the guess)\n");
+  interior_point_alone<20>();
+  const double i80 = interior_point_alone<80>();
+  const double i320 = interior_point_alone<320>();
+  std::printf("growth N = 80 -> 320 per interior-point iteration on one QP: %.2fx\n", i320 / i80);
   return 0;
 }

@@ -719,7 +719,11 @@ class Controller {
   Nlp nlp_;
   Engine engine_;
   Plan<Nlp> plan_;
-  Plan<Nlp> alternative_;             // the alternative's last iterate (try_alternative)
+  // The alternative's last iterate (try_alternative); no storage for a
+  // problem that proposes none.
+  struct NoAlternative {};
+  [[no_unique_address]] std::conditional_t<detail::ProposesAlternative<P, StateVec, Controls>, Plan<Nlp>, NoAlternative>
+      alternative_;
   bool alternative_continues_ = false;  // the next offer continues from it
   bool plan_usable_ = false;  // the plan is a solve's or reset's guess, no failure since: the next start
   typename Nlp::ConVector scratch_c_ = Nlp::ConVector::Zero();  // RTI: advance_plan's constraint values
