@@ -3,7 +3,7 @@
 # Installs the Debian 12 packages sailopt builds, tests and runs with
 # (skipped when all are present). Run as root.
 set -eu
-# clang: the host build without Ipopt (.ci/build.sh), and the fuzz targets.
+# clang: the host builds (.ci/build.sh says why), and the fuzz targets.
 packages="cmake make g++ clang pkg-config libeigen3-dev catch2 coinor-libipopt-dev libnlopt-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   qemu-system-arm python3 python3-matplotlib"

@@ -215,9 +215,12 @@ sailopt_compile_fail_test(ocp_concept_rejects_a_bad_problem problem_without_stat
   "OcpProblem: needs an enum Status")
 sailopt_compile_fail_test(ocp_concept_names_a_missing_guess problem_without_guess
   "OcpProblem: needs void defaults.*initial_guess")
-# std::sin(jet) is a compile error that names sin and the jet.
+# std::sin(jet) is a compile error that names sin and the jet (g++: "call
+# to 'sin(const sailopt::Jet<...>&)'"; clang: "call to 'sin'", then the
+# offending line or the candidates' "no known conversion from 'const
+# sailopt::Jet<...>'").
 sailopt_compile_fail_test(jet_std_sin_is_a_compile_error std_sin_of_a_jet
-  "no matching function for call to 'sin\\(const sailopt::Jet")
+  "no matching function for call to 'sin[(']([^;])*sailopt::Jet")
 
 # A C99 program against the C API, strict, passing when it prints `passed`.
 function(sailopt_c_api_test test target source passed)

@@ -15,7 +15,6 @@ using namespace sailopt;
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The solver objects are large (fixed-size workspace), so tests keep them on
 // the heap, outside the solve.
@@ -77,7 +76,7 @@ void check_verified_kkt_point(const Scenario& s) {
 // for rhs = 1.
 // Variants break one thing each to reach one status.
 struct SmallNlp {
-  static constexpr int kVars = 2, kEq = 1, kIneq = 0, kCons = 1;
+  static constexpr int kVars = 2, kEq = 1, kIneq = 0;
   using Vector = Eigen::Vector2d;
   using ConVector = Eigen::Matrix<double, 1, 1>;
   using IneqVector = Eigen::Matrix<double, 0, 1>;

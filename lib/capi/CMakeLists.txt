@@ -11,12 +11,12 @@ target_link_libraries(sailopt_c PRIVATE sailopt)
 target_include_directories(sailopt_c PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(sailopt_c PRIVATE EIGEN_NO_MALLOC)
-# -Wno-aggressive-loop-optimizations: GCC 12 reports Eigen's dynamic-size
+# -Wno-aggressive-loop-optimizations (a GCC option): GCC 12 reports Eigen's dynamic-size
 # matrix-vector loop in the float families as "iteration 4611686018427387903
 # invokes undefined behavior", a false positive (the loop runs to the
 # product's own size).
 target_compile_options(sailopt_c PRIVATE
-  -Wall -Wextra -Wpedantic -Werror -Wno-aggressive-loop-optimizations -fno-exceptions -fno-rtti
-  -fno-threadsafe-statics)
+  -Wall -Wextra -Wpedantic -Werror $<$<CXX_COMPILER_ID:GNU>:-Wno-aggressive-loop-optimizations>
+  -fno-exceptions -fno-rtti -fno-threadsafe-statics)
 target_link_libraries(sailopt_c PUBLIC m)  # the model's sqrt, exp, sin, cos
 set_target_properties(sailopt_c PROPERTIES EXPORT_NAME sailopt_c)
