@@ -152,10 +152,10 @@ set_target_properties(${sailopt_cart_pole_fw_images} PROPERTIES SAILOPT_STACK_BY
 # The cart-pole at N = 80 on the structured path (ocp/structured_subproblem.hpp,
 # docs/structured-qp.md), the same source: its 3 s loop, and a short run of
 # its first steps (SAILOPT_FW_LOOP_STEPS) for the test command. The float
-# controller in .bss, its budget the STM32F405's SRAM with a margin. In
-# double it needs about twice the RAM: built where the part has it.
+# controller in .bss; its RAM budget 96 KiB (the STM32F405's SRAM is 128
+# KiB). In double it needs about twice the RAM: built where the part has it.
 set(structured_scalars float)
-if(board_ram_bytes GREATER_EQUAL 204800)
+if(board_ram_bytes GREATER_EQUAL 196608)
   set(structured_scalars double float)
 endif()
 sailopt_program(sailopt_cart_pole_structured_fw "${structured_scalars}" cart_pole_main.cpp)
@@ -167,10 +167,10 @@ foreach(image IN LISTS structured_images)
 endforeach()
 target_compile_definitions(sailopt_cart_pole_structured_short_fw_float PRIVATE SAILOPT_FW_LOOP_STEPS=12)
 set_target_properties(sailopt_cart_pole_structured_fw_float ${sailopt_cart_pole_structured_short_fw_images}
-                      PROPERTIES SAILOPT_STACK_BYTES 53248 SAILOPT_RAM_BUDGET_BYTES 104448)
+                      PROPERTIES SAILOPT_STACK_BYTES 53248 SAILOPT_RAM_BUDGET_BYTES 98304)
 if(TARGET sailopt_cart_pole_structured_fw)
   set_target_properties(sailopt_cart_pole_structured_fw PROPERTIES SAILOPT_STACK_BYTES 106496
-                        SAILOPT_RAM_BUDGET_BYTES 204800)
+                        SAILOPT_RAM_BUDGET_BYTES 196608)
 endif()
 
 sailopt_firmware_image(firmware_selftest selftest.cpp)

@@ -106,7 +106,9 @@ struct StructuredQpData {
   using WorkingSet = QpWorkingSet<kQpVars, kQpIneq>;
   using MaskedVec = Eigen::Matrix<Scalar, kB, 1>;  // the masked components of a state
 
-  const std::array<StageDerivatives<P>, kN>* stages = nullptr;  // the linearisation
+  // The linearisation, set by the subproblem's assemble: read by the solve
+  // that follows, before the next linearisation.
+  const std::array<StageDerivatives<P>, kN>* stages = nullptr;
   std::array<StageVec, kN> Q_diagonal;  // added to the diagonal of the stage's Hessian block
   std::array<PathVec, kN> path_weight;  // rho on the active path rows: rho D_i'e_j e_j'D_i added to Q_i
   StateMat Q0_coupling = StateMat::Zero();  // rho C0'C0, added to Q_0's dx_0 block (free dx_0)
@@ -595,7 +597,7 @@ class RiccatiQp {
 
   // The LQ problem's solution for gradients (grad(i), grad_N) and dynamics
   // offsets e(i) from dx_0 = x0, with the last factorisation; grad and e are
-  // formed per stage where they are read (twice: backward and forward).
+  // formed per stage where they are read (e twice: backward and forward).
   template <class Grad, class Offset>
   void solve_lq(const Grad& grad, const StateVec& grad_n, const Offset& e, const StateVec& x0, Trajectory& t) {
     p_[kN] = grad_n;
