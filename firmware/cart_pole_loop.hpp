@@ -5,8 +5,8 @@
 // controller solves the 1 s swing-up from the measured state and applies the
 // first force, for 3 s. The condensed controller at N = 20, and the
 // structured one (ocp/structured_subproblem.hpp) at N = 80, the horizon whose
-// condensed QP does not fit a microcontroller's RAM. The plant is the model in double, ten RK4 steps per period, whatever the
-// controller computes in. No heap, no I/O: the caller passes a clock (any
+// condensed QP does not fit a microcontroller's RAM. The plant is the model
+// in double, ten RK4 steps per period, whatever the controller computes in. No heap, no I/O: the caller passes a clock (any
 // monotonic counter) and a sink that sees every step.
 #pragma once
 

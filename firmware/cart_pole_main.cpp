@@ -3,9 +3,9 @@
 // (cart_pole_loop.hpp: the model of examples/cart_pole, the loop of its
 // closed_loop.cpp), the controller in SAILOPT_FW_SCALAR (double by default,
 // or float): the condensed one at N = 20, or with SAILOPT_FW_STRUCTURED the
-// structured one at N = 80. One JSON line per control step (step, status, iterations,
-// instructions of the controller call, the force, theta after the step), the
-// summary line, the footprint line, then DONE and PASS if the pole is upright
+// structured one at N = 80. One JSON line per control step (step, status,
+// iterations, instructions of the controller call, the force, theta after
+// the step), the summary line, the footprint line, then DONE and PASS if the pole is upright
 // (|theta| <= 0.05 rad) within 1.5 s and stays so to the end of the 3 s.
 // With SAILOPT_FW_LOOP_STEPS, a short run: that many steps of the swing-up,
 // PASS if each converged or reached its iteration cap.
