@@ -5,12 +5,12 @@
 # (build/host: library checks, sailopt CLI, tests, Ipopt cross-check), the
 # host tests knowing where the firmware images are (the Cortex-M7's, and the
 # STM32F405's float images). The host trees are compiled by clang: it
-# instantiates the library's fixed-size Eigen templates in about a third of
-# g++'s CPU time, and its programs run as fast (`sailopt_bench`: 118 / 540 /
-# 696 us per paper solve against g++'s 124 / 589 / 764 us). g++ still
-# compiles the library: the firmware (arm-none-eabi-g++) and the
-# installed-package consumer test, which builds with the system's default
-# compiler.
+# instantiates the library's fixed-size Eigen templates in about half of
+# g++'s CPU time (tests/test_mpc.cpp: 37 against 77 CPU-s), and its
+# programs run as fast (`sailopt_bench`: 118 / 540 / 696 us per paper solve
+# against g++'s 124 / 589 / 764 us). g++ still compiles the library: the
+# firmware (arm-none-eabi-g++) and the installed-package consumer test,
+# which builds with the system's default compiler.
 # Arguments are added to the host's configuration (.ci/test.sh:
 # -DSAILOPT_QP_SANITIZE=ON). With --test first (.ci/test.sh), it also
 # configures the host build without Ipopt (build/host-noipopt) and builds its
@@ -28,7 +28,9 @@ fi
 jobs=$(nproc)
 fw=$PWD/build/firmware/firmware
 cmake --preset firmware >/dev/null & firmware=$!
-cmake --preset firmware-stm32f405 >/dev/null & stm32=$!  # the STM32F405 board's images
+# The STM32F405 board's images; lib/'s instantiation check is the M7 tree's
+# (the same compiler, 60 CPU-s).
+cmake --preset firmware-stm32f405 -DSAILOPT_INSTANTIATE=OFF >/dev/null & stm32=$!
 cmake --preset host -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DSAILOPT_FIRMWARE_ELF="$fw/sailopt_fw.elf" \
   -DSAILOPT_MPC_FIRMWARE_ELF="$fw/sailopt_mpc_fw.elf" \
   -DSAILOPT_FLOAT_FIRMWARE_DIR="$PWD/build/firmware-stm32f405/firmware" "$@" >/dev/null & host=$!

@@ -102,8 +102,31 @@ endfunction()
 # cart-pole's controller: double, and float, which the M4F's FPU computes in
 # hardware (double runs in software there).
 set(program_scalars double float)
+# On a single-precision FPU (the M4F) double runs in software, 16 to 19
+# times the M7's instructions.
+if(SAILOPT_CPU_FLAGS MATCHES "-mfpu=fpv[45]-sp")
+  set(software_double TRUE)
+else()
+  set(software_double FALSE)
+endif()
+# Images whose runs on this board are measurements only are left out of the
+# default build: a controller's double image on a single-precision FPU (its
+# closed loop takes minutes in software double), a float image on a
+# double-precision FPU (the float images are tested on the single-precision
+# board, where float is what a user would run). `ctest -L benchmark` builds
+# them first (the test build_<image>, the fixture of their runs).
+function(sailopt_benchmark_only image)
+  set_target_properties(${image} PROPERTIES EXCLUDE_FROM_ALL TRUE SAILOPT_BENCHMARK_ONLY TRUE)
+  if(SAILOPT_BUILD_TESTS)
+    add_test(NAME build_${image} COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${image})
+    set_tests_properties(build_${image} PROPERTIES FIXTURES_SETUP ${image} LABELS benchmark)
+  endif()
+endfunction()
 
 sailopt_program(sailopt_fw "${program_scalars}" main.cpp)
+if(NOT software_double)
+  sailopt_benchmark_only(sailopt_fw_float)
+endif()
 set_target_properties(${sailopt_fw_images} PROPERTIES SAILOPT_STACK_BYTES ${SAILOPT_FW_STACK_BYTES}
                                                       SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_FW_RAM_BUDGET_BYTES})
 # The flash budgets are the double images' (the float image may fill the
@@ -140,6 +163,10 @@ set_target_properties(${sailopt_mpc_fw_images} sailopt_mpc_rti_fw PROPERTIES
   SAILOPT_STACK_BYTES ${SAILOPT_MPC_FW_STACK_BYTES} SAILOPT_RAM_BUDGET_BYTES ${SAILOPT_MPC_FW_RAM_BUDGET_BYTES})
 set_target_properties(sailopt_mpc_fw PROPERTIES SAILOPT_FLASH_BUDGET_BYTES ${SAILOPT_MPC_FW_FLASH_BUDGET_BYTES})
 target_compile_definitions(sailopt_mpc_rti_fw PRIVATE SAILOPT_MPC_RTI)
+# The RTI image runs in the main job, on the Cortex-M7 (.ci/main-job.sh).
+if(software_double)
+  set_target_properties(sailopt_mpc_rti_fw PROPERTIES EXCLUDE_FROM_ALL TRUE)
+endif()
 
 # The cart-pole's receding-horizon controller (examples/cart_pole's model and
 # loop); its controller (25 KB) in .bss, its peak stack 23 KB.
@@ -148,6 +175,13 @@ foreach(image IN LISTS sailopt_cart_pole_fw_images)
   target_include_directories(${image} PRIVATE ${PROJECT_SOURCE_DIR}/examples/cart_pole)
 endforeach()
 set_target_properties(${sailopt_cart_pole_fw_images} PROPERTIES SAILOPT_STACK_BYTES 32768 SAILOPT_RAM_BUDGET_BYTES 65536)
+foreach(program IN ITEMS sailopt_mpc_fw sailopt_cart_pole_fw)
+  if(software_double)
+    sailopt_benchmark_only(${program})
+  else()
+    sailopt_benchmark_only(${program}_float)
+  endif()
+endforeach()
 
 sailopt_firmware_image(firmware_selftest selftest.cpp)
 
@@ -181,16 +215,6 @@ endforeach()
 
 if(SAILOPT_BUILD_TESTS)
   find_program(SAILOPT_ARM_SIZE arm-none-eabi-size REQUIRED)
-  # On a single-precision FPU (the M4F) double runs in software, 16 to 19
-  # times the M7's instructions: where a program has a float image, that
-  # image's run is the test there and the double image's a benchmark (ctest
-  # -L benchmark), outside the test command; the channel beat's 400 steps in
-  # double take minutes in QEMU, so its run is a benchmark there in any case.
-  if(SAILOPT_CPU_FLAGS MATCHES "-mfpu=fpv[45]-sp")
-    set(software_double TRUE)
-  else()
-    set(software_double FALSE)
-  endif()
 
   # sailopt_program_tests(<program> <run> <size> <timeout> <pass>): per image of
   # the program (sailopt_program), the test <run> (<run>_float for the float
@@ -204,9 +228,6 @@ if(SAILOPT_BUILD_TESTS)
       add_test(NAME ${run}${suffix} COMMAND ${image})
       set_tests_properties(${run}${suffix} PROPERTIES PASS_REGULAR_EXPRESSION "${pass}" FAIL_REGULAR_EXPRESSION "FAIL"
                            TIMEOUT ${timeout} ENVIRONMENT SAILOPT_QEMU_TIMEOUT=${timeout})
-      if(software_double AND suffix STREQUAL "" AND "float" IN_LIST program_scalars)
-        set_tests_properties(${run} PROPERTIES LABELS benchmark)
-      endif()
       get_target_property(flash_budget ${image} SAILOPT_FLASH_BUDGET_BYTES)
       if(NOT flash_budget)
         set(flash_budget ${default_flash_budget_bytes})
@@ -215,6 +236,10 @@ if(SAILOPT_BUILD_TESTS)
       add_test(NAME ${size}${suffix}
         COMMAND ${CMAKE_COMMAND} -DSIZE=${SAILOPT_ARM_SIZE} -DELF=$<TARGET_FILE:${image}>
                 -DFLASH_BUDGET=${flash_budget} -DRAM_BUDGET=${ram_budget} -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
+      get_target_property(benchmark_only ${image} SAILOPT_BENCHMARK_ONLY)
+      if(benchmark_only)
+        set_tests_properties(${run}${suffix} ${size}${suffix} PROPERTIES LABELS benchmark FIXTURES_REQUIRED ${image})
+      endif()
     endforeach()
   endfunction()
 
@@ -224,23 +249,18 @@ if(SAILOPT_BUILD_TESTS)
   set(controller_ok "\"summary\":\"mpc\".*${footprint_ok}.*DONE[\r\n]+PASS")
   # The budgets once more from the linked images; the images check the RAM
   # used (static + the measured peak stack) against the same budget.
+  # The paper problems' double image runs in seconds on every board,
+  # software double included: a test beside the float one.
   sailopt_program_tests(sailopt_fw firmware_runs firmware_size 120 "DONE[\r\n]+PASS")
-  # The double image's run takes seconds on every board, software double
-  # included: it stays a test beside the float one.
-  set_tests_properties(firmware_runs PROPERTIES LABELS "")
-  # On a double-precision FPU (the M7) the float image is a measurement
-  # beside double (the benchmark firmware_float_vs_double), not a test:
-  # there its tack7 ends at the 100-iteration limit. Float tack7 takes 31
-  # to 65 iterations elsewhere (host -O3 and -O1, the M4F) from the same
-  # guess: its path depends on the rounding, and the M7's tips it over.
+  # On the M7 the float image's run fails as a measurement too: there its
+  # tack7 ends at the 100-iteration limit. Float tack7 takes 31 to 65
+  # iterations elsewhere (host -O3 and -O1, the M4F) from the same guess:
+  # its path depends on the rounding, and the M7's tips it over.
   if(NOT software_double)
     set_tests_properties(firmware_runs_float PROPERTIES DISABLED TRUE)
   endif()
   sailopt_program_tests(sailopt_mpc_fw mpc_firmware_runs mpc_firmware_size 900 "${controller_ok}")
-  set_tests_properties(mpc_firmware_runs PROPERTIES COST 5)  # the longest (seconds): ctest -j starts it first
-  if(software_double)
-    set_tests_properties(mpc_firmware_runs PROPERTIES LABELS benchmark)
-  endif()
+  set_tests_properties(mpc_firmware_runs mpc_firmware_runs_float PROPERTIES COST 5)  # the longest (seconds): ctest -j starts them first
   sailopt_program_tests(sailopt_cart_pole_fw firmware_cart_pole_runs firmware_cart_pole_size 600 "${controller_ok}")
 
   # Benchmarks (ctest -L benchmark -V): a program's float image against its
@@ -254,7 +274,8 @@ if(SAILOPT_BUILD_TESTS)
       COMMAND ${CMAKE_COMMAND} -DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR} -DDOUBLE=$<TARGET_FILE:${program}>
               -DFLOAT=$<TARGET_FILE:${program}_float> "-DLINE=${line}" "-DFIELDS=${fields}" "-DTARGETS=${targets}"
               -P ${CMAKE_CURRENT_SOURCE_DIR}/float_vs_double.cmake)
-    set_tests_properties(${name} PROPERTIES LABELS benchmark TIMEOUT 1800 ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900)
+    set_tests_properties(${name} PROPERTIES LABELS benchmark TIMEOUT 1800 ENVIRONMENT SAILOPT_QEMU_TIMEOUT=900
+                         FIXTURES_REQUIRED "${program};${program}_float")
   endfunction()
   sailopt_float_vs_double(firmware_float_vs_double sailopt_fw "\"scenario\":\"tack10\""
                           "status;iterations;instructions;stack_peak_bytes;solver_bytes" "")

@@ -9,10 +9,11 @@ target_link_libraries(sailopt INTERFACE Eigen3::Eigen)
 target_compile_features(sailopt INTERFACE cxx_std_20)
 
 # Instantiates every template for N = 1, 7, 10 with warnings as errors;
-# nothing links it. Built by the firmware build only: the target's compiler
-# and flags are the ones that matter, and the host's g++ (the same GCC 12)
-# took 110 CPU-s more at -O3 for the same warnings.
-if(CMAKE_CROSSCOMPILING)
+# nothing links it. By default in the firmware builds only: the target's
+# compiler and flags are the ones that matter, and the host's g++ (the same
+# GCC 12) took 110 CPU-s more at -O3 for the same warnings.
+option(SAILOPT_INSTANTIATE "Compile lib/'s templates for the paper problems, warnings as errors" ${CMAKE_CROSSCOMPILING})
+if(SAILOPT_INSTANTIATE)
   add_library(sailopt_instantiate OBJECT src/instantiate.cpp)
   target_link_libraries(sailopt_instantiate PRIVATE sailopt)
   target_compile_options(sailopt_instantiate PRIVATE -Wall -Wextra -Wpedantic -Werror -fno-exceptions)
