@@ -184,8 +184,9 @@ foreach(program IN ITEMS sailopt_mpc_fw sailopt_cart_pole_fw)
 endforeach()
 
 # The cart-pole at N = 80 on the structured path (ocp/structured_subproblem.hpp,
-# docs/structured-qp.md), the same source: its 3 s loop, and a short run of
-# its first steps (SAILOPT_FW_LOOP_STEPS) for the test command. The float
+# docs/structured-qp.md), the same source: its 3 s loop (about 1e10
+# instructions in float: a measurement, out of the default build), and a
+# short run of its first steps (SAILOPT_FW_LOOP_STEPS) for the tests. The float
 # controller in .bss; its RAM budget 96 KiB (the STM32F405's SRAM is 128
 # KiB). In double it needs about twice the RAM: built where the part has it.
 set(structured_scalars float)
@@ -206,6 +207,9 @@ if(TARGET sailopt_cart_pole_structured_fw)
   set_target_properties(sailopt_cart_pole_structured_fw PROPERTIES SAILOPT_STACK_BYTES 106496
                         SAILOPT_RAM_BUDGET_BYTES 196608)
 endif()
+foreach(image IN LISTS sailopt_cart_pole_structured_fw_images)
+  sailopt_benchmark_only(${image})
+endforeach()
 
 sailopt_firmware_image(firmware_selftest selftest.cpp)
 
@@ -286,14 +290,10 @@ if(SAILOPT_BUILD_TESTS)
   sailopt_program_tests(sailopt_mpc_fw mpc_firmware_runs mpc_firmware_size 900 "${controller_ok}")
   set_tests_properties(mpc_firmware_runs mpc_firmware_runs_float PROPERTIES COST 5)  # the longest (seconds): ctest -j starts them first
   sailopt_program_tests(sailopt_cart_pole_fw firmware_cart_pole_runs firmware_cart_pole_size 600 "${controller_ok}")
-  # The structured cart-pole at N = 80: its 3 s loop (240 steps, about 1e10
-  # instructions in float) is a benchmark; its short run of 12 steps the test.
+  # The structured cart-pole at N = 80: its 3 s loop a benchmark, its short
+  # run of 12 steps the test.
   sailopt_program_tests(sailopt_cart_pole_structured_fw firmware_structured_cart_pole_N80_runs
                         firmware_structured_cart_pole_N80_size 1800 "${controller_ok}")
-  set_tests_properties(firmware_structured_cart_pole_N80_runs_float PROPERTIES LABELS benchmark)
-  if(TARGET sailopt_cart_pole_structured_fw)
-    set_tests_properties(firmware_structured_cart_pole_N80_runs PROPERTIES LABELS benchmark)
-  endif()
   sailopt_program_tests(sailopt_cart_pole_structured_short_fw firmware_structured_cart_pole_N80_short_runs
                         firmware_structured_cart_pole_N80_short_size 300 "${controller_ok}")
 
