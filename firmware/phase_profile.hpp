@@ -110,7 +110,8 @@ class ProfiledNlp : public Nlp {
 template <class Qp>
 class ProfiledQp : public Qp {
  public:
-  [[nodiscard]] const typename Qp::Result& solve(const typename Qp::Problem& qp, const sailopt::QpSettings& settings,
+  template <class Settings>
+  [[nodiscard]] const typename Qp::Result& solve(const typename Qp::Problem& qp, const Settings& settings,
                                                  const typename Qp::WorkingSet* warm_start) {
     const Scope scope(Phase::kQp);
     const std::uint64_t start = board::instruction_counter_read();

@@ -8,6 +8,9 @@
 // Each bool is false when the functions cannot be evaluated at x; the
 // problem's own status of that failure is last_eval_status(). Multipliers
 // follow L = f + y'c + y_bound'x: y_i <= 0 at a lower bound, >= 0 at an upper.
+// Optional: constraint_magnitudes(x, c, m), each row's magnitude m_i >= 0,
+// the size of the values whose difference c_i is (ConstraintMagnitudes):
+// the SQP's feasibility test allows for their rounding.
 #pragma once
 
 #include <Eigen/Core>
@@ -43,6 +46,12 @@ concept DenseNlp =
       { nlp.lagrangian_hessian(x, 1.0, c, hess) } -> std::same_as<bool>;
       { cnlp.last_eval_status() } -> std::same_as<typename Nlp::EvalStatus>;
     };
+
+template <class Nlp>
+concept ConstraintMagnitudes =
+    requires(const Nlp& nlp, const Eigen::Matrix<NlpScalar<Nlp>, Nlp::kVars, 1>& x,
+             const Eigen::Matrix<NlpScalar<Nlp>, Nlp::kEq + Nlp::kIneq, 1>& c,
+             Eigen::Matrix<NlpScalar<Nlp>, Nlp::kEq + Nlp::kIneq, 1>& m) { nlp.constraint_magnitudes(x, c, m); };
 
 // The evaluation status of an NLP whose functions have no failure to name.
 enum class EvalOk : unsigned char { kOk };

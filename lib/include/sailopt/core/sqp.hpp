@@ -77,7 +77,22 @@
 // are validated first (kInvalidInput, the refused field in
 // SqpResult::invalid_input). Termination: the KKT residuals of
 // SqpSettings, in the infinity norm, unscaled (the paper's problems are
-// O(1..10) in every unit).
+// O(1..10) in every unit), except where a row's rounding is larger than
+// feasibility_tol (feasible): a row c_i = a - b of two values of size s is
+// a multiple of ulp(s), float's 3e-5 at s = 256 (a boat's position 256 m
+// out), which a tolerance of 2.3e-5 meets only when it happens to round to
+// zero; there the row is held to kRoundingUlps eps s, s as the NLP reports
+// it (ConstraintMagnitudes, nlp.hpp). The reported residual is the plain
+// violation. In double, eps s stays below feasibility_tol for |s| < 1e6.
+//
+// Regularisation after a numerical failure. A Hessian that passes the
+// convexity test can still leave the QP unable to certify a point
+// (kNumericalFailure, float's common case just above the test: a full QP
+// solve, not a factorisation). The regularisation that failed so is a
+// floor for the next QPs of the solve, and of the warm starts after it
+// (same problem, nearby point), which start above it instead of at a tenth
+// of the last one and failing again (convexification_scales); a cold start
+// or a restart forgets it.
 #pragma once
 
 #include <Eigen/Core>
@@ -241,6 +256,7 @@ class Sqp {
   // the caller kept it) its working set, whose rows the convexification uses.
   bool far_start(Nlp& nlp, const Vector& x, const ConVector& c) {
     last_rho_ = last_delta_ = 0.0;
+    failed_rho_ = failed_delta_ = -1;
     const WorkingSet kept = working_set_;
     Vector d, y_bound;
     ConVector y;
@@ -324,6 +340,7 @@ class Sqp {
     result_.y_bound.setZero();
     weights_.setZero();
     last_rho_ = last_delta_ = 0.0;
+    failed_rho_ = failed_delta_ = -1;
     working_set_.clear();
     sub_.reset_quasi_newton();
     return sub_.linearise(nlp, x, result_.y, settings_.hessian);
@@ -342,6 +359,26 @@ class Sqp {
     Scalar v = 0.0;
     for (int i = 0; i < kCons; ++i) v += violation_of(c, i);
     return v;
+  }
+
+  // The termination's feasibility (header comment): every row and bound
+  // within feasibility_tol, or a row within kRoundingUlps eps times its
+  // magnitude where that is larger. `feasibility`: residuals()'s.
+  static constexpr Scalar kRoundingUlps = 2;  // c_i's rounding: fl(a) - b, a up to an ulp off, b exact
+  bool feasible(const Nlp& nlp, const Vector& x, const ConVector& c, Scalar feasibility) const {
+    if (feasibility <= settings_.feasibility_tol) return true;
+    if constexpr (ConstraintMagnitudes<Nlp>) {
+      ConVector m;
+      nlp.constraint_magnitudes(x, c, m);
+      for (int i = 0; i < kCons; ++i) {
+        const Scalar rounding = kRoundingUlps * std::numeric_limits<Scalar>::epsilon() * m[i];
+        if (!(violation_of(c, i) <= std::max(settings_.feasibility_tol, rounding))) return false;
+      }
+      for (int j = 0; j < kVars; ++j)
+        if (!(std::abs(violation_shift(x[j], xl_[j], xu_[j])) <= settings_.feasibility_tol)) return false;
+      return true;
+    }
+    return false;
   }
 
   BasicKktResiduals<Scalar> residuals(const Vector& x, const ConVector& c, const ConVector& y,
@@ -395,6 +432,10 @@ class Sqp {
       // whose pivots pass relative to their own diagonal entries may still be
       // ill-conditioned): regularised further.
       if (out.status == QpStatus::kNonConvex || out.status == QpStatus::kNumericalFailure) {
+        if (out.status == QpStatus::kNumericalFailure) {
+          failed_rho_ = std::max(failed_rho_, cv.rho);
+          if (cv.delta > 0) failed_delta_ = std::max(failed_delta_, cv.delta);  // rho's failure, not delta's
+        }
         result_.qp_iterations += out.iterations;
         augment(-cv.rho, -cv.delta);
         if (!grow(cv)) return out.status;
@@ -418,7 +459,8 @@ class Sqp {
   // The regularisation of one QP: rho of rho/2 |a'd - b|^2 over the
   // predicted active rows, delta of delta/2 |d|^2, with their smallest and
   // largest values for this QP's scales (SqpSettings), starting at a tenth
-  // of the last QP's (none below the smallest).
+  // of the last QP's (none below the smallest), and above the largest that
+  // failed numerically (header comment).
   struct Convexification {
     Scalar rho = 0.0, delta = 0.0;
     Scalar rho_start, rho_max, delta_start, delta_max;
@@ -442,6 +484,12 @@ class Sqp {
     cv.delta = last_delta_ / settings_.regularisation_growth;
     if (cv.rho < cv.rho_start) cv.rho = 0.0;
     if (cv.delta < cv.delta_start) cv.delta = 0.0;
+    const auto above_failed = [&](Scalar& value, Scalar failed, Scalar start, Scalar max) {
+      if (failed >= 0 && value <= failed)
+        value = failed > 0 ? std::min(failed * settings_.regularisation_growth, max) : start;
+    };
+    above_failed(cv.rho, failed_rho_, cv.rho_start, cv.rho_max);
+    above_failed(cv.delta, failed_delta_, cv.delta_start, cv.delta_max);
     return cv;
   }
   // The next regularisation: rho first (up to rho_max), then delta; false
@@ -545,6 +593,7 @@ class Sqp {
   Scalar step_limit_ = 1.0;  // this solve's step limit (first_step), widened by step_limit_growth
   int restarts_ = 0, short_steps_ = 0;  // restarts of this solve; consecutive short steps
   Scalar last_rho_ = 0.0, last_delta_ = 0.0;  // the last QP's regularisation: the next one starts at a tenth
+  Scalar failed_rho_ = -1, failed_delta_ = -1;  // the largest that failed numerically (-1: none)
   ConVector weights_;  // merit function weights, one per constraint
   Vector xl_, xu_;
   Eigen::Matrix<Scalar, kIneq, 1> cl_, cu_;
@@ -584,12 +633,12 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
   if (!evaluated) return fail_evaluation(nlp);
   weights_.setZero();
   last_rho_ = last_delta_ = 0.0;
+  if (cold) failed_rho_ = failed_delta_ = -1;  // a warm start keeps them (header comment)
   restarts_ = short_steps_ = 0;
   for (r.iterations = 0;; ++r.iterations) {
     r.objective = f;
     r.kkt = residuals(x, c, r.y, r.y_bound);
-    if (r.kkt.stationarity <= settings_.stationarity_tol &&
-        r.kkt.feasibility <= settings_.feasibility_tol &&
+    if (r.kkt.stationarity <= settings_.stationarity_tol && feasible(nlp, x, c, r.kkt.feasibility) &&
         r.kkt.complementarity <= settings_.complementarity_tol) {
       r.status = SqpStatus::kSolved;
       return r;

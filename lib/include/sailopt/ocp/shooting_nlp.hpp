@@ -110,6 +110,16 @@ class ShootingNlp {
     return true;
   }
 
+  // The magnitude of each row (nlp.hpp): a continuity row F(x_i, u_i) -
+  // x_{i+1} is the difference of two values of size |x_{i+1}| (a position
+  // hundreds of metres out), bounded by |x_{i+1}| + |c|; a path or coupling
+  // row, its own value.
+  void constraint_magnitudes(const Vector& x, const ConVector& c, ConVector& m) const {
+    m = c.cwiseAbs();
+    for (int i = 0; i < kN; ++i)
+      for (int k = 0; k < kNx; ++k) m[kNx * i + k] += std::abs(x[state_index(i + 1, k)]);
+  }
+
   // Stage i < N at x: F, l_i, g_i, their Jacobians, and with kHessian the
   // Hessian of l_i + w'F + mu'g (the stage's part of the Lagrangian).
   template <bool kHessian>
