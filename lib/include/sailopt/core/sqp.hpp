@@ -566,21 +566,21 @@ class Sqp {
   // constraints' curvature (Nocedal & Wright, section 18.3). c_trial holds
   // c(x + d) on entry; once the correction's QP is solved, x_trial, f_trial
   // and c_trial are the corrected point's, accepted or not.
+  // Its frame is on the deepest call chain (line search, QP), so the
+  // corrected values are formed in c_trial and its step in x_trial, and J d
+  // in the multipliers' vector before the QP fills it.
   bool second_order_correction(Nlp& nlp, const Vector& x, const Vector& d, Scalar merit, Scalar slope,
                                Vector& x_trial, Scalar& f_trial, ConVector& c_trial) {
-    ConVector shifted;
-    sub_.jacobian_times(d, shifted);
-    shifted = c_trial - shifted;
-    Vector d2, yb2;
+    Vector yb2;
     ConVector y2;
+    sub_.jacobian_times(d, y2);
+    c_trial -= y2;
     Scalar xi2 = 0.0;
     const WorkingSet kept = working_set_;
-    if (solve_qp(nlp, x, shifted, 0.0, d2, y2, yb2, xi2) != QpStatus::kOptimal) {
-      working_set_ = kept;
-      return false;
-    }
+    const bool solved = solve_qp(nlp, x, c_trial, 0.0, x_trial, y2, yb2, xi2) == QpStatus::kOptimal;
     working_set_ = kept;
-    x_trial = (x + d2).cwiseMax(xl_).cwiseMin(xu_);
+    if (!solved) return false;
+    x_trial = (x + x_trial).cwiseMax(xl_).cwiseMin(xu_);
     return evaluate(nlp, x_trial, f_trial, c_trial) &&
            f_trial + weighted_violation(c_trial) <= merit + settings_.armijo * slope;
   }

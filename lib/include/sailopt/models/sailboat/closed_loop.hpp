@@ -248,9 +248,12 @@ ClosedLoopSummary run_channel_beat(Controller& controller, const ClosedLoopSetti
   detail::TackCounter tacks;
   // Per step, for the medians: iterations and clock ticks, the ticks held in
   // 32 bits (saturated: 4.3 s at the host's nanoseconds, 4.3e9 instructions on
-  // the target), half the stack of 64-bit ones.
+  // the target), half the stack of 64-bit ones. The feedback's ticks only for
+  // kRti: a kSqp step is all feedback (its cost).
+  constexpr bool kRti = Controller::kModeValue == ControllerMode::kRti;
   std::array<std::uint8_t, ClosedLoopSettings::kMaxSteps> iterations{};
-  std::array<std::uint32_t, ClosedLoopSettings::kMaxSteps> costs{}, feedback_costs{};
+  std::array<std::uint32_t, ClosedLoopSettings::kMaxSteps> costs{};
+  std::array<std::uint32_t, kRti ? ClosedLoopSettings::kMaxSteps : 0> feedback_costs{};
   const auto ticks = [](std::uint64_t t) {
     return static_cast<std::uint32_t>(std::min<std::uint64_t>(t, std::numeric_limits<std::uint32_t>::max()));
   };
@@ -259,17 +262,15 @@ ClosedLoopSummary run_channel_beat(Controller& controller, const ClosedLoopSetti
   for (int k = 0; k < steps; ++k) {
     const double t = k * dt;
     const std::uint64_t t0 = clock();
-    if constexpr (Controller::kModeValue == ControllerMode::kRti) {
-      controller.prepare(measured_wind(last_wind));
-    }
-    const std::uint64_t t1 = Controller::kModeValue == ControllerMode::kRti ? clock() : t0;
+    if constexpr (kRti) controller.prepare(measured_wind(last_wind));
+    const std::uint64_t t1 = kRti ? clock() : t0;
     Wind w = wind.at(t);
     last_wind = w;
     if (k == s.fault_zero_wind_step) w = {0.0, 0.0};
     const auto m = measure<typename Controller::StateVec>(x, alpha_prev, k, s, noise);
     const std::uint64_t t2 = clock();
     const auto r = [&] {
-      if constexpr (Controller::kModeValue == ControllerMode::kRti) return controller.feedback(m, measured_wind(w));
+      if constexpr (kRti) return controller.feedback(m, measured_wind(w));
       else return controller.step(m, measured_wind(w));
     }();
     const std::uint64_t t3 = clock();
@@ -290,7 +291,7 @@ ClosedLoopSummary run_channel_beat(Controller& controller, const ClosedLoopSetti
     iterations[k] = static_cast<std::uint8_t>(r.iterations);
     const std::uint64_t cost = (t1 - t0) + (t3 - t2), feedback_cost = t3 - t2;
     costs[k] = ticks(cost);
-    feedback_costs[k] = ticks(feedback_cost);
+    if constexpr (kRti) feedback_costs[k] = ticks(feedback_cost);
     sink(StepRecord{k, t, x, u, w, r.status, r.eval_status, r.sqp_status, r.iterations, r.warm_iterations,
                     r.fallback, r.safe, r.alternative, cost, feedback_cost});
     sum.steps = k + 1;
@@ -300,10 +301,14 @@ ClosedLoopSummary run_channel_beat(Controller& controller, const ClosedLoopSetti
   sum.average_vmg = sum.steps > 0 ? sum.distance_to_windward_m / (sum.steps * dt) : 0.0;
   sum.iterations_max = *std::max_element(iterations.begin(), iterations.begin() + std::max(sum.steps, 1));
   sum.cost_max = *std::max_element(costs.begin(), costs.begin() + std::max(sum.steps, 1));
-  sum.feedback_cost_max = *std::max_element(feedback_costs.begin(), feedback_costs.begin() + std::max(sum.steps, 1));
   sum.iterations_median = detail::median_of(iterations, sum.steps);
   sum.cost_median = detail::median_of(costs, sum.steps);
-  sum.feedback_cost_median = detail::median_of(feedback_costs, sum.steps);
+  sum.feedback_cost_max = sum.cost_max;
+  sum.feedback_cost_median = sum.cost_median;
+  if constexpr (kRti) {
+    sum.feedback_cost_max = *std::max_element(feedback_costs.begin(), feedback_costs.begin() + std::max(sum.steps, 1));
+    sum.feedback_cost_median = detail::median_of(feedback_costs, sum.steps);
+  }
   return sum;
 }
 
