@@ -84,15 +84,6 @@
 // zero; there the row is held to kRoundingUlps eps s, s as the NLP reports
 // it (ConstraintMagnitudes, nlp.hpp). The reported residual is the plain
 // violation. In double, eps s stays below feasibility_tol for |s| < 1e6.
-//
-// Regularisation after a numerical failure. A Hessian that passes the
-// convexity test can still leave the QP unable to certify a point
-// (kNumericalFailure, float's common case just above the test: a full QP
-// solve, not a factorisation). The regularisation that failed so is a
-// floor for the next QPs of the solve, and of the warm starts after it
-// (same problem, nearby point), which start above it instead of at a tenth
-// of the last one and failing again (convexification_scales); a cold start
-// or a restart forgets it.
 #pragma once
 
 #include <Eigen/Core>
@@ -256,7 +247,6 @@ class Sqp {
   // the caller kept it) its working set, whose rows the convexification uses.
   bool far_start(Nlp& nlp, const Vector& x, const ConVector& c) {
     last_rho_ = last_delta_ = 0.0;
-    failed_rho_ = failed_delta_ = -1;
     const WorkingSet kept = working_set_;
     Vector d, y_bound;
     ConVector y;
@@ -340,7 +330,6 @@ class Sqp {
     result_.y_bound.setZero();
     weights_.setZero();
     last_rho_ = last_delta_ = 0.0;
-    failed_rho_ = failed_delta_ = -1;
     working_set_.clear();
     sub_.reset_quasi_newton();
     return sub_.linearise(nlp, x, result_.y, settings_.hessian);
@@ -432,10 +421,6 @@ class Sqp {
       // whose pivots pass relative to their own diagonal entries may still be
       // ill-conditioned): regularised further.
       if (out.status == QpStatus::kNonConvex || out.status == QpStatus::kNumericalFailure) {
-        if (out.status == QpStatus::kNumericalFailure) {
-          failed_rho_ = std::max(failed_rho_, cv.rho);
-          if (cv.delta > 0) failed_delta_ = std::max(failed_delta_, cv.delta);  // rho's failure, not delta's
-        }
         result_.qp_iterations += out.iterations;
         augment(-cv.rho, -cv.delta);
         if (!grow(cv)) return out.status;
@@ -459,8 +444,7 @@ class Sqp {
   // The regularisation of one QP: rho of rho/2 |a'd - b|^2 over the
   // predicted active rows, delta of delta/2 |d|^2, with their smallest and
   // largest values for this QP's scales (SqpSettings), starting at a tenth
-  // of the last QP's (none below the smallest), and above the largest that
-  // failed numerically (header comment).
+  // of the last QP's (none below the smallest).
   struct Convexification {
     Scalar rho = 0.0, delta = 0.0;
     Scalar rho_start, rho_max, delta_start, delta_max;
@@ -484,12 +468,6 @@ class Sqp {
     cv.delta = last_delta_ / settings_.regularisation_growth;
     if (cv.rho < cv.rho_start) cv.rho = 0.0;
     if (cv.delta < cv.delta_start) cv.delta = 0.0;
-    const auto above_failed = [&](Scalar& value, Scalar failed, Scalar start, Scalar max) {
-      if (failed >= 0 && value <= failed)
-        value = failed > 0 ? std::min(failed * settings_.regularisation_growth, max) : start;
-    };
-    above_failed(cv.rho, failed_rho_, cv.rho_start, cv.rho_max);
-    above_failed(cv.delta, failed_delta_, cv.delta_start, cv.delta_max);
     return cv;
   }
   // The next regularisation: rho first (up to rho_max), then delta; false
@@ -593,7 +571,6 @@ class Sqp {
   Scalar step_limit_ = 1.0;  // this solve's step limit (first_step), widened by step_limit_growth
   int restarts_ = 0, short_steps_ = 0;  // restarts of this solve; consecutive short steps
   Scalar last_rho_ = 0.0, last_delta_ = 0.0;  // the last QP's regularisation: the next one starts at a tenth
-  Scalar failed_rho_ = -1, failed_delta_ = -1;  // the largest that failed numerically (-1: none)
   ConVector weights_;  // merit function weights, one per constraint
   Vector xl_, xu_;
   Eigen::Matrix<Scalar, kIneq, 1> cl_, cu_;
@@ -633,7 +610,6 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
   if (!evaluated) return fail_evaluation(nlp);
   weights_.setZero();
   last_rho_ = last_delta_ = 0.0;
-  if (cold) failed_rho_ = failed_delta_ = -1;  // a warm start keeps them (header comment)
   restarts_ = short_steps_ = 0;
   for (r.iterations = 0;; ++r.iterations) {
     r.objective = f;
