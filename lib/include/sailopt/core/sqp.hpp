@@ -77,7 +77,13 @@
 // are validated first (kInvalidInput, the refused field in
 // SqpResult::invalid_input). Termination: the KKT residuals of
 // SqpSettings, in the infinity norm, unscaled (the paper's problems are
-// O(1..10) in every unit).
+// O(1..10) in every unit), except where a row's rounding is larger than
+// feasibility_tol (feasible): a row c_i = a - b of two values of size s is
+// a multiple of ulp(s), float's 3e-5 at s = 256 (a boat's position 256 m
+// out), which a tolerance of 2.3e-5 meets only when it happens to round to
+// zero; there the row is held to kRoundingUlps eps s, s as the NLP reports
+// it (ConstraintMagnitudes, nlp.hpp). The reported residual is the plain
+// violation. In double, eps s stays below feasibility_tol for |s| < 1e6.
 #pragma once
 
 #include <Eigen/Core>
@@ -344,6 +350,26 @@ class Sqp {
     return v;
   }
 
+  // The termination's feasibility (header comment): every row and bound
+  // within feasibility_tol, or a row within kRoundingUlps eps times its
+  // magnitude where that is larger. `feasibility`: residuals()'s.
+  static constexpr Scalar kRoundingUlps = 2;  // c_i's rounding: fl(a) - b, a up to an ulp off, b exact
+  bool feasible(const Nlp& nlp, const Vector& x, const ConVector& c, Scalar feasibility) const {
+    if (feasibility <= settings_.feasibility_tol) return true;
+    if constexpr (ConstraintMagnitudes<Nlp>) {
+      ConVector m;
+      nlp.constraint_magnitudes(x, c, m);
+      for (int i = 0; i < kCons; ++i) {
+        const Scalar rounding = kRoundingUlps * std::numeric_limits<Scalar>::epsilon() * m[i];
+        if (!(violation_of(c, i) <= std::max(settings_.feasibility_tol, rounding))) return false;
+      }
+      for (int j = 0; j < kVars; ++j)
+        if (!(std::abs(violation_shift(x[j], xl_[j], xu_[j])) <= settings_.feasibility_tol)) return false;
+      return true;
+    }
+    return false;
+  }
+
   BasicKktResiduals<Scalar> residuals(const Vector& x, const ConVector& c, const ConVector& y,
                          const Vector& y_bound) const {
     BasicKktResiduals<Scalar> k;
@@ -518,21 +544,21 @@ class Sqp {
   // constraints' curvature (Nocedal & Wright, section 18.3). c_trial holds
   // c(x + d) on entry; once the correction's QP is solved, x_trial, f_trial
   // and c_trial are the corrected point's, accepted or not.
+  // Its frame is on the deepest call chain (line search, QP), so the
+  // corrected values are formed in c_trial and its step in x_trial, and J d
+  // in the multipliers' vector before the QP fills it.
   bool second_order_correction(Nlp& nlp, const Vector& x, const Vector& d, Scalar merit, Scalar slope,
                                Vector& x_trial, Scalar& f_trial, ConVector& c_trial) {
-    ConVector shifted;
-    sub_.jacobian_times(d, shifted);
-    shifted = c_trial - shifted;
-    Vector d2, yb2;
+    Vector yb2;
     ConVector y2;
+    sub_.jacobian_times(d, y2);
+    c_trial -= y2;
     Scalar xi2 = 0.0;
     const WorkingSet kept = working_set_;
-    if (solve_qp(nlp, x, shifted, 0.0, d2, y2, yb2, xi2) != QpStatus::kOptimal) {
-      working_set_ = kept;
-      return false;
-    }
+    const bool solved = solve_qp(nlp, x, c_trial, 0.0, x_trial, y2, yb2, xi2) == QpStatus::kOptimal;
     working_set_ = kept;
-    x_trial = (x + d2).cwiseMax(xl_).cwiseMin(xu_);
+    if (!solved) return false;
+    x_trial = (x + x_trial).cwiseMax(xl_).cwiseMin(xu_);
     return evaluate(nlp, x_trial, f_trial, c_trial) &&
            f_trial + weighted_violation(c_trial) <= merit + settings_.armijo * slope;
   }
@@ -588,8 +614,7 @@ auto Sqp<Nlp, Subproblem>::solve(Nlp& nlp, const Vector& x0, const ConVector& y0
   for (r.iterations = 0;; ++r.iterations) {
     r.objective = f;
     r.kkt = residuals(x, c, r.y, r.y_bound);
-    if (r.kkt.stationarity <= settings_.stationarity_tol &&
-        r.kkt.feasibility <= settings_.feasibility_tol &&
+    if (r.kkt.stationarity <= settings_.stationarity_tol && feasible(nlp, x, c, r.kkt.feasibility) &&
         r.kkt.complementarity <= settings_.complementarity_tol) {
       r.status = SqpStatus::kSolved;
       return r;
